@@ -1,0 +1,19 @@
+// Arm defaults generated from config/arm.json by tools/gen_arm_header.py: do not edit.
+#pragma once
+
+#define REDARM_ARM_LINK_MM {150.0f, 100.0f, 100.0f, 0.0f}
+#define REDARM_ARM_BASE_HEIGHT_MM 150.0f
+#define REDARM_ARM_MIN_RAD {-1.57079633f, -1.57079633f, -1.57079633f, -1.57079633f}
+#define REDARM_ARM_MAX_RAD {1.57079633f, 1.57079633f, 1.57079633f, 1.57079633f}
+#define REDARM_ARM_MAX_SPEED_RAD_S {5.23598776f, 5.23598776f, 5.23598776f, 5.23598776f}
+#define REDARM_ARM_ZERO_OFFSET_RAD {0.0f, 0.0f, 0.0f, 0.0f}
+#define REDARM_ARM_DIRECTION {1, 1, 1, 1}
+#define REDARM_ARM_SERVO_ID {1, 2, 3, 4}
+#define REDARM_Z_MIN_MM 0.0f
+#define REDARM_Z_MAX_MM 60.0f
+#define REDARM_Z_PULSE_AT_MIN_US 1000
+#define REDARM_Z_PULSE_AT_MAX_US 2000
+#define REDARM_Z_HOME_MM 30.0f
+#define REDARM_GRIPPER_CLOSED_US 1100
+#define REDARM_GRIPPER_OPEN_US 1900
+#define REDARM_GRIPPER_HOME_OPEN_PCT 100.0f

@@ -1,0 +1,117 @@
+// Kinematics of the planar 4R redundant arm (thesis ch. 2): FK, geometric IK, types, Jacobian.
+// Portable C++14, no Arduino.h, no STL: built by avr-g++ (float == double there) and by g++
+// for the native tests, which use the same float arithmetic.
+#pragma once
+
+#include <stdint.h>
+
+namespace redarm {
+namespace kin {
+
+constexpr int kJointCount = 4;
+
+// Link lengths, base height and joint limits; defaults come from config/arm.json.
+struct ArmModel {
+  float link_mm[kJointCount];  // l1..l4
+  float base_height_mm;        // d1
+  float min_rad[kJointCount];
+  float max_rad[kJointCount];
+};
+
+// The thesis arm as described by config/arm.json (through arm_defaults.h).
+const ArmModel& default_arm();
+
+struct Joints {
+  float rad[kJointCount];  // theta1..theta4
+};
+
+struct Pose {
+  float x_mm;
+  float y_mm;
+  float z_mm;
+  float phi_rad;  // tool orientation about Z: theta1 + theta2 + theta3 + theta4
+};
+
+// Solution types by the signs of theta2 and theta3 (thesis Fig. 2.5). An angle of exactly 0
+// counts as positive ("R"): theta >= 0 is R, theta < 0 is L.
+enum class SolutionType : uint8_t { RR = 0, RL = 1, LR = 2, LL = 3 };
+typedef uint8_t TypeMask;  // bit (1 << type)
+constexpr TypeMask kAllTypes = 0x0F;
+constexpr TypeMask type_bit(SolutionType t) { return (TypeMask)(1u << (uint8_t)t); }
+
+SolutionType classify(const Joints& q);
+const char* type_name(SolutionType t);  // "RR", "RL", "LR", "LL"
+// Parses "RR".."LL" (case-insensitive); returns false on anything else.
+bool parse_type(const char* text, SolutionType* out);
+
+bool within_limits(const ArmModel& arm, const Joints& q);
+
+// FK by the DH chain of thesis eq. 2.2-2.4.
+Pose forward(const ArmModel& arm, const Joints& q);
+
+// Planar positions of the base, joints 2..4 and the tool: points[0] is the base (0, 0),
+// points[4] the tool. For drawing and for collision checks of links as segments.
+void joint_points(const ArmModel& arm, const Joints& q, float x_mm[5], float y_mm[5]);
+
+enum class IkStatus : uint8_t {
+  Ok = 0,
+  InvalidInput,            // NaN, infinity, or a parameter out of range
+  Unreachable,             // no configuration reaches the point, whatever the limits
+  OutOfLimits,             // reachable geometrically, but not within the joint limits
+  NoSolutionOfType,        // solutions exist, none of the allowed types
+  OrientationOutOfLimits,  // position reachable, the required phi is not (theta4 limit)
+};
+const char* ik_status_text(IkStatus s);
+
+struct Solution {
+  Joints q;  // theta4 = 0 unless an orientation was asked for
+  SolutionType type;
+  float psi_rad;  // orientation of link 3: theta1 + theta2 + theta3
+};
+
+// The thesis's sampled geometric IK: joint 3's end (the wrist) on the circle of radius l3
+// around the wrist target at K angles psi_k = linspace(-pi, pi, K), both elbows solved,
+// only solutions within limits kept. Writes at most max_out, returns how many were found
+// (which may exceed max_out: the caller sees it was truncated), or -1 on invalid input.
+int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, Solution* out,
+                  int max_out);
+
+// Closed-form feasible intervals of psi per type at a point (no sampling).
+constexpr int kMaxIntervalsPerType = 4;
+struct Interval {
+  float from_rad;
+  float to_rad;
+};
+struct PsiIntervals {
+  Interval items[4][kMaxIntervalsPerType];  // indexed by SolutionType
+  uint8_t count[4];
+};
+IkStatus feasible_psi(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out);
+
+// A Cartesian target for the selector.
+struct IkRequest {
+  float x_mm;
+  float y_mm;
+  bool has_phi;  // when true, theta4 = phi - psi must respect its limit
+  float phi_rad;
+  TypeMask allowed;  // kAllTypes for any
+};
+struct IkResult {
+  IkStatus status;
+  Joints q;
+  SolutionType type;
+};
+
+// The solution nearest (least sum |dtheta|) to `current`, among the allowed types.
+IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
+
+// Jacobian of (x, y, phi) w.r.t. theta1..theta4, row-major 3 x 4.
+void jacobian(const ArmModel& arm, const Joints& q, float j[3][kJointCount]);
+// Yoshikawa's manipulability sqrt(det(J J^T)) of the positioning chain theta1..theta3 (the
+// 3 x 3 block of J; theta4 only turns the tool): equals l1*l2*|sin theta2| for this arm.
+float manipulability(const ArmModel& arm, const Joints& q);
+// The same measure over the full 3 x 4 Jacobian (theta4 included).
+float manipulability_full(const ArmModel& arm, const Joints& q);
+
+}  // namespace kin
+}  // namespace redarm

@@ -1,0 +1,10 @@
+# Files generated from a single source and checked in: regenerate with `make generate`,
+# and `make test` fails when a checked-in copy is stale. Areas append to GENERATORS.
+GENERATORS := tools/gen_arm_header.py
+.PHONY: generate check-generated
+generate:
+	@for g in $(GENERATORS); do python3 $$g || exit 1; done
+check-generated:
+	@for g in $(GENERATORS); do python3 $$g --check || exit 1; done
+	@echo "generated files are up to date"
+TEST_STEPS += check-generated
