@@ -1,0 +1,36 @@
+"""The host's client for the redarm kernel: a Python API for scripts and the engine behind
+`redarm term/send/run/status`.
+
+    import redarm.client
+
+    with redarm.client.connect("/dev/ttyACM0") as arm:     # or a pty, or "socket://host:port"
+        arm.motors_on()
+        arm.move_to(200, 50, z=30, r=0, type="RR")          # G0: mm and degrees
+        arm.move_to(220, 0, linear=True, speed=50)          # G1: the tool follows the line
+        arm.move_joints(a=10, b=20, c=-30, d=0)             # G0 A.. B.. C.. D.. in degrees
+        arm.wait()                                          # M400: until the queue is empty
+        print(arm.pose())                                   # M114 -> Pose(x, y, z, r, a..d, type)
+        print(arm.status().state)                           # `?` -> Status(state, ..., free_slots)
+        arm.stream(open("job.gcode"), progress=tqdm_bar)    # windowed by the kernel's free slots
+        arm.gripper(50); arm.move_z(10); arm.stop()         # `!` stops at once
+
+Every line is checked against the kernel's table (docs/protocol.json) before it is sent, and a
+whole stream before its first line. Lines go out numbered with a checksum (`N<n> ...*<xor>`);
+the client re-sends from the line the kernel names, and asks again after a timeout. Events
+(`@...` lines) never mix with replies: `arm.on_event(fn)` or `arm.next_event()`.
+
+Failures are `redarm.errors.RedarmError` subclasses from `redarm.client.errors`: PortError,
+PortDisconnected, ReplyTimeout, NotResponding, RobotError (code, name, text, line),
+ProtocolViolation, CommandInvalid, TableError. See docs/python-api.md.
+"""
+from .errors import (CommandInvalid, NotResponding, PortDisconnected, PortError, ProtocolViolation,
+                     ReplyTimeout, RobotError, TableError)
+from .framing import Data, Event, Reply
+from .reports import Info, Pose, Status
+from .robot import Arm, connect
+from .streaming import StreamResult
+from .table import Table
+
+__all__ = ["connect", "Arm", "Pose", "Status", "Info", "Reply", "Event", "Data", "StreamResult",
+           "Table", "PortError", "PortDisconnected", "ReplyTimeout", "NotResponding", "RobotError",
+           "ProtocolViolation", "CommandInvalid", "TableError"]

@@ -1,0 +1,37 @@
+"""What the port-using subcommands (term, send, run, status) share: options and opening the arm."""
+from .link import DEFAULT_TIMEOUT_S
+from .robot import connect
+from .transport import DEFAULT_BAUD
+
+PORT_HELP = "serial device, pty, or socket://HOST:PORT (e.g. /dev/ttyACM0, or the `usb` pty of `redarm sim`)"
+
+
+def add_port_options(p, port=True):
+    if port:
+        p.add_argument("port", metavar="PORT", help=PORT_HELP)
+    p.add_argument("--baud", type=int, default=DEFAULT_BAUD, help="baud rate (default %(default)s)")
+    p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT_S, metavar="S",
+                   help="seconds to wait for each reply (default %(default)s; keepalives extend it)")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
+                   help="seconds for the kernel to answer at connect (default %(default)s)")
+    p.add_argument("--protocol", metavar="JSON", default=None,
+                   help="the kernel's command table (default: docs/protocol.json)")
+    p.add_argument("--plain", action="store_true",
+                   help="send lines without numbers and checksums (no resend)")
+
+
+def open_arm(args, on_event=None):
+    return connect(args.port, baud=args.baud, timeout_s=args.timeout, protocol=args.protocol,
+                   numbered=not args.plain, connect_timeout_s=args.connect_timeout, on_event=on_event)
+
+
+def reply_dict(line, reply=None, error=None):
+    """One line's outcome as JSON: the line, ok, KEY:VALUE tokens, data lines, or the error."""
+    out = {"line": line, "ok": error is None and reply is not None and reply.ok}
+    if reply is not None:
+        out["tokens"] = {k: v for k, v in reply.tokens.items()}
+        out["data"] = list(reply.data)
+    if error is not None:
+        out["error"] = {"code": getattr(error, "code", None), "name": getattr(error, "name", None),
+                        "text": getattr(error, "text", str(error))}
+    return out

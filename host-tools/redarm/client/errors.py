@@ -1,0 +1,60 @@
+"""The client's failures: one RedarmError subclass per way talking to the robot can go wrong."""
+from ..errors import InputError, RedarmError
+
+
+class PortError(RedarmError):
+    """The port cannot be opened (missing device, refused socket, busy, no permission)."""
+
+
+class PortDisconnected(PortError):
+    """The port went away while in use (cable pulled, simulator ended, socket closed)."""
+
+
+class ReplyTimeout(RedarmError):
+    """No final reply to a line within its timeout, even after asking the robot again."""
+
+    def __init__(self, message, line=None, timeout_s=None):
+        super().__init__(message)
+        self.line = line
+        self.timeout_s = timeout_s
+
+
+class NotResponding(ReplyTimeout):
+    """Nothing a redarm kernel would say came back at connect (wrong port, baud, or firmware)."""
+
+
+class RobotError(RedarmError):
+    """The robot answered `error:<code> <text>` to a line."""
+
+    def __init__(self, code, name, text, line=None, lineno=None, source=None):
+        self.code = code
+        self.name = name
+        self.text = text
+        self.line = line
+        self.lineno = lineno
+        self.source = source
+        where = f"{source}:{lineno}: " if source and lineno else (f"line {lineno}: " if lineno else "")
+        what = f" (`{line}`)" if line else ""
+        super().__init__(f"{where}robot error {code} {name}: {text}{what}")
+
+
+class ProtocolViolation(RedarmError):
+    """The robot said something the grammar does not allow (a reply nobody asked for, a resend
+    of a line never sent, a line rejected again and again)."""
+
+
+class CommandInvalid(InputError):
+    """A line that the kernel's table (docs/protocol.json) rejects; nothing was sent."""
+
+    def __init__(self, reason, line=None, lineno=None, source=None):
+        self.reason = reason
+        self.line = line
+        self.lineno = lineno
+        self.source = source
+        where = f"{source}:{lineno}: " if source and lineno else (f"line {lineno}: " if lineno else "")
+        what = f" in `{line}`" if line else ""
+        super().__init__(f"{where}{reason}{what}")
+
+
+class TableError(RedarmError):
+    """docs/protocol.json is missing or is not shaped as TEAM.md says."""
