@@ -35,6 +35,11 @@ def _kind_of_event(item):
     return "event"
 
 
+def readline_missing():
+    from ..client import console as c
+    return c.readline is None
+
+
 def run(args) -> int:
     console = Console(colour=False if args.no_color else None)
 
@@ -43,7 +48,7 @@ def run(args) -> int:
         console.show(_kind_of_event(item), raw)
 
     arm = open_arm(args, on_event=on_event)
-    save_history = setup_readline(args.history, list(arm.table.commands)) if console.interactive else (lambda: None)
+    save_history = setup_readline(args.history, list(arm.table.commands), console) if console.interactive else (lambda: None)
     wire_log = []
 
     def log_wire(direction, text):
@@ -54,7 +59,7 @@ def run(args) -> int:
     try:
         while True:
             try:
-                console.at_prompt = True
+                console.at_prompt = not console.interactive or readline_missing()
                 line = input(console.prompt if console.interactive else "")
             except EOFError:
                 break

@@ -42,7 +42,7 @@ class Console:
             self.out.flush()
 
 
-def setup_readline(history_path, words):
+def setup_readline(history_path, words, console=None):
     """History in `history_path` and Tab completion of the table's command codes."""
     if readline is None:
         return lambda: None
@@ -58,6 +58,8 @@ def setup_readline(history_path, words):
         return matches[state] if state < len(matches) else None
 
     readline.set_completer(complete)
+    if console is not None:  # the prompt is on screen only from here: events printed before go above it
+        readline.set_pre_input_hook(lambda: setattr(console, "at_prompt", True))
     readline.set_completer_delims(" ")
     readline.parse_and_bind("tab: complete")
 

@@ -71,6 +71,14 @@ class Transport:
         self._stop.set()
         if self._thread and self._thread is not threading.current_thread():
             self._thread.join(timeout=1.0)
+        sock = getattr(self._ser, "_socket", None)
+        if sock is not None:  # pyserial's socket close sleeps 0.3 s "for quick reconnects": skip that
+            try:
+                sock.close()
+            except OSError:
+                pass
+            self._ser._socket = None
+            self._ser.is_open = False
         try:
             self._ser.close()
         except (serial.SerialException, OSError):

@@ -1,0 +1,6 @@
+# The client area: its pytest suite (test/python/client) runs in `make test`'s pytest step; the
+# terminal test drives `redarm term` in tmux, so tmux is a test dependency.
+APT_PACKAGES += tmux
+.PHONY: test-client
+test-client: venv
+	$(PY) -m pytest -q test/python/client
