@@ -116,7 +116,7 @@ class Hub:
             return
         if self.controller == c.id:
             self.controller = None
-        c.closing = c.closing or (1000, "gone", "")
+        c.closing = c.closing or (1000, "gone", "")  # stops its writer
         c.wake.set()
         self.announce_roles()
         log.info("client %d left (%d now)", c.id, len(self.clients))

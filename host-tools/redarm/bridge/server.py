@@ -88,6 +88,9 @@ class Bridge:
             asyncio.get_running_loop().create_task(self._close(ws, code, bye, text))
 
     async def _close(self, ws, code: int, bye: str, text: str):
+        if getattr(ws, "_redarm_closing", False):
+            return  # one close per socket, with the first reason decided
+        ws._redarm_closing = True
         try:
             await asyncio.wait_for(ws.send_str(control("bye", code=bye, text=text)), 0.5)
         except (asyncio.TimeoutError, ConnectionError, RuntimeError, aiohttp.ClientError):
@@ -121,9 +124,10 @@ class Bridge:
             self.hub.remove(client)
             self.sockets.pop(client.id, None)
             writer.cancel()
-            if ws.close_code is None and not ws.closed:
-                code = 1009 if ws.exception() and "size" in str(ws.exception()) else 1000
-                await self._close(ws, code, "too_big" if code == 1009 else "gone", "")
+            if client.closing and client.closing[1] != "gone":
+                await self._close(ws, *client.closing)
+            elif ws.close_code is None and not ws.closed:
+                await self._close(ws, 1000, "gone", "")
         return ws
 
     async def _write(self, client, ws):

@@ -17,10 +17,17 @@ def mega():
     m.close()
 
 
+FAKE_PROTOCOL = Path(__file__).resolve().parent / "fake_protocol.json"
+
+
 def make_bridge(port, **policy):
+    """A bridge on a free port; /protocol.json is the fake Mega's table (the kernel's may not exist yet)."""
+    from redarm.bridge.static import StaticFiles
+
     base = dict(line_max=96, status_ms=100)
     base.update(policy)
-    return BridgeThread(port, "127.0.0.1", 0, policy=Policy(**base))
+    return BridgeThread(port, "127.0.0.1", 0, policy=Policy(**base),
+                        static=StaticFiles(protocol_json=FAKE_PROTOCOL))
 
 
 @pytest.fixture
