@@ -1,0 +1,215 @@
+// Non-blocking HerkuleX bus driver: owns the servo bus, runs init/torque/clear sequences,
+// sends synchronised S_JOG moves, polls status round-robin and reports faults as values.
+// The kernel calls update(now_us) from its loop; nothing here waits or reads a clock.
+// Portable C++14, no Arduino.h, no STL.
+#pragma once
+
+#include <stdint.h>
+
+#include "herkulex/hx_codec.h"
+#include "herkulex/hx_protocol.h"
+
+namespace redarm {
+namespace herkulex {
+
+// The bus as bytes: the board gives Serial1, tests and the simulator give fakes.
+class ByteLink {
+ public:
+  // Queue bytes for transmission (at most 24 at a time; must not block for long).
+  virtual void write(const uint8_t* bytes, uint8_t n) = 0;
+  // One received byte if one is waiting.
+  virtual bool read(uint8_t* b) = 0;
+
+ protected:
+  ~ByteLink() {}
+};
+
+constexpr uint8_t kMaxServos = 4;
+
+enum class HxError : uint8_t {
+  Ok = 0,
+  Busy,             // another operation is running; try again after busy() clears
+  BadArgument,      // NaN, joint index, duration beyond 254 ticks, length too big
+  OutOfRange,       // the goal maps outside the servo's calibrated range: nothing sent
+  NotReady,         // init has not completed
+  TorqueOff,        // move refused: torque is not on, the servo would ignore the jog
+  Faulted,          // a fault is latched: clear() first
+  NoReply,          // no ACK after the retries
+  BadChecksum,      // ACKs arrived, every one corrupted
+  BadReply,         // an ACK of the wrong layout
+  TorqueRefused,    // torque written but the servo did not take it
+  InputVoltage,     // status error 0x01
+  PotLimit,         // 0x02
+  OverTemperature,  // 0x04
+  Overload,         // 0x10
+  DriverFault,      // 0x20
+  EepDistorted,     // 0x40
+};
+const char* error_name(HxError e);  // stable lower-case names, e.g. "overload"
+// The most serious hardware fault in a status error byte, Ok when none (0x08 is not one).
+HxError fault_from_status(uint8_t status_error);
+
+// Per-joint calibration: joint angle -> servo angle = direction * joint_deg + zero_deg.
+struct JointCal {
+  uint8_t id;         // servo ID (default 1..4)
+  int8_t direction;   // +1 or -1
+  float zero_deg;     // servo angle from its centre (count 512) at joint angle 0
+  uint16_t min_count; // calibrated range allowed by the kernel (intersected with the servo's)
+  uint16_t max_count;
+};
+
+struct BusConfig {
+  uint32_t baud;             // wire rate for timeouts (117647 on the Mega at "115200")
+  uint16_t reply_margin_us;  // servo latency allowance beyond wire time
+  uint8_t max_retries;       // extra attempts after the first
+  uint8_t init_torque;       // Torque value set by init (Torque::Free/Brake/On)
+};
+BusConfig default_bus_config();  // 117647 baud, 3000 us, 2 retries, Brake
+
+// What the driver last learnt about one servo.
+struct ServoState {
+  uint8_t status_error;
+  uint8_t status_detail;
+  uint8_t torque;           // RAM 52 as read back
+  uint8_t voltage_raw;      // V = 0.074 * raw
+  uint8_t temperature_raw;  // raw ADC (0xDF = 85 C)
+  uint16_t count;           // calibrated position, 10 bits
+  uint16_t min_count;       // effective range (kernel's JointCal intersected with the servo's)
+  uint16_t max_count;
+  uint32_t updated_us;      // when the last good ACK arrived
+  bool seen;                // at least one good ACK since init
+  HxError fault;            // latched until clear(); Ok when none
+};
+
+struct Fault {
+  uint8_t joint;  // 0-based index into the JointCal table
+  uint8_t id;
+  HxError error;
+  uint8_t status_error;
+  uint8_t status_detail;
+};
+
+struct BusStats {
+  uint32_t requests;
+  uint32_t replies;
+  uint32_t timeouts;
+  uint32_t retries;
+  uint32_t bad_checksums;
+  uint32_t jogs;
+  uint32_t invalid_packet_flags;  // servo reported 0x08 (we corrupted a request): auto-cleared
+};
+
+enum class Memory : uint8_t { Ram = 0, Eep = 1 };
+
+class Bus {
+ public:
+  Bus();
+  // Takes the link and a copy of the calibration of `count` (1..4) joints.
+  HxError begin(ByteLink* link, const JointCal* joints, uint8_t count, const BusConfig& cfg);
+  void set_calibration(uint8_t joint, const JointCal& cal);  // takes effect at the next init
+
+  // Drive everything: received bytes, timeouts, retries, the next request. Call every loop.
+  void update(uint32_t now_us);
+
+  // Sequences (start now, finish in update()); Ok = accepted, Busy if one is running.
+  // init: per servo ACK policy 1, clear status, torque = cfg.init_torque, read range + status.
+  HxError start_init(uint32_t now_us);
+  HxError set_torque(Torque t, uint32_t now_us);  // every servo, verified by reading back
+  HxError clear(uint32_t now_us);  // clear status on every servo and the latched faults
+  HxError read_register(uint8_t joint, Memory m, uint8_t addr, uint8_t len, uint32_t now_us);
+  HxError write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t* bytes,
+                         uint8_t len, uint32_t now_us);
+  bool busy() const { return op_ != kOpNone; }
+  HxError result() const { return result_; }  // outcome of the last finished sequence
+  const uint8_t* read_bytes() const { return reg_buf_; }  // read_register's bytes
+  bool ready() const { return ready_; }  // init succeeded
+
+  // One synchronised S_JOG to every joint (broadcast): joint angles in degrees and the move
+  // time, rounded to 11.2 ms ticks (max 2844.8 ms). Validated in full before anything is sent.
+  HxError move(const float* joint_deg, float duration_ms, uint32_t now_us);
+  // Stop at once: S_JOG with the stop flag, servos hold where they are. Pre-empts polling.
+  HxError stop(uint32_t now_us);
+
+  // Round-robin status polling (RAM_READ 52, 8 bytes: torque .. position + status).
+  // period_us = gap between two poll requests; 0 = off.
+  void set_poll_period_us(uint32_t period_us) { poll_period_us_ = period_us; }
+
+  // Results.
+  uint8_t count() const { return count_; }
+  const ServoState& servo(uint8_t joint) const { return servo_[joint]; }
+  float position_deg(uint8_t joint) const;  // joint angle from the last polled count
+  bool in_position(uint8_t joint) const;
+  bool all_in_position() const;
+  bool faulted() const;  // any servo has a latched fault
+  bool take_fault(Fault* out);  // the next fault not yet reported; false when none
+  const BusStats& stats() const { return stats_; }
+
+  // Conversions with a joint's calibration; false when outside its range (or NaN).
+  bool joint_to_count(uint8_t joint, float joint_deg, uint16_t* count) const;
+  float count_to_joint(uint8_t joint, uint16_t count) const;
+  static uint8_t ms_to_ticks(float ms);  // rounded, saturating at 254
+  static float min_duration_ms(float delta_deg);  // at the servo's maximum speed
+
+ private:
+  enum Op : uint8_t { kOpNone, kOpInit, kOpTorque, kOpClear, kOpRead, kOpWrite };
+  void handle_packet(const Packet& p, uint32_t now_us);
+  void handle_status(uint8_t joint, const Ack& a, uint32_t now_us);
+  void on_timeout(uint32_t now_us);
+  void start_next(uint32_t now_us);
+  bool next_op_request(uint32_t now_us);
+  void finish_op(HxError e);
+  void send(uint8_t joint, bool expect_reply, uint32_t now_us);
+  void send_jog(uint32_t now_us);
+  void latch(uint8_t joint, HxError e);
+  uint32_t wire_us(uint8_t bytes) const;
+
+  ByteLink* link_;
+  BusConfig cfg_;
+  JointCal cal_[kMaxServos];
+  ServoState servo_[kMaxServos];
+  uint8_t count_;
+  BusStats stats_;
+
+  uint8_t tx_[32];  // the one TX buffer: the request in flight (kept for a retry)
+  uint8_t tx_len_;
+  uint8_t rx_buf_[24];  // largest expected ACK: RAM_READ of 8 bytes = 19
+  Parser parser_;
+
+  // Transaction in flight.
+  bool waiting_;
+  uint8_t wait_joint_;
+  uint8_t wait_cmd_;
+  uint8_t wait_addr_;
+  uint8_t attempts_;
+  bool saw_bad_checksum_;
+  uint32_t sent_us_;
+  uint32_t timeout_us_;
+
+  // Pending jog (compact; built into tx_ when the bus is free).
+  bool jog_pending_;
+  bool jog_stop_;
+  uint8_t jog_ticks_;
+  uint16_t jog_count_[kMaxServos];
+
+  // Sequence state.
+  Op op_;
+  uint8_t op_joint_;
+  uint8_t op_step_;
+  uint8_t op_torque_;
+  Memory op_mem_;
+  uint8_t op_addr_;
+  uint8_t op_len_;
+  uint8_t reg_buf_[8];
+  HxError result_;
+  bool ready_;
+  uint8_t torque_;  // what we last commanded
+
+  uint32_t poll_period_us_;
+  uint32_t last_poll_us_;
+  uint8_t poll_joint_;
+  uint8_t clear_pending_;  // bit per joint: 0x08 seen, clear status when the bus is free
+  uint8_t fault_reported_;  // bit per joint
+};
+
+}  // namespace herkulex
+}  // namespace redarm
