@@ -1,6 +1,7 @@
 # Files generated from a single source and checked in: regenerate with `make generate`,
 # and `make test` fails when a checked-in copy is stale. Areas append to GENERATORS.
 GENERATORS := tools/gen_arm_header.py
+GENERATORS += tools/gen_vectors.py
 .PHONY: generate check-generated
 generate:
 	@for g in $(GENERATORS); do python3 $$g || exit 1; done

@@ -1,0 +1,103 @@
+"""FK, joint points, solution types and limits of the planar 4R arm (thesis eq. 2.2-2.4), vectorised.
+
+Every function takes arrays of any leading shape; angles in radians, lengths in mm.
+"""
+import numpy as np
+
+from ..arm import ArmModel, default_arm
+from ..errors import InputError
+
+TYPE_NAMES = ("RR", "RL", "LR", "LL")
+TYPE_INDEX = {name: i for i, name in enumerate(TYPE_NAMES)}
+# An angle computed at a limit may land an ulp outside it; this much slack counts as inside.
+LIMIT_SLACK_RAD = 1e-12
+
+
+def arm_or_default(arm) -> ArmModel:
+    return default_arm() if arm is None else arm
+
+
+def as_joints(q) -> np.ndarray:
+    """q as a float array (..., 4); (..., 3) gets theta4 = 0."""
+    q = np.asarray(q, dtype=float)
+    if q.ndim == 0:
+        raise InputError("joint arrays need 3 or 4 angles, got a scalar")
+    if q.shape[-1] == 3:
+        q = np.concatenate([q, np.zeros(q.shape[:-1] + (1,))], axis=-1)
+    if q.shape[-1] != 4:
+        raise InputError(f"joint arrays need 3 or 4 angles in the last axis, got {q.shape}")
+    return q
+
+
+def wrap_angle(a):
+    """Wrap to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
+
+
+def classify(q) -> np.ndarray:
+    """Type index (0 RR, 1 RL, 2 LR, 3 LL) by the signs of theta2, theta3; exactly 0 counts as R."""
+    q = np.asarray(q, dtype=float)
+    return (q[..., 1] < 0).astype(np.int8) * 2 + (q[..., 2] < 0).astype(np.int8)
+
+
+def type_mask(name_or_names) -> int:
+    """Bit mask (1 << type) of one type name or an iterable of names; None means all types."""
+    if name_or_names is None:
+        return 0b1111
+    names = [name_or_names] if isinstance(name_or_names, str) else list(name_or_names)
+    mask = 0
+    for name in names:
+        key = str(name).upper()
+        if key not in TYPE_INDEX:
+            raise InputError(f"unknown solution type {name!r} (use RR, RL, LR or LL)")
+        mask |= 1 << TYPE_INDEX[key]
+    return mask
+
+
+def within_limits(q, arm: ArmModel = None) -> np.ndarray:
+    arm = arm_or_default(arm)
+    q = as_joints(q)
+    return np.all((q >= arm.min_rad - LIMIT_SLACK_RAD) & (q <= arm.max_rad + LIMIT_SLACK_RAD), axis=-1)
+
+
+def fk(q, arm: ArmModel = None) -> np.ndarray:
+    """Tool pose (x_mm, y_mm, z_mm, phi_rad) for joints q (..., 3|4), by thesis eq. 2.3-2.4."""
+    arm = arm_or_default(arm)
+    q = as_joints(q)
+    lead = q.shape[:-1]
+    flat = q.reshape(-1, 4)
+    # Cumulative link angles as one contiguous (3|4, N) block: one cos and one sin call over
+    # it and a BLAS product are what make 10^5 poses take a few milliseconds.
+    n_links = 4 if arm.link_mm[3] != 0.0 else 3
+    ang = np.empty((n_links, flat.shape[0]))
+    np.copyto(ang[0], flat[:, 0])
+    for i in range(1, n_links):
+        np.add(ang[i - 1], flat[:, i], out=ang[i])
+    links = arm.link_mm[:n_links]
+    out = np.empty((4, flat.shape[0]))
+    np.dot(links, np.cos(ang), out=out[0])
+    np.dot(links, np.sin(ang), out=out[1])
+    out[2] = arm.base_height_mm
+    np.sum(flat, axis=1, out=out[3])
+    return out.T.reshape(lead + (4,))
+
+
+def joint_points(q, arm: ArmModel = None) -> np.ndarray:
+    """(..., 5, 2): base, joints 2..4 and tool in the plane, for drawing and collision checks."""
+    arm = arm_or_default(arm)
+    q = as_joints(q)
+    a = np.cumsum(q, axis=-1)
+    steps = np.stack([np.cos(a) * arm.link_mm, np.sin(a) * arm.link_mm], axis=-1)
+    pts = np.zeros(q.shape[:-1] + (5, 2))
+    pts[..., 1:, :] = np.cumsum(steps, axis=-2)
+    return pts
+
+
+def check_xy(xy) -> np.ndarray:
+    """Targets as a float array (..., 2), finite, or an InputError."""
+    xy = np.asarray(xy, dtype=float)
+    if xy.ndim == 0 or xy.shape[-1] != 2:
+        raise InputError(f"targets need (x, y) in the last axis, got shape {xy.shape}")
+    if not np.all(np.isfinite(xy)):
+        raise InputError("targets must be finite numbers (got NaN or infinity)")
+    return xy
