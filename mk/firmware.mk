@@ -44,3 +44,5 @@ firmware: $(FW_BUILD)/firmware.hex
 	  flash, 100*flash/253952, ram, 100*ram/8192 }'
 TEST_STEPS += firmware
 -include $(shell find $(FW_BUILD) -name '*.d' 2>/dev/null)
+# docs/protocol.{md,json} come from the kernel's command table (checked by check-generated).
+GENERATORS += tools/gen_protocol.py
