@@ -11,7 +11,7 @@ from .transport import Closed
 KEEPALIVE_KINDS = {"busy", "keepalive"}
 DEFAULT_TIMEOUT_S = 5.0
 DEFAULT_WAIT_TIMEOUT_S = 120.0
-_LONG_FLAGS = {"blocking", "waits", "wait", "long", "slow"}
+_LONG_FLAGS = {"waits", "sync"}  # the reply comes when the action (or the queue) has ended
 
 
 class Link:

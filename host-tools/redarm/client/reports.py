@@ -40,6 +40,7 @@ class Pose:
     c: float
     d: float
     type: str = None
+    g: float = None
     extra: dict = field(default_factory=dict)
 
     @property
@@ -48,7 +49,7 @@ class Pose:
 
     @classmethod
     def parse(cls, lines, tokens=None) -> "Pose":
-        values = {k: v for k, v in (tokens or {}).items() if k != "Q" and v is not None}
+        values = {k: v for k, v in (tokens or {}).items() if k not in ("Q", "N") and v is not None}
         for line in lines:
             values.update(_pairs(line))
         values["_raw"] = " | ".join(lines)
@@ -56,8 +57,8 @@ class Pose:
         keys = ("X", "Y", "Z", "R", "A", "B", "C", "D")
         nums = [_num(values, k, where) for k in keys]
         kind = values.get("type") or values.get("T")
-        extra = {k: v for k, v in values.items() if k not in keys + ("type", "_raw")}
-        return cls(*nums, type=kind, extra=extra)
+        extra = {k: v for k, v in values.items() if k not in keys + ("type", "_raw", "G")}
+        return cls(*nums, type=kind, g=_opt(values, "G"), extra=extra)
 
 
 @dataclass
@@ -111,7 +112,7 @@ class Info:
 
     @classmethod
     def parse(cls, lines, tokens=None) -> "Info":
-        values = {k: v for k, v in (tokens or {}).items() if k != "Q" and v is not None}
+        values = {k: v for k, v in (tokens or {}).items() if k not in ("Q", "N") and v is not None}
         for line in lines:
             values.update(_pairs(line))
         name = values.get("FIRMWARE_NAME", "")

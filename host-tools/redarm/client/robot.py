@@ -15,9 +15,12 @@ SOLUTION_TYPES = ("RR", "RL", "LR", "LL")
 
 
 def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None, numbered=True,
-            connect_timeout_s=5.0, wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, on_event=None):
+            connect_timeout_s=5.0, wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, on_event=None,
+            advanced_ok=True):
     """Open `port` (a device, a pty, or `socket://host:port`), check that a redarm kernel answers,
-    and return an `Arm`. `protocol` is a path to protocol.json or a `Table` (default: the repo's)."""
+    and return an `Arm`. `protocol` is a path to protocol.json or a `Table` (default: the repo's).
+    With `advanced_ok` the kernel is asked (M2304 S1, when its table has it) to put its free
+    queue slots and line number in every `ok`, which the streaming window follows."""
     table = protocol if isinstance(protocol, Table) else Table.load(protocol)
     transport = Transport(port, baud=baud)
     try:
@@ -29,6 +32,11 @@ def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None,
         if not reply.ok:
             raise RobotError(reply.code, table.error_name(reply.code),
                              reply.text or table.error_text(reply.code), line="M110 N0")
+        if advanced_ok and table.has("M2304"):
+            try:
+                arm.send("M2304 S1")
+            except RobotError:
+                pass  # an older kernel: the window then follows `@status` polls only
         return arm
     except BaseException:
         transport.close()

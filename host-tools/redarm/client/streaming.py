@@ -17,6 +17,9 @@ QUIET_S = 0.25           # after a resend request: how long silence means the re
 POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often, backing off to this
 MAX_PROBES = 3           # timeouts on one line before giving up (each re-sends it)
 MAX_RESENDS_PER_LINE = 10
+BARRIER_FLAGS = {"waits", "sync"}  # the reply comes when the action ends: alone in flight
+# errors that only a damaged line can cause (the client checked it before sending): send it again
+TRANSPORT_ERRORS = {"overflow", "bad_character", "line_too_long"}
 
 
 @dataclass
@@ -56,6 +59,7 @@ class Exchange:
         self.keep_replies = keep_replies
         self.quiet_s = quiet_s
         self.timeouts_s = [link.timeout_for(c) for c in self.cmds]
+        self.barrier = [_is_barrier(link.table, c) for c in self.cmds]
         self.result = StreamResult(lines=len(self.cmds))
         n = len(self.cmds)
         self.num = [None] * n
@@ -165,6 +169,8 @@ class Exchange:
             if live >= self.max_window:
                 return
             idx = self.send_ptr
+            if live and (self.barrier[idx] or self.barrier[self.inflight[-1].idx]):
+                return
             if self.num[idx] is None:
                 self.num[idx] = self.link.next_n
                 self.link.next_n += 1
@@ -194,7 +200,34 @@ class Exchange:
             self.data = []
             self._rewind(reply.resend, drain=True)
             return
+        if self.link.numbered and not reply.ok and \
+                self.link.table.error_name(reply.code) in TRANSPORT_ERRORS:
+            self.data = []
+            self._rewind(self.num[tx.idx], drain=True)
+            return
+        if reply.ok and self.link.numbered and reply.tokens.get("N"):
+            tx = self._match_ack(tx, reply)
+            if tx is None:
+                return
         self._finish(tx.idx, reply)
+
+    def _match_ack(self, tx, reply):
+        """`ok N:<last line>` names the line it answers: replies lost on the way back show up
+        as a number beyond the front line, a late reply as one before it."""
+        try:
+            n_ack = int(reply.tokens["N"])
+        except ValueError:
+            return tx
+        while self.num[tx.idx] < n_ack and self.inflight:
+            self.done[tx.idx] = True  # the kernel took it; its reply was lost
+            self.result.acked += 1
+            self.result.lost_replies += 1
+            tx = self.inflight.popleft()
+        if self.num[tx.idx] > n_ack:
+            self.inflight.appendleft(tx)
+            self.link._publish(reply)  # a late reply to a line already settled
+            return None
+        return tx
 
     def _finish(self, idx, reply):
         reply.data, self.data = self.data, []
@@ -283,3 +316,8 @@ class Exchange:
             raise ReplyTimeout(f"no reply to `M110 N{n}` within {self.link.timeout_s:g} s",
                                line=f"M110 N{n}", timeout_s=self.link.timeout_s)
         self.link.origin_n, self.link.acked_since_sync, self.link.need_sync = n, 0, False
+
+
+def _is_barrier(table, text):
+    command = table.commands.get(text.split()[0])
+    return bool(command and BARRIER_FLAGS & {str(f).lower() for f in command.flags})

@@ -109,6 +109,8 @@ class Table:
             if reason:
                 raise CommandInvalid(reason, line=text, lineno=lineno, source=source)
             seen.add(letter)
+            if str(command.words[letter].get("type", "")).lower() == "type":
+                value = value.upper()
             out.append(letter + value)
         for letter, word in command.words.items():
             if word.get("required") and letter not in seen:
@@ -133,6 +135,9 @@ class Table:
             return f"{letter} takes no value" if value else None
         if not value and not word.get("optional_value"):
             return f"{letter} needs a value"
+        if kind == "type":  # a solution type name, e.g. TRR (M2300 also takes ANY and KEEP)
+            names = _type_names(word)
+            return None if value.upper() in names else f"{letter}{value}: not one of {', '.join(names)}"
         if kind in _FLOAT_TYPES or kind in _INT_TYPES or kind == "bool":
             try:
                 number = float(value)
@@ -151,6 +156,12 @@ class Table:
                 unit = word.get("unit", "")
                 return f"{letter}{value}: outside {low}..{high} {unit}".rstrip()
         return None
+
+
+def _type_names(word):
+    """The names a `type` word takes: those its help lists, else the four solution types."""
+    found = re.findall(r"\b(RR|RL|LR|LL|ANY|KEEP)\b", str(word.get("help", "")))
+    return list(dict.fromkeys(found)) or ["RR", "RL", "LR", "LL"]
 
 
 def _canonical_code(code: str) -> str:

@@ -27,6 +27,7 @@ class FakeRobot:
     before every reply). `executed` lists the commands run, in order."""
 
     def __init__(self, queue_slots=4, move_s=0.0, report_q=True):
+        # report_q: the kernel supports M2304 (Q: and N: in every ok once it is on)
         self.queue_slots = queue_slots
         self.move_s = move_s
         self.report_q = report_q
@@ -45,6 +46,7 @@ class FakeRobot:
         self.state = "idle"
         self.pose = {"X": 200.0, "Y": 0.0, "Z": 30.0, "R": 0.0, "A": 0.0, "B": 0.0, "C": 0.0, "D": 0.0}
         self.expected_n = None
+        self.advanced_ok = False
         self._moves = []  # completion times of queued moves
         self._lines = queue.Queue()
         self._wlock = threading.Lock()
@@ -210,20 +212,20 @@ class FakeRobot:
             self._handle(line)
 
     def ok(self, extra=""):
-        q = f" Q:{self.free()}" if self.report_q else ""
+        q = f" Q:{self.free()} N:{(self.expected_n or 1) - 1}" if self.advanced_ok else ""
         self.reply(f"ok{q}{extra}")
 
     def _handle(self, line):
         m = _NUM_RE.match(line)
         if line.startswith("N"):
             if not m or xor(line[:line.rindex("*")]) != int(m.group(3)):
-                return self.reply(f"error:2 resend:{self.expected_n} checksum mismatch")
+                return self.reply(f"error:5 resend:{self.expected_n} checksum mismatch")
             n, cmd = int(m.group(1)), m.group(2)
             if self.bogus_resend is not None:
                 bogus, self.bogus_resend = self.bogus_resend, None
-                return self.reply(f"error:3 resend:{bogus} line number out of sequence")
+                return self.reply(f"error:6 resend:{bogus} line number out of sequence")
             if n != self.expected_n:
-                return self.reply(f"error:3 resend:{self.expected_n} line number out of sequence")
+                return self.reply(f"error:6 resend:{self.expected_n} line number out of sequence")
             self.expected_n = n + 1
         else:
             cmd = line
@@ -235,11 +237,16 @@ class FakeRobot:
             base = int(words[1][1:]) if len(words) > 1 else 0
             self.expected_n = base if self.m110_next_is_n else base + 1
             return self.ok()
+        if code == "M2304":
+            if not self.report_q:
+                return self.reply("error:1 unknown command")
+            self.advanced_ok = words[1:] == ["S1"]
+            return self.ok()
         if code in self.fail:
             err, text = self.fail[code]
             return self.reply(f"error:{err} {text}")
         if self.state == "stopped" and code not in ("M999", "M114", "M115"):
-            return self.reply("error:6 stopped: send M999")
+            return self.reply("error:16 stopped: send M999")
         self.executed.append(cmd)
         if code in ("G0", "G1"):
             if self.free() <= 0:
@@ -249,10 +256,10 @@ class FakeRobot:
             start = self._moves[-1] if self._moves else time.monotonic()
             self._moves.append(max(start, time.monotonic()) + self.move_s)
             try:
-                values = {w[0]: float(w[1:]) for w in words[1:]}
+                values = {w[0]: float(w[1:]) for w in words[1:] if w[0] != "T"}
             except (ValueError, IndexError):
                 self.executed.pop()
-                return self.reply("error:4 bad word")
+                return self.reply("error:10 bad value")
             self.pose.update({k: v for k, v in values.items() if k in self.pose})
             return self.ok()
         if code in ("M400", "G4"):

@@ -31,10 +31,10 @@ def test_send_json(url, capsys):
 
 
 def test_send_robot_error_is_one_line_exit_2(url, bot, capsys):
-    bot.fail["G0"] = (5, "target unreachable")
+    bot.fail["G0"] = (12, "target unreachable")
     assert main(["send", url, "M17", "G0 X999 Y0", "M18"] + P) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["redarm send: robot error 5 unreachable: target unreachable (`G0 X999 Y0`)"]
+    assert err == ["redarm send: robot error 12 unreachable: target unreachable (`G0 X999 Y0`)"]
     assert bot.executed == ["M17"]
 
 
@@ -87,10 +87,10 @@ def test_run_streams_and_summarises(tmp_path, url, bot, capsys):
 def test_run_stops_at_first_error_with_its_line(tmp_path, url, bot, capsys):
     f = tmp_path / "job.gcode"
     f.write_text("G0 X1 Y1\n\nG1 X500 Y0\nG0 X2 Y2\n")
-    bot.fail["G1"] = (5, "target unreachable")
+    bot.fail["G1"] = (12, "target unreachable")
     assert main(["run", url, str(f), "--no-progress"] + P) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1] == f"redarm run: {f}:3: robot error 5 unreachable: target unreachable (`G1 X500 Y0`)"
+    assert err[-1] == f"redarm run: {f}:3: robot error 12 unreachable: target unreachable (`G1 X500 Y0`)"
 
 
 def test_missing_port_is_one_line(capsys):

@@ -61,8 +61,8 @@ def test_normalise_rejects(table, line, reason):
 
 
 def test_error_names_come_from_the_table(table):
-    assert table.error_name(5) == "unreachable"
-    assert table.error_text(2) == "checksum mismatch"
+    assert table.error_name(12) == "unreachable"
+    assert table.error_text(5) == "checksum mismatch"
     assert table.error_name(999) == "unknown"
 
 

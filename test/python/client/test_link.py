@@ -27,7 +27,7 @@ def test_basic_commands_over_a_socket(arm, bot):
     arm.move_z(12.5)
     arm.wait()
     assert bot.executed[:2] == ["M115", "M114"]
-    assert bot.executed[2:] == ["M17", "G0 X150 Y20 Z10 R5 F40 T2", "G0 A10 D-5", "G1 X160 Y20",
+    assert bot.executed[2:] == ["M17", "G0 X150 Y20 Z10 R5 F40 TLR", "G0 A10 D-5", "G1 X160 Y20",
                                 "M280 P1 S30", "G0 Z12.5", "M400"]
     assert arm.pose().x == 160.0
 
@@ -35,7 +35,8 @@ def test_basic_commands_over_a_socket(arm, bot):
 def test_numbered_lines_start_after_m110(arm, bot):
     arm.send("M114")
     assert bot.received[0] == "M110 N0"
-    assert bot.received[1].startswith("N1 M114*")
+    assert bot.received[1].startswith("N1 M2304 S1*")  # Q: and N: in every ok, please
+    assert bot.received[2].startswith("N2 M114*")
 
 
 def test_over_a_pty(table):
@@ -153,27 +154,27 @@ def test_slow_replies(table):
 
 
 def test_robot_error_carries_code_name_text(arm, bot):
-    bot.fail["G1"] = (5, "target unreachable")
+    bot.fail["G1"] = (12, "target unreachable")
     with pytest.raises(RobotError) as info:
         arm.move_to(999, 0, linear=True)
     e = info.value
-    assert (e.code, e.name, e.text, e.line) == (5, "unreachable", "target unreachable", "G1 X999 Y0")
-    assert "robot error 5 unreachable" in str(e)
+    assert (e.code, e.name, e.text, e.line) == (12, "unreachable", "target unreachable", "G1 X999 Y0")
+    assert "robot error 12 unreachable" in str(e)
     arm.send("M114")  # still usable
 
 
 def test_stream_stops_at_first_error_and_names_the_file_line(arm, bot):
-    bot.fail["G1"] = (5, "target unreachable")
+    bot.fail["G1"] = (12, "target unreachable")
     lines = ["G0 X1 Y1", "; comment", "G0 X2 Y2", "G1 X3 Y3", "G0 X4 Y4"] + [f"G0 X{i} Y0" for i in range(20)]
     with pytest.raises(RobotError) as info:
         arm.stream(lines, source="job.gcode")
-    assert info.value.lineno == 4 and str(info.value).startswith("job.gcode:4: robot error 5")
+    assert info.value.lineno == 4 and str(info.value).startswith("job.gcode:4: robot error 12")
     sent_after = [c for c in bot.received if "G0 X4 Y4" in c]
     assert len(sent_after) <= 1  # at most what was already in flight
 
 
 def test_halt_on_error_stops_the_arm(arm, bot):
-    bot.fail["G1"] = (5, "target unreachable")
+    bot.fail["G1"] = (12, "target unreachable")
     with pytest.raises(RobotError):
         arm.stream(["G0 X1 Y1", "G1 X2 Y2", "G0 X3 Y3"], halt_on_error=True)
     time.sleep(0.05)
@@ -299,7 +300,7 @@ def test_kernel_counting_from_the_m110_number(table):
 def test_plain_mode_without_numbers(table, bot, url):
     with client.connect(url, protocol=table, numbered=False, timeout_s=0.5) as arm:
         assert arm.stream(MOVES[:10]).acked == 10
-    assert bot.received[0] == "M115" and bot.received[1] == MOVES[0]
+    assert bot.received[:3] == ["M115", "M2304 S1", MOVES[0]]
 
 
 def test_progress_callback_and_tqdm_like(arm):
