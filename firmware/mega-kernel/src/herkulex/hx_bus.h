@@ -63,8 +63,9 @@ struct BusConfig {
   uint16_t reply_margin_us;  // servo latency allowance beyond wire time
   uint8_t max_retries;       // extra attempts after the first
   uint8_t init_torque;       // Torque value set by init (Torque::Free/Brake/On)
+  uint16_t gap_us;           // idle time between two packets (servo digestion)
 };
-BusConfig default_bus_config();  // 117647 baud, 3000 us, 2 retries, Brake
+BusConfig default_bus_config();  // 117647 baud, 3000 us margin, 2 retries, Brake, 200 us gap
 
 // What the driver last learnt about one servo.
 struct ServoState {
@@ -152,13 +153,17 @@ class Bus {
 
  private:
   enum Op : uint8_t { kOpNone, kOpInit, kOpTorque, kOpClear, kOpRead, kOpWrite };
+  enum Unit : uint8_t { kUnitNone, kUnitOp, kUnitPoll, kUnitClearFlag };
+  HxError start_op(Op op, uint32_t now_us);
+  void drain_rx(uint32_t now_us);
   void handle_packet(const Packet& p, uint32_t now_us);
-  void handle_status(uint8_t joint, const Ack& a, uint32_t now_us);
-  void on_timeout(uint32_t now_us);
+  void handle_status(uint8_t joint, uint8_t status_error, uint8_t status_detail);
+  void fail_attempt(uint32_t now_us);
   void start_next(uint32_t now_us);
-  bool next_op_request(uint32_t now_us);
-  void finish_op(HxError e);
-  void send(uint8_t joint, bool expect_reply, uint32_t now_us);
+  bool op_request(uint32_t now_us);
+  void op_reply(const Ack& a);
+  void op_next_joint(HxError e);
+  void send(Unit unit, uint8_t joint, uint8_t reply_len, uint32_t now_us);
   void send_jog(uint32_t now_us);
   void latch(uint8_t joint, HxError e);
   uint32_t wire_us(uint8_t bytes) const;
@@ -170,30 +175,32 @@ class Bus {
   uint8_t count_;
   BusStats stats_;
 
-  uint8_t tx_[32];  // the one TX buffer: the request in flight (kept for a retry)
-  uint8_t tx_len_;
-  uint8_t rx_buf_[24];  // largest expected ACK: RAM_READ of 8 bytes = 19
+  uint8_t tx_[32];  // the one TX buffer (largest packet: S_JOG of 4 = 24 bytes)
+  uint8_t rx_buf_[24];  // largest expected ACK data: RAM_READ of 8 bytes = 12
   Parser parser_;
+  uint32_t tx_free_us_;  // when the bytes written so far have left the UART
 
-  // Transaction in flight.
+  // Transaction in flight (a request that expects an ACK).
   bool waiting_;
+  Unit unit_;
   uint8_t wait_joint_;
   uint8_t wait_cmd_;
   uint8_t wait_addr_;
-  uint8_t attempts_;
+  uint8_t failures_;  // failed attempts of the current unit
   bool saw_bad_checksum_;
   uint32_t sent_us_;
   uint32_t timeout_us_;
 
   // Pending jog (compact; built into tx_ when the bus is free).
   bool jog_pending_;
-  bool jog_stop_;
+  bool stop_pending_;
   uint8_t jog_ticks_;
   uint16_t jog_count_[kMaxServos];
 
   // Sequence state.
   Op op_;
-  uint8_t op_joint_;
+  uint8_t op_joint_;  // joint being worked on; op_last_ for single-joint operations
+  uint8_t op_last_;
   uint8_t op_step_;
   uint8_t op_torque_;
   Memory op_mem_;
@@ -202,7 +209,7 @@ class Bus {
   uint8_t reg_buf_[8];
   HxError result_;
   bool ready_;
-  uint8_t torque_;  // what we last commanded
+  uint8_t torque_;  // what we last commanded and verified
 
   uint32_t poll_period_us_;
   uint32_t last_poll_us_;
