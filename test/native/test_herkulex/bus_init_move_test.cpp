@@ -1,0 +1,188 @@
+// The driver against the model: init, torque, synchronised S_JOG, validation, calibration, stop.
+#include "hx_bus_fixture.h"
+
+using namespace hxtest;
+
+namespace {
+
+TEST_F(BusFixture, InitSetsAckPolicyClearsStatusAndBrakes) {
+  model.servo(2)->set_ram(48, 0x10);  // a stale overload from before the kernel's reset
+  model.servo(3)->set_ram(1, 2);      // ACK policy 2 left over: the extra ACKs must not confuse us
+  model.servo(4)->set_ram(20, 100);   // servo 4's own Min Position is narrower than ours
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  EXPECT_TRUE(bus.busy());
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+  EXPECT_TRUE(bus.ready());
+  for (int id = 1; id <= 4; ++id) {
+    hxmodel::Servo* s = model.servo(id);
+    EXPECT_EQ(s->ram(1), 1) << id;
+    EXPECT_EQ(s->status_error(), 0) << id;
+    EXPECT_EQ(s->torque(), 0x40) << id;
+    EXPECT_EQ(bus.servo((uint8_t)(id - 1)).torque, 0x40);
+    EXPECT_TRUE(bus.servo((uint8_t)(id - 1)).seen);
+  }
+  EXPECT_EQ(bus.servo(3).min_count, 100);
+  EXPECT_EQ(bus.servo(0).min_count, 21);
+  EXPECT_EQ(to_hex(link.frames[0]), "FF FF 0A 01 03 08 F6 01 01 01");  // ACK policy 1 to ID 1
+  EXPECT_FALSE(bus.faulted());
+  EXPECT_EQ(bus.stats().timeouts, 0u);
+}
+
+TEST_F(BusFixture, InitReportsAMissingServo) {
+  model.servo(3)->set_disconnected(true);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::NoReply);
+  EXPECT_FALSE(bus.ready());
+  EXPECT_EQ(count_frames(3, 0x04, 20), 3u);  // first try + 2 retries
+  Fault f;
+  ASSERT_TRUE(bus.take_fault(&f));
+  EXPECT_EQ(f.joint, 2);
+  EXPECT_EQ(f.id, 3);
+  EXPECT_EQ(f.error, HxError::NoReply);
+  EXPECT_FALSE(bus.take_fault(&f));  // reported once
+  const float q[4] = {0, 0, 0, 0};
+  EXPECT_EQ(bus.move(q, 500, us()), HxError::NotReady);
+  EXPECT_EQ(bus.servo(0).fault, HxError::Ok);  // the others are fine
+}
+
+TEST_F(BusFixture, SynchronisedMoveIsOneBroadcastSJog) {
+  init_torque_on();
+  const size_t before = link.frames.size();
+  const float q[4] = {30.0f, -45.0f, 60.0f, -10.0f};
+  ASSERT_EQ(bus.move(q, 1000.0f, us()), HxError::Ok);
+  run(0.005);
+  ASSERT_EQ(link.frames.size(), before + 1);
+  uint8_t expect[32];
+  JogTag tags[4];
+  for (int i = 0; i < 4; ++i) tags[i] = JogTag{count_of(q[i]), kSetLedGreen, (uint8_t)(i + 1), 0};
+  BuildResult r = build_s_jog(expect, sizeof expect, kBroadcastId, 89, tags, 4);  // 1000/11.2
+  EXPECT_EQ(to_hex(link.frames.back()), to_hex(expect, r.size));
+  // Halfway, every joint has covered the same fraction of its path: they arrive together.
+  run(0.5 - 0.005);
+  double frac[4];
+  for (int i = 0; i < 4; ++i) {
+    frac[i] = (model.servo(i + 1)->exact_position_count() - 512.0) / (count_of(q[i]) - 512.0);
+    EXPECT_TRUE(model.servo(i + 1)->moving());
+  }
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(frac[i], frac[0], 0.01);
+  EXPECT_GT(frac[0], 0.3);
+  EXPECT_LT(frac[0], 0.7);
+  run(89 * 0.0112 - 0.5 + 0.01);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(model.servo(i + 1)->calibrated_count(), count_of(q[i]));
+    EXPECT_TRUE(model.servo(i + 1)->in_position());
+  }
+}
+
+TEST_F(BusFixture, MoveValidatesEverythingBeforeSending) {
+  const float q0[4] = {0, 0, 0, 0};
+  EXPECT_EQ(bus.move(q0, 100, us()), HxError::NotReady);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.move(q0, 100, us()), HxError::TorqueOff);  // init leaves the brake on
+  ASSERT_EQ(bus.set_torque(Torque::On, us()), HxError::Ok);
+  EXPECT_EQ(bus.move(q0, 100, us()), HxError::Busy);
+  wait_idle();
+  const size_t before = link.frames.size();
+  const float nan4[4] = {0, NAN, 0, 0};
+  EXPECT_EQ(bus.move(nan4, 100, us()), HxError::BadArgument);
+  const float far[4] = {0, 0, 200.0f, 0};
+  EXPECT_EQ(bus.move(far, 100, us()), HxError::OutOfRange);
+  const float edge_out[4] = {-159.8f, 0, 0, 0};  // count 20.3: below the calibrated 21
+  EXPECT_EQ(bus.move(edge_out, 100, us()), HxError::OutOfRange);
+  EXPECT_EQ(bus.move(q0, -1.0f, us()), HxError::BadArgument);
+  EXPECT_EQ(bus.move(q0, 2851.0f, us()), HxError::BadArgument);  // beyond 254 ticks
+  EXPECT_EQ(bus.move(q0, NAN, us()), HxError::BadArgument);
+  run(0.01);
+  EXPECT_EQ(link.frames.size(), before);  // nothing went out
+  const float edge_in[4] = {-159.575f, 159.25f, 0, 0};  // exactly counts 21 and 1002
+  EXPECT_EQ(bus.move(edge_in, 2844.8f, us()), HxError::Ok);
+  run(0.01);
+  ASSERT_EQ(link.frames.size(), before + 1);
+  const std::vector<uint8_t>& f = link.frames.back();
+  EXPECT_EQ(f[7], 254);
+  EXPECT_EQ(get_le16(&f[8]), 21);
+  EXPECT_EQ(get_le16(&f[12]), 1002);
+}
+
+TEST_F(BusFixture, CalibrationMapsJointToServoAngles) {
+  cal[1] = JointCal{2, -1, 10.0f, 21, 1002};
+  ASSERT_EQ(bus.begin(&link, cal, 4, default_bus_config()), HxError::Ok);
+  init_torque_on();
+  const float q[4] = {0, 20.0f, 0, 0};  // servo angle -20 + 10 = -10 deg
+  ASSERT_EQ(bus.move(q, 300, us()), HxError::Ok);
+  bus.set_poll_period_us(1);
+  run(0.5);
+  EXPECT_EQ(model.servo(2)->calibrated_count(), count_of(-10.0f));
+  EXPECT_NEAR(bus.position_deg(1), 20.0f, 0.33f);
+  EXPECT_NEAR(bus.count_to_joint(1, count_of(-10.0f)), 20.0f, 0.33f);
+}
+
+TEST_F(BusFixture, StopHoldsWhereTheServosAre) {
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  const float q[4] = {90, 90, 90, 90};
+  ASSERT_EQ(bus.move(q, 2000, us()), HxError::Ok);
+  run(0.8);
+  ASSERT_EQ(bus.stop(us()), HxError::Ok);
+  run(0.02);
+  double held[4];
+  for (int i = 0; i < 4; ++i) {
+    hxmodel::Servo* s = model.servo(i + 1);
+    EXPECT_FALSE(s->moving());
+    held[i] = s->exact_position_count();
+    EXPECT_GT(held[i], 530);
+    EXPECT_LT(held[i], count_of(90));
+  }
+  run(1.5);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(model.servo(i + 1)->exact_position_count(), held[i]);
+  EXPECT_EQ(count_frames(kBroadcastId, 0x06), 2u);
+  EXPECT_FALSE(bus.faulted());
+}
+
+TEST_F(BusFixture, JogWaitsForThePollInFlightThenGoesOut) {
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  run(0.0031);  // mid-transaction, most likely
+  const size_t before = link.frames.size();
+  const double t_cmd = t;
+  const float q[4] = {10, 10, 10, 10};
+  ASSERT_EQ(bus.move(q, 500, us()), HxError::Ok);
+  ASSERT_TRUE(run_until([&] { return count_frames(kBroadcastId, 0x06) == 1; }, 0.01));
+  EXPECT_LT(t - t_cmd, 0.0045);  // at most one poll transaction (~2.6 ms) plus the jog's wire time
+  EXPECT_GE(link.frames.size(), before + 1);
+}
+
+TEST_F(BusFixture, DriverClockWrapDoesNotTimeOut) {
+  t0_us = 0xFFFFFFFFu - 150000u;  // the 32-bit microsecond clock wraps 0.15 s in
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  const float q[4] = {5, -5, 5, -5};
+  ASSERT_EQ(bus.move(q, 300, us()), HxError::Ok);
+  run(0.5);
+  EXPECT_EQ(bus.stats().timeouts, 0u);
+  EXPECT_FALSE(bus.faulted());
+  EXPECT_TRUE(bus.all_in_position());
+}
+
+TEST(BusStatic, ConversionsAndNames) {
+  EXPECT_EQ(Bus::ms_to_ticks(672.0f), 60);
+  EXPECT_EQ(Bus::ms_to_ticks(0.0f), 0);
+  EXPECT_EQ(Bus::ms_to_ticks(5000.0f), 254);
+  EXPECT_NEAR(Bus::min_duration_ms(60.0f), 166.0f, 0.01f);
+  EXPECT_STREQ(error_name(HxError::Overload), "overload");
+  EXPECT_EQ(fault_from_status(kErrInvalidPacket), HxError::Ok);
+  EXPECT_EQ(fault_from_status(kErrOverload | kErrTemperature), HxError::Overload);
+  hxmodel::BusModel m;
+  SimLink l(m);
+  Bus b;
+  JointCal bad[2] = {{1, 1, 0, 21, 1002}, {1, 1, 0, 21, 1002}};
+  EXPECT_EQ(b.begin(&l, bad, 2, default_bus_config()), HxError::BadArgument);  // same ID twice
+  bad[1] = JointCal{2, 0, 0, 21, 1002};
+  EXPECT_EQ(b.begin(&l, bad, 2, default_bus_config()), HxError::BadArgument);  // direction 0
+  EXPECT_EQ(b.begin(&l, bad, 5, default_bus_config()), HxError::BadArgument);
+}
+
+}  // namespace
