@@ -76,7 +76,14 @@ struct Solution {
 int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, Solution* out,
                   int max_out);
 
-// Closed-form feasible intervals of psi per type at a point (no sampling).
+// Closed-form feasible intervals of psi per type at a point (no sampling): every boundary
+// (reach, each joint limit, theta2 = 0 and theta3 = 0 where the type changes) is a circle
+// intersection or an arccos, the pieces between them are tested at their midpoints and merged.
+// Intervals lie in [-pi, pi], sorted, per type; one that ends at pi and one of the same type
+// that starts at -pi are the same piece of the circle (kept apart, as sampling sees them).
+// Ok when any type has an interval; Unreachable when no configuration reaches the point,
+// OutOfLimits when none within the limits does; InvalidInput on NaN or infinity. out is
+// always written (empty on failure).
 constexpr int kMaxIntervalsPerType = 4;
 struct Interval {
   float from_rad;
@@ -103,7 +110,37 @@ struct IkResult {
 };
 
 // The solution nearest (least sum |dtheta|) to `current`, among the allowed types.
+//
+// How (ik_select.cpp): a fast local path first. psi is kept (clamped into the phi window), the
+// current elbow solved once (solve_at_psi), then one first-order L1 step along the self-motion
+// of the arm at the target moves psi to the breakpoint that minimises sum |dtheta|, within the
+// limits and the allowed types. That result is returned only when a bound proves nothing else
+// can be nearer: every solution has sum |dtheta| >= |dpsi| (the angles sum to psi) and one of
+// the other elbow has |dtheta2| >= |theta2|. Otherwise (large moves, the current elbow or type
+// infeasible or not allowed) the global path searches the closed-form feasible_psi intervals of
+// the allowed types. theta4: phi - psi when phi is asked for, else kept at its current value
+// (clamped into its limits). Without phi, (x, y) is the wrist (joint 4), as in solve_sampled.
+// On failure q is `current` unchanged (theta4 clamped) and status says why.
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
+
+// The same selection with the global path only (no fast local path): for tests and callers
+// that want the exact least sum |dtheta| whatever it costs.
+IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current);
+
+// Cost used by the selector: sum over theta1..theta4 of |a - b|.
+float joint_distance(const Joints& a, const Joints& b);
+
+// The elbow of a two-link solution: R has theta2 >= 0, L has theta2 < 0.
+enum class Elbow : uint8_t { R = 0, L = 1 };
+
+// One two-link solve (the building block of every IK here): the wrist target (x, y) with link 3
+// at orientation psi, one elbow. theta3 = psi - theta1 - theta2 wrapped to (-pi, pi], theta4 = 0.
+// Returns false (q untouched) when the point is out of reach at this psi; limits not checked.
+bool solve_at_psi(const ArmModel& arm, float x_mm, float y_mm, float psi_rad, Elbow elbow,
+                  Joints* q);
+
+// Angle wrapped to (-pi, pi].
+float wrap_angle(float a_rad);
 
 // Jacobian of (x, y, phi) w.r.t. theta1..theta4, row-major 3 x 4.
 void jacobian(const ArmModel& arm, const Joints& q, float j[3][kJointCount]);

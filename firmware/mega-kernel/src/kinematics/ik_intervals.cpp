@@ -1,0 +1,97 @@
+// Closed-form feasible psi intervals per type: sorted boundaries, each piece tested once.
+#include "kinematics/ik_boundaries.h"
+
+namespace redarm {
+namespace kin {
+
+using detail::kPi;
+
+namespace {
+
+void sort_floats(float* v, int n) {  // insertion sort: n <= 40
+  for (int i = 1; i < n; ++i) {
+    const float x = v[i];
+    int j = i - 1;
+    while (j >= 0 && v[j] > x) {
+      v[j + 1] = v[j];
+      --j;
+    }
+    v[j + 1] = x;
+  }
+}
+
+void clear(PsiIntervals* out) {
+  for (int t = 0; t < 4; ++t) out->count[t] = 0;
+}
+
+// Adds [a, b] to type t, joining it to the type's last interval when they touch.
+void append(PsiIntervals* out, int t, float a, float b) {
+  const int n = out->count[t];
+  if (n > 0 && out->items[t][n - 1].to_rad == a) {
+    out->items[t][n - 1].to_rad = b;
+    return;
+  }
+  if (n >= kMaxIntervalsPerType) {
+    // Never seen with sane limits; keep the set a superset's hull rather than lose coverage.
+    out->items[t][n - 1].to_rad = b;
+    return;
+  }
+  out->items[t][n].from_rad = a;
+  out->items[t][n].to_rad = b;
+  out->count[t] = (uint8_t)(n + 1);
+}
+
+}  // namespace
+
+namespace detail {
+
+bool limits123(const ArmModel& arm, const Joints& q) {
+  return in_limit(arm, 0, q.rad[0]) && in_limit(arm, 1, q.rad[1]) && in_limit(arm, 2, q.rad[2]);
+}
+
+IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out) {
+  const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
+  const float t = sqrt(x_mm * x_mm + y_mm * y_mm);
+  const float l_max = l1 > l2 ? (l1 > l3 ? l1 : l3) : (l2 > l3 ? l2 : l3);
+  const float d_min = 2.0f * l_max - (l1 + l2 + l3);
+  if (t > (l1 + l2 + l3) * 1.000001f || t < d_min * 0.999999f) return IkStatus::Unreachable;
+
+  float psi[kMaxBoundaries];
+  const int n = psi_boundaries(arm, x_mm, y_mm, psi, kMaxBoundaries);
+  sort_floats(psi, n);
+  bool any = false;
+  float from = psi[0];
+  for (int i = 1; i < n; ++i) {
+    const float to = psi[i];
+    if (!(to - from > 1e-6f)) continue;  // repeated boundary: no piece of its own
+    const float mid = 0.5f * (from + to);
+    const float c = cos(mid), s = sin(mid);
+    for (int e = 0; e < 2; ++e) {
+      Joints q;
+      if (!solve_at_dir(arm, x_mm, y_mm, mid, c, s, (Elbow)e, &q)) break;
+      if (!limits123(arm, q)) continue;
+      append(out, (int)classify(q), from, to);
+      any = true;
+    }
+    from = to;
+  }
+  return any ? IkStatus::Ok : IkStatus::OutOfLimits;
+}
+
+}  // namespace detail
+
+IkStatus feasible_psi(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out) {
+  if (out == nullptr) return IkStatus::InvalidInput;
+  clear(out);
+  if (!detail::finite_f(x_mm) || !detail::finite_f(y_mm) || !detail::arm_valid(arm))
+    return IkStatus::InvalidInput;
+  const IkStatus s = detail::feasible_psi_123(arm, x_mm, y_mm, out);
+  if (s == IkStatus::Ok && !detail::in_limit(arm, 3, 0.0f)) {  // theta4 = 0, as when sampled
+    clear(out);
+    return IkStatus::OutOfLimits;
+  }
+  return s;
+}
+
+}  // namespace kin
+}  // namespace redarm

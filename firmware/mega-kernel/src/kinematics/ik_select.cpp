@@ -1,0 +1,190 @@
+// Solution selection: the entry points, input checks and the global search over the intervals.
+#include "kinematics/ik_select.h"
+
+namespace redarm {
+namespace kin {
+namespace detail {
+
+float eval_at(const SelectCtx& ctx, float psi_rad, float cos_psi, float sin_psi, Elbow elbow,
+              TypeMask types, Joints* q) {
+  if (!solve_at_dir(*ctx.arm, ctx.wx_mm, ctx.wy_mm, psi_rad, cos_psi, sin_psi, elbow, q))
+    return -1.0f;
+  q->rad[3] = ctx.has_phi ? wrap_angle(ctx.phi_rad - psi_rad) : ctx.current.rad[3];
+  if (!within_limits(*ctx.arm, *q) || !(types & type_bit(classify(*q)))) return -1.0f;
+  return joint_distance(*q, ctx.current);
+}
+
+void psi_window(const SelectCtx& ctx, float* lo, float* hi) {
+  const ArmModel& arm = *ctx.arm;
+  if (!ctx.has_phi || arm.max_rad[3] - arm.min_rad[3] >= kTwoPi) {
+    *lo = -kPi;
+    *hi = kPi;
+    return;
+  }
+  *lo = wrap_angle(ctx.phi_rad - arm.max_rad[3]);
+  *hi = *lo + (arm.max_rad[3] - arm.min_rad[3]);
+}
+
+namespace {
+
+float circle_distance(float a, float b) { return fabs(wrap_angle(a - b)); }
+
+struct Best {
+  float cost;
+  Joints q;
+};
+
+float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* best) {
+  Joints q;
+  const float c = eval_at(ctx, psi, cos(psi), sin(psi), e, types, &q);
+  if (c >= 0.0f && c < best->cost) {
+    best->cost = c;
+    best->q = q;
+  }
+  return c < 0.0f ? 1e30f : c;
+}
+
+// Least cost over [lo, hi] of one type: a grid, then golden section about its best point.
+// Every solution costs at least |dpsi| (the angles sum to psi): pieces that cannot beat the
+// best so far are skipped before any trigonometry.
+void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best* best) {
+  const float dist_lo = circle_distance(lo, ctx.psi_cur_rad);
+  const float dist_hi = circle_distance(hi, ctx.psi_cur_rad);
+  const bool inside = circle_distance(wrap_angle(0.5f * (lo + hi)), ctx.psi_cur_rad) <
+                      0.5f * (hi - lo);
+  const float bound = inside ? 0.0f : (dist_lo < dist_hi ? dist_lo : dist_hi);
+  if (bound >= best->cost) return;
+  const Elbow e = ((uint8_t)t & 2) ? Elbow::L : Elbow::R;
+  const TypeMask types = type_bit(t);
+  float margin = 1e-5f;
+  if (hi - lo < 4.0f * margin) margin = 0.25f * (hi - lo);
+  lo += margin;  // the ends are limits: stay inside so rounding cannot step over one
+  hi -= margin;
+  int n = (int)((hi - lo) / 0.1f) + 2;
+  if (n > 32) n = 32;
+  const float step = n > 1 ? (hi - lo) / (float)(n - 1) : 0.0f;
+  float best_psi = lo, best_cost = 1e30f;
+  for (int i = 0; i < n; ++i) {
+    const float psi = lo + step * (float)i;
+    const float c = eval_psi(ctx, psi, e, types, best);
+    if (c < best_cost) best_cost = c, best_psi = psi;
+  }
+  // The current psi, when inside, is where a small move usually lands.
+  for (int k = -1; k <= 1; ++k) {
+    const float p = ctx.psi_cur_rad + (float)k * kTwoPi;
+    if (p > lo && p < hi) {
+      const float c = eval_psi(ctx, p, e, types, best);
+      if (c < best_cost) best_cost = c, best_psi = p;
+    }
+  }
+  if (best_cost >= 1e30f) return;
+  float a = best_psi - step, b = best_psi + step;
+  if (a < lo) a = lo;
+  if (b > hi) b = hi;
+  const float g = 0.381966f;
+  float x1 = a + g * (b - a), x2 = b - g * (b - a);
+  float f1 = eval_psi(ctx, x1, e, types, best), f2 = eval_psi(ctx, x2, e, types, best);
+  for (int it = 0; it < 26 && b - a > 2e-6f; ++it) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = a + g * (b - a);
+      f1 = eval_psi(ctx, x1, e, types, best);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = b - g * (b - a);
+      f2 = eval_psi(ctx, x2, e, types, best);
+    }
+  }
+}
+
+}  // namespace
+
+void select_global(const SelectCtx& ctx, IkResult* out) {
+  PsiIntervals iv;
+  const IkStatus s = feasible_psi_123(*ctx.arm, ctx.wx_mm, ctx.wy_mm, &iv);
+  if (s != IkStatus::Ok) {
+    out->status = s;
+    return;
+  }
+  float wlo, whi;
+  psi_window(ctx, &wlo, &whi);
+  Best best;
+  best.cost = 1e30f;
+  bool any_type = false, any_phi = false;
+  for (int t = 0; t < 4; ++t) {
+    if (!(ctx.allowed & (1u << t))) continue;
+    for (int i = 0; i < iv.count[t]; ++i) {
+      any_type = true;
+      const Interval& it = iv.items[t][i];
+      for (int k = -1; k <= 1; ++k) {  // the window, shifted by a turn, against [from, to]
+        const float lo = wlo + (float)k * kTwoPi, hi = whi + (float)k * kTwoPi;
+        const float a = it.from_rad > lo ? it.from_rad : lo;
+        const float b = it.to_rad < hi ? it.to_rad : hi;
+        if (!(b > a)) continue;
+        any_phi = true;
+        search_piece(ctx, a, b, (SolutionType)t, &best);
+      }
+    }
+  }
+  if (best.cost < 1e30f) {
+    out->status = IkStatus::Ok;
+    out->q = best.q;
+    out->type = classify(best.q);
+  } else {
+    out->status = !any_type  ? IkStatus::NoSolutionOfType
+                  : !any_phi ? IkStatus::OrientationOutOfLimits
+                             : IkStatus::OutOfLimits;
+  }
+}
+
+}  // namespace detail
+
+namespace {
+
+bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current,
+             detail::SelectCtx* ctx, IkResult* out) {
+  out->q = current;
+  const float t4 = current.rad[3];
+  if (detail::finite_f(t4)) {  // theta4 kept: clamp it, the arm never leaves its limits
+    out->q.rad[3] = t4 < arm.min_rad[3] ? arm.min_rad[3] : t4 > arm.max_rad[3] ? arm.max_rad[3] : t4;
+  }
+  out->type = classify(current);
+  out->status = IkStatus::InvalidInput;
+  bool ok = detail::arm_valid(arm) && detail::finite_f(req.x_mm) && detail::finite_f(req.y_mm) &&
+            (!req.has_phi || detail::finite_f(req.phi_rad)) && (req.allowed & kAllTypes) &&
+            !(req.allowed & ~kAllTypes);
+  for (int i = 0; i < kJointCount; ++i) ok = ok && detail::finite_f(current.rad[i]);
+  if (!ok) return false;
+  ctx->arm = &arm;
+  detail::wrist_target(arm, req.x_mm, req.y_mm, req.has_phi, req.phi_rad, &ctx->wx_mm, &ctx->wy_mm);
+  ctx->has_phi = req.has_phi;
+  ctx->phi_rad = req.phi_rad;
+  ctx->allowed = req.allowed;
+  ctx->current = out->q;
+  ctx->psi_cur_rad = wrap_angle(current.rad[0] + current.rad[1] + current.rad[2]);
+  return true;
+}
+
+}  // namespace
+
+IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current) {
+  IkResult out;
+  detail::SelectCtx ctx;
+  if (!prepare(arm, req, current, &ctx, &out)) return out;
+  if (detail::select_local(ctx, &out)) return out;
+  detail::select_global(ctx, &out);
+  if (out.status != IkStatus::Ok) out.q = ctx.current;
+  return out;
+}
+
+IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current) {
+  IkResult out;
+  detail::SelectCtx ctx;
+  if (!prepare(arm, req, current, &ctx, &out)) return out;
+  detail::select_global(ctx, &out);
+  if (out.status != IkStatus::Ok) out.q = ctx.current;
+  return out;
+}
+
+}  // namespace kin
+}  // namespace redarm

@@ -1,0 +1,55 @@
+// Helpers shared by the kinematics sources (not part of the API).
+#pragma once
+
+#include <math.h>
+
+#include "kinematics/kinematics.h"
+
+namespace redarm {
+namespace kin {
+namespace detail {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kTwoPi = 6.28318530717959f;
+
+inline bool finite_f(float v) { return v == v && v - v == 0.0f; }  // false for NaN and +-inf
+
+// The two-link l1/l2 problem for the end of link 2 at (px, py), one elbow, no limits:
+// theta1, theta2 and the joint-2 position. False when |P2| is out of the annulus.
+struct TwoLink {
+  float t1_rad, t2_rad;
+  float j2x_mm, j2y_mm;  // joint 2 (end of link 1)
+};
+bool two_link(const ArmModel& arm, float px_mm, float py_mm, Elbow elbow, TwoLink* out);
+
+// solve_at_psi with cos/sin of psi already known (the samplers share them).
+bool solve_at_dir(const ArmModel& arm, float x_mm, float y_mm, float psi_rad, float cos_psi,
+                  float sin_psi, Elbow elbow, Joints* q);
+
+inline bool in_limit(const ArmModel& arm, int i, float v) {
+  return v >= arm.min_rad[i] && v <= arm.max_rad[i];
+}
+
+// The wrist (joint 4) target for a tool target: the tool minus l4 along phi.
+inline void wrist_target(const ArmModel& arm, float x_mm, float y_mm, bool has_phi, float phi_rad,
+                         float* wx, float* wy) {
+  *wx = x_mm;
+  *wy = y_mm;
+  if (has_phi && arm.link_mm[3] != 0.0f) {
+    *wx -= arm.link_mm[3] * cos(phi_rad);
+    *wy -= arm.link_mm[3] * sin(phi_rad);
+  }
+}
+
+inline bool arm_valid(const ArmModel& arm) {
+  for (int i = 0; i < kJointCount; ++i) {
+    if (!finite_f(arm.link_mm[i]) || arm.link_mm[i] < 0.0f) return false;
+    if (!finite_f(arm.min_rad[i]) || !finite_f(arm.max_rad[i]) || arm.min_rad[i] > arm.max_rad[i])
+      return false;
+  }
+  return arm.link_mm[0] > 0.0f && arm.link_mm[1] > 0.0f;
+}
+
+}  // namespace detail
+}  // namespace kin
+}  // namespace redarm
