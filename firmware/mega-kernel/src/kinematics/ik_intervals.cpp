@@ -50,6 +50,7 @@ bool limits123(const ArmModel& arm, const Joints& q) {
 }
 
 IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out) {
+  clear(out);
   const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
   const float t = sqrt(x_mm * x_mm + y_mm * y_mm);
   const float l_max = l1 > l2 ? (l1 > l3 ? l1 : l3) : (l2 > l3 ? l2 : l3);

@@ -44,6 +44,25 @@ float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* b
   return c < 0.0f ? 1e30f : c;
 }
 
+constexpr int kGrid = 64;
+
+void golden(const SelectCtx& ctx, float a, float b, Elbow e, TypeMask types, Best* best) {
+  const float g = 0.381966f;
+  float x1 = a + g * (b - a), x2 = b - g * (b - a);
+  float f1 = eval_psi(ctx, x1, e, types, best), f2 = eval_psi(ctx, x2, e, types, best);
+  for (int it = 0; it < 26 && b - a > 2e-6f; ++it) {
+    if (f1 < f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = a + g * (b - a);
+      f1 = eval_psi(ctx, x1, e, types, best);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = b - g * (b - a);
+      f2 = eval_psi(ctx, x2, e, types, best);
+    }
+  }
+}
+
 // Least cost over [lo, hi] of one type: a grid, then golden section about its best point.
 // Every solution costs at least |dpsi| (the angles sum to psi): pieces that cannot beat the
 // best so far are skipped before any trigonometry.
@@ -60,40 +79,30 @@ void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best
   if (hi - lo < 4.0f * margin) margin = 0.25f * (hi - lo);
   lo += margin;  // the ends are limits: stay inside so rounding cannot step over one
   hi -= margin;
-  int n = (int)((hi - lo) / 0.1f) + 2;
-  if (n > 32) n = 32;
+  int n = (int)((hi - lo) / 0.05f) + 2;
+  if (n > kGrid) n = kGrid;
   const float step = n > 1 ? (hi - lo) / (float)(n - 1) : 0.0f;
-  float best_psi = lo, best_cost = 1e30f;
-  for (int i = 0; i < n; ++i) {
-    const float psi = lo + step * (float)i;
-    const float c = eval_psi(ctx, psi, e, types, best);
-    if (c < best_cost) best_cost = c, best_psi = psi;
-  }
+  float f[kGrid];
+  bool taken[kGrid];
+  for (int i = 0; i < n; ++i) taken[i] = false;
+  for (int i = 0; i < n; ++i) f[i] = eval_psi(ctx, lo + step * (float)i, e, types, best);
   // The current psi, when inside, is where a small move usually lands.
   for (int k = -1; k <= 1; ++k) {
     const float p = ctx.psi_cur_rad + (float)k * kTwoPi;
-    if (p > lo && p < hi) {
-      const float c = eval_psi(ctx, p, e, types, best);
-      if (c < best_cost) best_cost = c, best_psi = p;
-    }
+    if (p > lo && p < hi) eval_psi(ctx, p, e, types, best);
   }
-  if (best_cost >= 1e30f) return;
-  float a = best_psi - step, b = best_psi + step;
-  if (a < lo) a = lo;
-  if (b > hi) b = hi;
-  const float g = 0.381966f;
-  float x1 = a + g * (b - a), x2 = b - g * (b - a);
-  float f1 = eval_psi(ctx, x1, e, types, best), f2 = eval_psi(ctx, x2, e, types, best);
-  for (int it = 0; it < 26 && b - a > 2e-6f; ++it) {
-    if (f1 < f2) {
-      b = x2, x2 = x1, f2 = f1;
-      x1 = a + g * (b - a);
-      f1 = eval_psi(ctx, x1, e, types, best);
-    } else {
-      a = x1, x1 = x2, f1 = f2;
-      x2 = b - g * (b - a);
-      f2 = eval_psi(ctx, x2, e, types, best);
+  // Golden section about each of the grid's best local minima (the cost is not convex).
+  for (int round = 0; round < 3; ++round) {
+    int at = -1;
+    for (int i = 0; i < n; ++i) {
+      const bool local = (i == 0 || f[i] <= f[i - 1]) && (i == n - 1 || f[i] <= f[i + 1]);
+      if (local && !taken[i] && f[i] < 1e30f && (at < 0 || f[i] < f[at])) at = i;
     }
+    if (at < 0) return;
+    const float centre = lo + step * (float)at;
+    taken[at] = true;
+    golden(ctx, centre - step < lo ? lo : centre - step, centre + step > hi ? hi : centre + step,
+           e, types, best);
   }
 }
 
