@@ -1,6 +1,7 @@
 # What `make test` installs on a fresh Debian machine: apt packages, then the Python venv.
 APT_PACKAGES := gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev pkg-config \
-                g++ make libgtest-dev python3-venv chromium chromium-driver
+                g++ make libgtest-dev python3-venv chromium chromium-driver \
+                nlohmann-json3-dev
 .PHONY: deps deps-apt venv
 deps: deps-apt venv
 

@@ -58,6 +58,22 @@ void add_joint2(Candidates* c, const ArmModel& arm, float tx, float ty, float j2
   for (int i = 0; i < n; ++i) c->add(atan2(ty - py[i], tx - px[i]));
 }
 
+// P2 for joint 2 fixed and theta3 known: link 2 leaves joint 2 at the angle g from the line
+// to the target, cos g = (l2 + l3 c3) / d and sin g = l3 s3 / d by the triangle J2-P2-T.
+// Taken from theta3 rather than from circle cuts: at theta3 = 0 those circles only touch,
+// and a tangent cut loses half the digits of a float.
+void add_theta3(Candidates* c, float l2, float tx, float ty, float j2x, float j2y, float cg,
+                float sg) {
+  const float wx = tx - j2x, wy = ty - j2y;
+  const float w = sqrt(wx * wx + wy * wy);
+  if (!(w > 0.0f)) return;
+  for (int k = 0; k < 2; ++k) {
+    const float sk = k == 0 ? sg : -sg;
+    const float dx = (wx * cg - wy * sk) / w, dy = (wy * cg + wx * sk) / w;
+    c->add(atan2(ty - (j2y + l2 * dy), tx - (j2x + l2 * dx)));
+  }
+}
+
 }  // namespace
 
 int psi_boundaries(const ArmModel& arm, float tx, float ty, float* psi, int capacity) {
@@ -77,11 +93,13 @@ int psi_boundaries(const ArmModel& arm, float tx, float ty, float* psi, int capa
   // the circle l1 about the base. Both mirror images of P2 go in: extra cuts only split pieces.
   const float t3_at[4] = {arm.min_rad[2], arm.max_rad[2], 0.0f, kPi};
   for (int i = 0; i < 4; ++i) {
-    const float d2 = l2 * l2 + l3 * l3 + 2.0f * l2 * l3 * cos(t3_at[i]);
-    if (d2 < 0.0f) continue;
+    const float c3 = cos(t3_at[i]), s3 = sin(t3_at[i]);
+    const float d2 = l2 * l2 + l3 * l3 + 2.0f * l2 * l3 * c3;
+    if (!(d2 > 0.0f)) continue;
+    const float d = sqrt(d2);
     float jx[2], jy[2];
-    const int n = circle_cut(0.0f, 0.0f, l1, tx, ty, sqrt(d2), jx, jy);
-    for (int j = 0; j < n; ++j) add_joint2(&c, arm, tx, ty, jx[j], jy[j]);
+    const int n = circle_cut(0.0f, 0.0f, l1, tx, ty, d, jx, jy);
+    for (int j = 0; j < n; ++j) add_theta3(&c, l2, tx, ty, jx[j], jy[j], (l2 + l3 * c3) / d, l3 * s3 / d);
   }
   return c.count;
 }

@@ -49,6 +49,14 @@ bool limits123(const ArmModel& arm, const Joints& q) {
   return in_limit(arm, 0, q.rad[0]) && in_limit(arm, 1, q.rad[1]) && in_limit(arm, 2, q.rad[2]);
 }
 
+// Within the limits up to rounding: for isolated points, found on a limit or the reach edge.
+bool limits123_loose(const ArmModel& arm, const Joints& q) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(q.rad[i] >= arm.min_rad[i] - 1e-5f && q.rad[i] <= arm.max_rad[i] + 1e-5f)) return false;
+  }
+  return true;
+}
+
 IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out) {
   clear(out);
   const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
@@ -58,23 +66,43 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
   if (t > (l1 + l2 + l3) * 1.000001f || t < d_min * 0.999999f) return IkStatus::Unreachable;
 
   float psi[kMaxBoundaries];
-  const int n = psi_boundaries(arm, x_mm, y_mm, psi, kMaxBoundaries);
+  int n = psi_boundaries(arm, x_mm, y_mm, psi, kMaxBoundaries);
   sort_floats(psi, n);
-  bool any = false;
-  float from = psi[0];
+  int m = 1;  // repeated boundaries (closer than 1e-6) make no piece of their own
   for (int i = 1; i < n; ++i) {
-    const float to = psi[i];
-    if (!(to - from > 1e-6f)) continue;  // repeated boundary: no piece of its own
-    const float mid = 0.5f * (from + to);
+    if (psi[i] - psi[m - 1] > 1e-6f) psi[m++] = psi[i];
+  }
+  n = m;
+  // Type of each piece per elbow (-1: infeasible), tested at its midpoint.
+  int8_t piece[kMaxBoundaries][2];
+  for (int i = 0; i + 1 < n; ++i) {
+    const float mid = 0.5f * (psi[i] + psi[i + 1]);
     const float c = cos(mid), s = sin(mid);
     for (int e = 0; e < 2; ++e) {
       Joints q;
-      if (!solve_at_dir(arm, x_mm, y_mm, mid, c, s, (Elbow)e, &q)) break;
-      if (!limits123(arm, q)) continue;
-      append(out, (int)classify(q), from, to);
-      any = true;
+      piece[i][e] = -1;
+      if (solve_at_dir(arm, x_mm, y_mm, mid, c, s, (Elbow)e, &q) && limits123(arm, q))
+        piece[i][e] = (int8_t)classify(q);
     }
-    from = to;
+  }
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    for (int e = 0; e < 2; ++e) {
+      // A boundary with nothing feasible on either side may still be one isolated
+      // configuration (the stretched arm at full reach): test the point itself.
+      const bool left = i > 0 && piece[i - 1][e] >= 0, right = i + 1 < n && piece[i][e] >= 0;
+      if (!left && !right) {
+        Joints q;
+        if (solve_at_psi(arm, x_mm, y_mm, psi[i], (Elbow)e, &q) && limits123_loose(arm, q)) {
+          append(out, (int)classify(q), psi[i], psi[i]);
+          any = true;
+        }
+      }
+      if (right) {
+        append(out, piece[i][e], psi[i], psi[i + 1]);
+        any = true;
+      }
+    }
   }
   return any ? IkStatus::Ok : IkStatus::OutOfLimits;
 }

@@ -129,9 +129,13 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
         const float lo = wlo + (float)k * kTwoPi, hi = whi + (float)k * kTwoPi;
         const float a = it.from_rad > lo ? it.from_rad : lo;
         const float b = it.to_rad < hi ? it.to_rad : hi;
-        if (!(b > a)) continue;
-        any_phi = true;
-        search_piece(ctx, a, b, (SolutionType)t, &best);
+        if (b > a) {
+          any_phi = true;
+          search_piece(ctx, a, b, (SolutionType)t, &best);
+        } else if (b == a) {  // one isolated configuration, e.g. the arm stretched to full reach
+          any_phi = true;
+          eval_psi(ctx, a, ((uint8_t)t & 2) ? Elbow::L : Elbow::R, type_bit((SolutionType)t), &best);
+        }
       }
     }
   }
