@@ -7,6 +7,7 @@ from ..client.cliargs import add_port_options, open_arm
 from ..client.errors import RobotError
 from ..client.program import load_program
 from ..client.table import Table
+from ..client.verbs import check_mode_codes
 from ..errors import InputError
 from . import emit_json
 
@@ -16,11 +17,17 @@ def register(sub):
                        description="Check every line of FILE against docs/protocol.json, then stream it, "
                                    "windowed by the free queue slots the robot reports, with numbered lines "
                                    "and resend. Stops at the first error and names its line (exit 2). "
-                                   "With --dry-run only the check runs, and no PORT is needed.")
+                                   "Before the first move, the file also goes through the kernel's check "
+                                   "mode (M2303: every target solved, nothing moves) unless --no-check. "
+                                   "--dry-run checks only: against the table (no PORT needed), and with "
+                                   "a PORT in the kernel's check mode too.")
     p.add_argument("target", nargs="+", metavar="PORT FILE", help="the port and the G-code file "
                    "(with --dry-run: just the file)")
     add_port_options(p, port=False)
-    p.add_argument("--dry-run", action="store_true", help="check the file only; send nothing")
+    p.add_argument("--dry-run", action="store_true",
+                   help="check only (with PORT: also in the kernel's check mode); nothing moves")
+    p.add_argument("--no-check", action="store_true",
+                   help="skip the pass through the kernel's check mode before running")
     p.add_argument("--halt-on-error", action="store_true",
                    help="on an error, also stop the arm at once (`!`) instead of letting queued moves finish")
     p.add_argument("--no-wait", action="store_true", help="return after the last line is acknowledged "
@@ -31,8 +38,9 @@ def register(sub):
 
 
 def run(args) -> int:
-    if args.dry_run and len(args.target) in (1, 2):
-        path = args.target[-1]
+    args.port = None
+    if args.dry_run and len(args.target) == 1:
+        path = args.target[0]
     elif len(args.target) == 2:
         args.port, path = args.target
     else:
@@ -40,26 +48,34 @@ def run(args) -> int:
     table = Table.load(args.protocol)
     program = load_program(path, table)
     summary = {"file": path, "lines": program.total_lines, "commands": len(program)}
+    args.protocol = table
+    if args.dry_run and args.port:
+        with open_arm(args) as arm:
+            arm.check(program, source=path)
+        summary["robot_checked"] = True
     if args.dry_run:
         summary.update(valid=True, protocol_version=table.version)
         if args.json:
             emit_json(summary)
         else:
+            where = " and in the robot's check mode" if args.port else ""
             print(f"{path}: {len(program)} commands in {program.total_lines} lines, all valid "
-                  f"(protocol {table.version})")
+                  f"(protocol {table.version}){where}")
         return 0
-    args.protocol = table
     bar = tqdm(total=len(program), unit="line", desc=path, disable=args.no_progress or args.json,
                file=sys.stderr, dynamic_ncols=True)
     try:
         with open_arm(args) as arm:
             try:
+                if not args.no_check and check_mode_codes(table):
+                    arm.check(program, source=path)
                 result = arm.stream(program, progress=bar, halt_on_error=args.halt_on_error, source=path)
                 if not args.no_wait and table.has("M400"):
                     arm.wait()
             except KeyboardInterrupt:
                 bar.close()
-                print(f"redarm run: interrupted; the arm was told to stop (`!`)", file=sys.stderr)
+                arm.stop()
+                print("redarm run: interrupted; the arm was told to stop (`!`)", file=sys.stderr)
                 return 130
             except RobotError as exc:
                 bar.close()

@@ -2,6 +2,7 @@
 import math
 import queue
 
+from ..errors import RedarmError
 from .errors import CommandInvalid, RobotError
 from .framing import Event
 from .link import DEFAULT_TIMEOUT_S, DEFAULT_WAIT_TIMEOUT_S, Link
@@ -91,15 +92,49 @@ class Arm:
             ex.timeouts_s = [timeout_s]
         return ex.run().replies[0]
 
+    def check(self, lines, source=None):
+        """Run `lines` through the kernel's check mode (M2303): every move is solved (IK, limits,
+        type changes) in order but nothing moves. Raises RobotError naming the first bad line."""
+        from .verbs import check_mode_codes
+        mode = check_mode_codes(self.table)
+        if mode is None:
+            raise CommandInvalid("this kernel's table has no check mode")
+        on, off, codes = mode
+        program = self._program(lines, source)
+        keep = [(c, n) for c, n in zip(program.commands, program.linenos) if c.split()[0] in codes]
+        ex = Exchange(self.link, [c for c, _ in keep], sources=[n for _, n in keep],
+                      source_name=source, keep_replies=False)
+        self.send(on)
+        try:
+            result = ex.run()
+        except RobotError as exc:
+            exc.args = (f"{exc} (found in the kernel's check mode: nothing moved)",)
+            self._leave_check(off)
+            raise
+        except BaseException:
+            self._leave_check(off)
+            raise
+        self.send(off)
+        return result
+
+    def _leave_check(self, off):
+        try:
+            self.send(off)
+        except RedarmError:
+            pass  # the first failure is the one to report
+
+    def _program(self, lines, source):
+        if isinstance(lines, str):
+            lines = lines.splitlines()
+        return lines if isinstance(lines, Program) else check_lines(lines, self.table, source=source)
+
     def stream(self, lines, progress=None, halt_on_error=False, window=None, source=None):
         """Send many lines, windowed by the kernel's free slots. Every line is checked before the
         first is sent. `progress` is a tqdm bar (updated per acknowledged line) or a callable
         `progress(done, total)`. Stops at the first error and raises it as RobotError (with
         `halt_on_error` it also sends `!`). Ctrl-C stops the arm. Returns a StreamResult.
         `lines` is an iterable of strings (an open file works) or a `program.Program`."""
-        if isinstance(lines, str):
-            lines = lines.splitlines()
-        program = lines if isinstance(lines, Program) else check_lines(lines, self.table, source=source)
+        program = self._program(lines, source)
         commands, sources = program.commands, program.linenos
         if self.link.numbered:
             for cmd, lineno in zip(commands, sources):

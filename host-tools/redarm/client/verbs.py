@@ -53,3 +53,22 @@ class Verbs:
                 if digits:
                     return int(digits[0])
         return 1
+
+
+def check_mode_codes(table):
+    """(on, off, codes): the kernel's check-mode switch (its summary says "check mode") and the
+    commands worth sending through it: everything queued (moves, dwells, FT90M), the G modes
+    (G90/G91), the type policy and motors on; never settings, waits, stops or motors off."""
+    switch = next((c for c in table.commands.values() if "check mode" in c.summary.lower()), None)
+    if switch is None or "S" not in switch.words:
+        return None
+    codes = set()
+    for code, command in table.commands.items():
+        flags = {str(f).lower() for f in command.flags}
+        summary = command.summary.lower()
+        if flags & {"waits", "settings"} or code == switch.code:
+            continue
+        if "queued" in flags or (code.startswith("G") and "sync" not in flags) \
+                or "policy" in summary or summary.startswith("motors on"):
+            codes.add(code)
+    return f"{switch.code} S1", f"{switch.code} S0", codes

@@ -47,6 +47,8 @@ class FakeRobot:
         self.pose = {"X": 200.0, "Y": 0.0, "Z": 30.0, "R": 0.0, "A": 0.0, "B": 0.0, "C": 0.0, "D": 0.0}
         self.expected_n = None
         self.advanced_ok = False
+        self.check_mode = False
+        self.checked = []             # moves seen in check mode (validated, not run)
         self._moves = []  # completion times of queued moves
         self._lines = queue.Queue()
         self._wlock = threading.Lock()
@@ -242,11 +244,17 @@ class FakeRobot:
                 return self.reply("error:1 unknown command")
             self.advanced_ok = words[1:] == ["S1"]
             return self.ok()
+        if code == "M2303":
+            self.check_mode = words[1:] == ["S1"]
+            return self.ok()
         if code in self.fail:
             err, text = self.fail[code]
             return self.reply(f"error:{err} {text}")
         if self.state == "stopped" and code not in ("M999", "M114", "M115"):
             return self.reply("error:16 stopped: send M999")
+        if self.check_mode and code in ("G0", "G1", "G4", "M280"):
+            self.checked.append(cmd)
+            return self.ok()
         self.executed.append(cmd)
         if code in ("G0", "G1"):
             if self.free() <= 0:

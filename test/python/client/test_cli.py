@@ -77,20 +77,41 @@ def test_run_streams_and_summarises(tmp_path, url, bot, capsys):
     f = tmp_path / "job.gcode"
     lines = [f"G0 X{100 + i} Y{i}" for i in range(50)]
     f.write_text("\n".join(lines) + "\n")
-    bot.corrupt_in = {5, 17}
+    bot.corrupt_in = {60, 75}  # in the run itself (0-2 are M110, M2304, M2303; 3-52 the check pass)
     assert main(["run", url, str(f), "--json"] + P) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["ok"] and doc["acked"] == 50 and doc["resends"] >= 2
-    assert bot.executed == lines + ["M400"]
+    assert bot.checked == lines and bot.executed == lines + ["M400"]
 
 
-def test_run_stops_at_first_error_with_its_line(tmp_path, url, bot, capsys):
+def test_run_finds_a_bad_target_before_anything_moves(tmp_path, url, bot, capsys):
     f = tmp_path / "job.gcode"
-    f.write_text("G0 X1 Y1\n\nG1 X500 Y0\nG0 X2 Y2\n")
+    f.write_text("M17\nG0 X1 Y1\n\nG1 X500 Y0\nG0 X2 Y2\n")
     bot.fail["G1"] = (12, "target unreachable")
     assert main(["run", url, str(f), "--no-progress"] + P) == 2
     err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == (f"redarm run: {f}:4: robot error 12 unreachable: target unreachable (`G1 X500 Y0`) "
+                       "(found in the kernel's check mode: nothing moved)")
+    assert bot.checked[0] == "G0 X1 Y1" and bot.executed == ["M17"] and not bot.check_mode
+
+
+def test_run_without_check_stops_at_first_error_with_its_line(tmp_path, url, bot, capsys):
+    f = tmp_path / "job.gcode"
+    f.write_text("G0 X1 Y1\n\nG1 X500 Y0\nG0 X2 Y2\n")
+    bot.fail["G1"] = (12, "target unreachable")
+    assert main(["run", url, str(f), "--no-progress", "--no-check"] + P) == 2
+    err = capsys.readouterr().err.strip().splitlines()
     assert err[-1] == f"redarm run: {f}:3: robot error 12 unreachable: target unreachable (`G1 X500 Y0`)"
+    assert bot.executed[0] == "G0 X1 Y1" and "M400" not in bot.executed
+
+
+def test_run_dry_run_on_the_robot_moves_nothing(tmp_path, url, bot, capsys):
+    f = tmp_path / "job.gcode"
+    f.write_text("G0 X1 Y1\nG1 X2 Y2\nM400\nM18\n")
+    assert main(["run", "--dry-run", url, str(f), "--json"] + P) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["valid"] and doc["robot_checked"]
+    assert bot.checked == ["G0 X1 Y1", "G1 X2 Y2"] and bot.executed == [] and not bot.check_mode
 
 
 def test_missing_port_is_one_line(capsys):
