@@ -20,11 +20,11 @@ the client re-sends from the line the kernel names, and asks again after a timeo
 (`@...` lines) never mix with replies: `arm.on_event(fn)` or `arm.next_event()`.
 
 Failures are `redarm.errors.RedarmError` subclasses from `redarm.client.errors`: PortError,
-PortDisconnected, ReplyTimeout, NotResponding, RobotError (code, name, text, line),
+PortDisconnected, ReplyTimeout, NotResponding, RobotError (code, name, text, line), RobotHalted,
 ProtocolViolation, CommandInvalid, TableError. See docs/python-api.md.
 """
 from .errors import (CommandInvalid, NotResponding, PortDisconnected, PortError, ProtocolViolation,
-                     ReplyTimeout, RobotError, TableError)
+                     ReplyTimeout, RobotError, RobotHalted, TableError)
 from .framing import Data, Event, Reply
 from .reports import Info, Pose, Status
 from .robot import Arm, connect
@@ -33,4 +33,4 @@ from .table import Table
 
 __all__ = ["connect", "Arm", "Pose", "Status", "Info", "Reply", "Event", "Data", "StreamResult",
            "Table", "PortError", "PortDisconnected", "ReplyTimeout", "NotResponding", "RobotError",
-           "ProtocolViolation", "CommandInvalid", "TableError"]
+           "ProtocolViolation", "CommandInvalid", "TableError", "RobotHalted"]

@@ -58,3 +58,24 @@ class CommandInvalid(InputError):
 
 class TableError(RedarmError):
     """docs/protocol.json is missing or is not shaped as TEAM.md says."""
+
+
+class RobotHalted(RobotError):
+    """The kernel announced, while lines were streaming, that motion stopped on its own side:
+    `@fault` (a servo fault), `@error` (a runtime error after a line was accepted), `@stop`
+    (`!` or M112), or `@boot` (it reset). Nothing more was sent."""
+
+    def __init__(self, event, line=None, lineno=None, source=None):
+        self.event = event
+        tokens = event.tokens
+        code = tokens.get("code")
+        try:
+            code = int(code) if code is not None else None
+        except ValueError:
+            code = None
+        text = tokens.get("text") or " ".join(f"{k}:{v}" if v is not None else k for k, v in tokens.items())
+        super().__init__(code, event.kind, text or event.kind, line=line, lineno=lineno, source=source)
+        where = f"{source}:{lineno}: " if source and lineno else ""
+        what = {"boot": "the robot reset", "fault": "servo fault", "stop": "motion stopped",
+                "error": "error during motion"}.get(event.kind, event.kind)
+        self.args = (f"{where}{what} while streaming: {event.raw}",)

@@ -103,7 +103,7 @@ class Arm:
         program = self._program(lines, source)
         keep = [(c, n) for c, n in zip(program.commands, program.linenos) if c.split()[0] in codes]
         ex = Exchange(self.link, [c for c, _ in keep], sources=[n for _, n in keep],
-                      source_name=source, keep_replies=False)
+                      source_name=source, keep_replies=False, halt_events=True)
         self.send(on)
         try:
             result = ex.run()
@@ -151,7 +151,7 @@ class Arm:
                 progress(done[0], len(commands))
 
         ex = Exchange(self.link, commands, sources=sources, source_name=source, window=window,
-                      on_ack=on_ack, halt_on_error=halt_on_error, keep_replies=False)
+                      on_ack=on_ack, halt_on_error=halt_on_error, keep_replies=False, halt_events=True)
         try:
             return ex.run()
         except KeyboardInterrupt:

@@ -5,7 +5,7 @@ from dataclasses import dataclass, field
 import queue
 import time
 
-from .errors import PortDisconnected, ProtocolViolation, ReplyTimeout, RobotError
+from .errors import PortDisconnected, ProtocolViolation, ReplyTimeout, RobotError, RobotHalted
 from .framing import Data, Event, Reply, numbered
 from .link import KEEPALIVE_KINDS
 from .transport import Closed
@@ -18,6 +18,7 @@ POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often
 MAX_PROBES = 3           # timeouts on one line before giving up (each re-sends it)
 MAX_RESENDS_PER_LINE = 10
 BARRIER_FLAGS = {"waits", "sync"}  # the reply comes when the action ends: alone in flight
+HALT_EVENTS = {"fault", "error", "stop", "boot"}  # the kernel stopped motion (or reset) on its own
 # errors that only a damaged line can cause (the client checked it before sending): send it again
 TRANSPORT_ERRORS = {"overflow", "bad_character", "line_too_long"}
 
@@ -46,7 +47,8 @@ class Exchange:
     `sources[i]` (file line numbers) make errors point at the user's file."""
 
     def __init__(self, link, commands, sources=None, source_name=None, window=None,
-                 on_ack=None, halt_on_error=False, keep_replies=True, quiet_s=QUIET_S):
+                 on_ack=None, halt_on_error=False, keep_replies=True, quiet_s=QUIET_S,
+                 halt_events=False):
         self.link = link
         self.cmds = list(commands)
         self.sources = sources
@@ -56,6 +58,7 @@ class Exchange:
         self.rx_bytes = int(link.table.rx_buffer or DEFAULT_RX_BYTES)
         self.on_ack = on_ack
         self.halt_on_error = halt_on_error
+        self.halt_events = halt_events  # streams stop on @fault/@error/@stop/@boot
         self.keep_replies = keep_replies
         self.quiet_s = quiet_s
         self.timeouts_s = [link.timeout_for(c) for c in self.cmds]
@@ -140,6 +143,8 @@ class Exchange:
             if isinstance(item, Closed):
                 raise PortDisconnected(f"{self.link.transport.port}: port closed ({item.error})")
             if isinstance(item, Event):
+                if self.halt_events and item.kind in HALT_EVENTS:
+                    self._on_halt(item)
                 if item.kind in KEEPALIVE_KINDS:
                     last_progress = time.monotonic()
                 if item.kind == "status" and item.free_slots is not None:
@@ -154,6 +159,18 @@ class Exchange:
             self.probes = 0
             poll_s = POLL_S[0]
             self._on_reply(item)
+
+    def _on_halt(self, event):
+        """Stop sending: what is in flight is answered (refused, mostly) and then we raise."""
+        if event.kind == "boot":
+            self.inflight.clear()  # a reset kernel answers nothing it had
+            self.stale = 0
+        if self.result.error is None:
+            idx = self.inflight[0].idx if self.inflight else max(0, self.send_ptr - 1)
+            lineno = self.sources[idx] if self.sources and self.cmds else None
+            self.result.error = RobotHalted(event, line=self.cmds[idx] if self.cmds else None,
+                                            lineno=lineno, source=self.source_name)
+        self.stopped = True
 
     def _live(self):
         return len(self.inflight) - self.stale

@@ -316,3 +316,29 @@ def test_progress_callback_and_tqdm_like(arm):
     bar = Bar()
     arm.stream(MOVES[:7], progress=bar)
     assert bar.n == 7
+
+
+def test_a_fault_during_a_stream_stops_it(table):
+    bot = FakeRobot(queue_slots=4, move_s=0.02)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=1.0) as arm:
+            threading.Timer(0.15, lambda: bot.emit("@fault servo:2 what:overload")).start()
+            with pytest.raises(client.RobotHalted, match="servo fault while streaming: @fault servo:2"):
+                arm.stream(MOVES, source="job.gcode")
+            assert len(bot.executed) < len(MOVES)
+    finally:
+        bot.close()
+
+
+def test_stop_from_another_thread_ends_a_stream(table):
+    bot = FakeRobot(queue_slots=4, move_s=0.02)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=1.0) as arm:
+            threading.Timer(0.15, arm.stop).start()
+            with pytest.raises(client.RobotHalted, match="motion stopped while streaming"):
+                arm.stream(MOVES)
+            assert bot.state == "stopped" and len(bot.executed) < len(MOVES)
+            arm.reset()
+            arm.emergency_stop()  # a single M112 is no stream: its own @stop is expected
+    finally:
+        bot.close()
