@@ -1,5 +1,6 @@
 """`redarm term PORT`: an interactive terminal to the robot, with history, `?`/`!` and events set apart."""
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -9,7 +10,7 @@ from ..client.errors import CommandInvalid, ReplyTimeout, RobotError
 from ..client.framing import Data, Event, Reply
 
 HELP = """type G-code lines (checked against the kernel's table before sending; Tab completes codes)
-  ?          status line now (real-time byte)        !  or Ctrl-C   stop at once (real-time byte)
+  ? or Ctrl-\\  status line now (real-time byte)      ! or Ctrl-C  stop at once (real-time byte)
   /raw LINE  send LINE as it is, unchecked           /log           show every byte line sent and received
   /help      this text                               /quit or Ctrl-D  leave
 replies: `ok` plain, `!! error` in red; events (@...) and lines nobody asked for: `<< `"""
@@ -18,8 +19,9 @@ replies: `ok` plain, `!! error` in red; events (@...) and lines nobody asked for
 def register(sub):
     p = sub.add_parser("term", help="interactive terminal to the robot (history, ?, !, events apart)",
                        description="An interactive terminal: each line is checked against the kernel's "
-                                   "table, sent numbered, and its reply shown; `?` asks for status and "
-                                   "`!` (or Ctrl-C) stops the arm at once. Events print as they come.")
+                                   "table, sent numbered, and its reply shown; `?` (or Ctrl-\\) asks for "
+                                   "status and `!` (or Ctrl-C) stops the arm at once. Events print as they "
+                                   "come, above the line being typed.")
     add_port_options(p)
     p.add_argument("--history", default=os.environ.get("REDARM_HISTORY", str(Path.home() / ".redarm_history")),
                    help="readline history file (default %(default)s)")
@@ -55,6 +57,10 @@ def run(args) -> int:
         if direction == "tx":
             console.show("sent", text)
 
+    old_quit = None
+    if console.interactive and hasattr(signal, "SIGQUIT"):
+        # Ctrl-\ asks for the status at once (like BSD's Ctrl-T), even while the user types
+        old_quit = signal.signal(signal.SIGQUIT, lambda *_: arm.link.realtime("?"))
     console.show("note", f"connected to {args.port} (protocol {arm.table.version}); /help for keys, Ctrl-D leaves")
     try:
         while True:
@@ -116,6 +122,8 @@ def run(args) -> int:
                 console.show("data", data)
             console.show("ok", reply.raw)
     finally:
+        if old_quit is not None:
+            signal.signal(signal.SIGQUIT, old_quit)
         save_history()
         arm.close()
     if console.interactive:

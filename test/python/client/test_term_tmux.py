@@ -90,6 +90,9 @@ def test_term_event_while_typing_keeps_the_line(term, bot):
     screen = term.wait_for("<< @note hello")
     last = [l for l in screen.splitlines() if l.strip()][-1]
     assert last.startswith("redarm> G0 X1")
+    term.keys("C-\\")  # status at once, the typed line kept
+    screen = term.wait_for("<< @status state:idle")
+    assert [l for l in screen.splitlines() if l.strip()][-1].startswith("redarm> G0 X1")
     term.keys(" Y2", "Enter")
     term.wait_for("ok")
     time.sleep(0.2)
