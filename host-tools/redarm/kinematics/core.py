@@ -61,24 +61,37 @@ def within_limits(q, arm: ArmModel = None) -> np.ndarray:
 
 
 def fk(q, arm: ArmModel = None) -> np.ndarray:
-    """Tool pose (x_mm, y_mm, z_mm, phi_rad) for joints q (..., 3|4), by thesis eq. 2.3-2.4."""
+    """Tool pose (x_mm, y_mm, z_mm, phi_rad) for joints q (..., 3|4), by thesis eq. 2.3-2.4.
+
+    Evaluated through the half-angle tangent t = tan(a/2): cos a = 2/(1+t^2) - 1 and
+    sin a = 2t/(1+t^2). numpy's float64 tan is SIMD-vectorised where sin and cos are scalar
+    libm calls, which makes 10^5 poses several times faster at the same double accuracy.
+    """
     arm = arm_or_default(arm)
     q = as_joints(q)
     lead = q.shape[:-1]
     flat = q.reshape(-1, 4)
-    # Cumulative link angles as one contiguous (3|4, N) block: one cos and one sin call over
-    # it and a BLAS product are what make 10^5 poses take a few milliseconds.
     n_links = 4 if arm.link_mm[3] != 0.0 else 3
-    ang = np.empty((n_links, flat.shape[0]))
+    links = arm.link_mm[:n_links]
+    out = np.empty((4, flat.shape[0]))
+    ang = np.empty((n_links, flat.shape[0]))  # cumulative link angles, one contiguous block
     np.copyto(ang[0], flat[:, 0])
     for i in range(1, n_links):
         np.add(ang[i - 1], flat[:, i], out=ang[i])
-    links = arm.link_mm[:n_links]
-    out = np.empty((4, flat.shape[0]))
-    np.dot(links, np.cos(ang), out=out[0])
-    np.dot(links, np.sin(ang), out=out[1])
+    if n_links == 4:
+        np.copyto(out[3], ang[3])
+    else:
+        np.add(ang[2], flat[:, 3], out=out[3])
+    np.multiply(ang, 0.5, out=ang)
+    t = np.tan(ang, out=ang)
+    w = np.multiply(t, t)
+    w += 1.0
+    np.divide(2.0, w, out=w)  # 1 + cos a
+    np.dot(links, w, out=out[0])
+    out[0] -= links.sum()
+    t *= w  # sin a
+    np.dot(links, t, out=out[1])
     out[2] = arm.base_height_mm
-    np.sum(flat, axis=1, out=out[3])
     return out.T.reshape(lead + (4,))
 
 

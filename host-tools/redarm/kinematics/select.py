@@ -40,7 +40,7 @@ def _evaluate(wrist, psi, elbow, ref, phi, allowed, arm):
     return cost, q
 
 
-def nearest(xy, q_ref, types=None, phi_rad=None, arm: ArmModel = None, k_samples: int = 720,
+def nearest(xy, q_ref, types=None, phi_rad=None, arm: ArmModel = None, k_samples: int = 120,
             refine_steps: int = 40) -> Nearest:
     """The solution nearest to q_ref for each target xy (..., 2).
 
