@@ -129,3 +129,12 @@ def plot_service_angle(sa, path, arm) -> None:
 
 
 __all__ = ["plot_zones", "plot_service_angle", "mask_names"]
+
+
+def check_plot_path(path) -> None:
+    """Fail before the work when the PNG cannot be written where asked."""
+    from pathlib import Path
+
+    parent = Path(path).expanduser().resolve().parent
+    if not parent.is_dir():
+        raise RedarmError(f"cannot write plot {path}: directory {parent} does not exist")

@@ -28,6 +28,9 @@ def run(args) -> int:
     if not (math.isfinite(args.x_mm) and math.isfinite(args.y_mm)):
         raise InputError("X and Y must be finite numbers")
     arm = arm_or_default(None)
+    if args.plot:
+        from ..analysis.plots import check_plot_path
+        check_plot_path(args.plot)
     sa = service_angle(args.x_mm, args.y_mm, arm)
     intervals = [{"type": p.type, "from_deg": _deg(p.from_rad), "to_deg": _deg(p.to_rad),
                   "span_deg": _deg(p.to_rad - p.from_rad)} for p in sa.pieces]

@@ -35,6 +35,9 @@ def run(args) -> int:
     if not 8 <= args.samples <= 3600:
         raise InputError(f"--samples must be between 8 and 3600, got {args.samples}")
     arm = arm_or_default(None)
+    if args.plot:
+        from ..analysis.plots import check_plot_path
+        check_plot_path(args.plot)
 
     def bar(chunks):
         return tqdm(chunks, desc="zones", unit="chunk", leave=False, disable=None)

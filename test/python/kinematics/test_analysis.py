@@ -1,0 +1,100 @@
+"""Zones and service angle: properties the thesis states (Fig. 2.6, 2.8, 2.10, 2.11)."""
+import math
+
+import numpy as np
+import pytest
+
+from redarm.analysis.service_angle import service_angle, union_measure_mod_2pi
+from redarm.analysis.zones import zone_map
+from redarm.errors import InputError, UnreachableError
+from redarm.kinematics import TYPE_NAMES, ik_sampled
+
+
+@pytest.fixture(scope="module")
+def zones10():
+    return zone_map(10.0)
+
+
+def test_ten_zones_for_the_thesis_arm(zones10):
+    sets = zones10.type_sets()
+    assert len(sets) == 10
+    assert all(s["thesis_zone"] for s in sets)
+    area = {tuple(s["types"]): s["area_mm2"] for s in sets}
+    # mirror symmetry (theta -> -theta swaps R and L, y -> -y)
+    assert area[("RR",)] == area[("LL",)]
+    assert area[("RL", "RR")] == area[("LL", "LR")]
+
+
+def test_zone_map_agrees_with_sampling_at_single_type_points(zones10):
+    x, y = np.meshgrid(zones10.x_mm, zones10.y_mm)
+    single = np.isin(zones10.mask, [1, 8])
+    pts = np.stack([x[single], y[single]], -1)[::7]
+    counts = ik_sampled(pts, 720).type_counts() > 0
+    assert np.all(counts.sum(axis=1) <= 1)
+
+
+def test_obstacle_removes_configurations():
+    free = zone_map(10.0)
+    blocked = zone_map(10.0, [(195, 90, 80)], k_samples=90)
+    assert blocked.method == "sampled"
+    x, y = np.meshgrid(blocked.x_mm, blocked.y_mm)
+    inside = (np.abs(x - 195) < 40) & (np.abs(y - 90) < 40)  # the boundary is a rounding matter
+    assert np.all(blocked.mask[inside] == 0)
+    for name in TYPE_NAMES:
+        assert blocked.type_summary()[name]["area_mm2"] < free.type_summary()[name]["area_mm2"]
+
+
+def test_bad_resolution():
+    for bad in (0.0, -1.0, float("nan"), 0.01):
+        with pytest.raises(InputError):
+            zone_map(bad)
+
+
+def test_single_type_point_has_one_type():
+    sa = service_angle(0.0, 180.0)  # zone 1: RR only
+    assert {p.type for p in sa.pieces} == {"RR"}
+    assert sa.continuous and sa.total_rad() > 0
+
+
+def test_zone_5_point_is_not_continuous_like_fig_2_11():
+    sa = service_angle(200.0, 100.0)  # RR and LL: two groups, the tool must leave the point
+    assert {p.type for p in sa.pieces} == {"RR", "LL"}
+    assert not sa.continuous and len(sa.groups) == 2
+
+
+def test_zone_6_point_can_be_continuous():
+    sa = service_angle(300.0, -50.0)
+    assert {p.type for p in sa.pieces} == set(TYPE_NAMES)
+    assert sa.continuous
+
+
+def test_service_angle_matches_dense_sampling():
+    k = 3600
+    for xy in [(300.0, -50.0), (200.0, 100.0), (-90.0, 250.0), (100.0, -200.0)]:
+        sa = service_angle(*xy)
+        sol = ik_sampled(np.array(xy), k)
+        psi = np.broadcast_to(sol.psi_rad[:, None], sol.valid.shape)[sol.valid]
+        measure = len(np.unique(np.round(psi, 9))) * 2 * np.pi / (k - 1)
+        assert abs(measure - sa.total_rad()) < 4 * 2 * np.pi / (k - 1) * max(1, len(sa.pieces))
+
+
+def test_tool_intervals_add_theta4_limits():
+    sa = service_angle(100.0, -200.0)  # LL only, psi in [-149.75, -115.49] deg
+    (lo, hi, names), = sa.tool_intervals()
+    assert names == ["LL"]
+    assert math.isclose(lo, sa.pieces[0].from_rad - math.pi / 2)
+    assert math.isclose(hi, sa.pieces[0].to_rad + math.pi / 2)
+
+
+def test_unreachable_and_bad_points():
+    with pytest.raises(UnreachableError):
+        service_angle(500.0, 0.0)
+    with pytest.raises(UnreachableError):
+        service_angle(0.0, 0.0)  # inside the annulus but beyond theta2's limit
+    with pytest.raises(InputError):
+        service_angle(float("nan"), 0.0)
+
+
+def test_union_measure_wraps():
+    assert math.isclose(union_measure_mod_2pi([(-0.5, 0.5), (2 * math.pi - 0.7, 2 * math.pi + 0.1)]), 1.2)
+    assert math.isclose(union_measure_mod_2pi([(0, 7.0)]), 2 * math.pi)

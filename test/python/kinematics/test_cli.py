@@ -1,0 +1,81 @@
+"""The zones, service-angle and bench commands through main() and one real subprocess."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+from redarm.cli import main
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_zones_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "zones.png"
+    code, out, _ = _run(capsys, "zones", "--json", "--resolution", "10", "--plot", str(png))
+    assert code == 0
+    data = json.loads(out)
+    assert data["zone_count"] == len(data["type_sets"]) == 10
+    assert all(s["types"] == sorted(s["types"]) and s["area_mm2"] > 0 for s in data["type_sets"])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_zones_with_obstacle(capsys):
+    code, out, _ = _run(capsys, "zones", "--json", "--resolution", "15", "--samples", "60", "--obstacle", "195,90,80")
+    assert code == 0
+    data = json.loads(out)
+    assert data["method"] == "sampled" and data["obstacles"] == [{"cx_mm": 195.0, "cy_mm": 90.0, "side_mm": 80.0}]
+
+
+def test_service_angle_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "sa.png"
+    code, out, _ = _run(capsys, "service-angle", "200", "100", "--json", "--plot", str(png))
+    assert code == 0
+    data = json.loads(out)
+    assert {i["type"] for i in data["intervals"]} == {"RR", "LL"}
+    assert data["continuous"] is False
+    assert data["total_deg"] == pytest.approx(sum(i["to_deg"] - i["from_deg"] for i in data["intervals"]), abs=1e-5)
+    assert all(t["to_deg"] > t["from_deg"] for t in data["tool_intervals"])
+    assert png.stat().st_size > 10_000
+
+
+def test_service_angle_negative_coordinates(capsys):
+    code, out, _ = _run(capsys, "service-angle", "100", "-200", "--json")
+    assert code == 0 and json.loads(out)["types"] == ["LL"]
+
+
+@pytest.mark.parametrize("argv", [
+    ["service-angle", "nan", "0"], ["service-angle", "inf", "0"], ["service-angle", "1000", "0"],
+    ["service-angle", "0", "0"], ["zones", "--resolution", "0"], ["zones", "--resolution", "nan"],
+    ["zones", "--obstacle", "1,2"], ["zones", "--samples", "2", "--obstacle", "1,2,3"],
+    ["bench", "no_such_benchmark"],
+])
+def test_bad_input_is_one_line_and_exit_2(capsys, argv):
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_bad_plot_path_is_one_line(capsys):
+    code, _, err = _run(capsys, "service-angle", "200", "100", "--plot", "/nonexistent/dir/sa.png")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_bench_list_and_quick_fk(capsys):
+    code, out, _ = _run(capsys, "bench", "--list")
+    assert code == 0 and "fk_numpy" in out and "ik_round_trip" in out
+    code, out, _ = _run(capsys, "bench", "--quick", "--json", "fk_numpy")
+    fig = json.loads(out)["benchmarks"]["fk_numpy"]
+    assert code == 0 and fig["max_diff_vs_plain_mm"] < 1e-9
+
+
+def test_subprocess_error_has_no_trace():
+    proc = subprocess.run([sys.executable, "-m", "redarm", "service-angle", "nan", "1"], capture_output=True,
+                          text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT / "host-tools")}, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("redarm service-angle:") and "Traceback" not in proc.stderr
