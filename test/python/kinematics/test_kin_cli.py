@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT
+from redarm.paths import REPO_ROOT as ROOT
 from redarm.cli import main
 
 

@@ -4,7 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from redarm.paths import REPO_ROOT as ROOT
 from redarm.arm import default_arm
 from redarm.kinematics import TYPE_NAMES, fk, ik_sampled, jacobian, joint_points, manipulability, psi_intervals
 
