@@ -47,9 +47,14 @@ def boundary_psi(wrist, arm: ArmModel) -> np.ndarray:
     for c in _unique([0.0, np.pi, lo[2], hi[2]]):
         rho = np.sqrt(max(l2 * l2 + l3 * l3 + 2 * l2 * l3 * np.cos(c), 0.0))
         e_pts, e_ok = intersect(origin, l1, wrist, rho)
-        for j in range(2):
-            pts, ok = intersect(e_pts[..., j, :], l2, wrist, l3)
-            cands.append(psi_of_wrist(wrist, pts, ok & e_ok[..., j, None]))
+        # With theta3 = c, link 2 leaves the elbow at beta = atan2(l3 sin c, l2 + l3 cos c)
+        # from the elbow-to-target line. Taken directly, not as a second circle cut: at c = 0
+        # those circles only touch and the cut would lose half the digits.
+        beta = np.arctan2(l3 * np.sin(c), l2 + l3 * np.cos(c))
+        to_target = wrist[..., None, :] - e_pts
+        alpha = np.arctan2(to_target[..., 1], to_target[..., 0]) - beta
+        w_pts = e_pts + l2 * np.stack([np.cos(alpha), np.sin(alpha)], axis=-1)
+        cands.append(psi_of_wrist(wrist, w_pts, e_ok & (rho > 0)))
     return np.concatenate(cands, axis=-1)
 
 

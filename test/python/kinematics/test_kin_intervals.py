@@ -73,3 +73,27 @@ def test_bad_input():
         psi_intervals([np.nan, 1.0])
     with pytest.raises(InputError):
         psi_intervals([1.0])
+
+
+def test_every_interval_end_is_an_active_constraint_to_1e_9():
+    """Closed form means the ends are exact: at each end a joint sits on a limit or at 0."""
+    from redarm.kinematics import ik_at
+
+    targets = _targets()
+    sets = psi_intervals(targets)
+    checked = 0
+    for i in range(len(targets)):
+        for t, elbow, lo, hi in sets.arcs(i):
+            for end in (lo, hi):
+                if abs(abs(end) - np.pi) < 1e-12:
+                    continue  # the cut at +-pi, not a boundary
+                q, _ = ik_at(targets[i], np.array(end), reach_slack=1e-9)
+                th = q[elbow, :3]
+                gap = min(np.min(np.abs(th - np.pi / 2)), np.min(np.abs(th + np.pi / 2)), np.min(np.abs(th)))
+                # theta2 = 0 is the reach circle |W| = l1 + l2, where theta2 itself is only
+                # sqrt-conditioned: measure that boundary in mm
+                wrist = targets[i] - 100.0 * np.array([np.cos(end), np.sin(end)])
+                gap = min(gap, abs(np.hypot(*wrist) - 250.0), abs(np.hypot(*wrist) - 50.0))
+                assert gap < 1e-9, (targets[i], TYPE_NAMES[t], end, np.degrees(th))
+                checked += 1
+    assert checked > 100
