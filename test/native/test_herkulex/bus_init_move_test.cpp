@@ -47,6 +47,24 @@ TEST_F(BusFixture, InitReportsAMissingServo) {
   EXPECT_EQ(bus.servo(0).fault, HxError::Ok);  // the others are fine
 }
 
+TEST_F(BusFixture, TorqueOffWorksAfterAFailedInitAndPreemptsASequence) {
+  model.servo(2)->set_disconnected(true);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  ASSERT_FALSE(bus.ready());
+  EXPECT_EQ(bus.set_torque(Torque::On, us()), HxError::NotReady);
+  ASSERT_EQ(bus.set_torque(Torque::Free, us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(model.servo(1)->torque(), 0x00);
+  model.servo(2)->set_disconnected(false);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  run(0.001);
+  ASSERT_TRUE(bus.busy());
+  ASSERT_EQ(bus.set_torque(Torque::Free, us()), HxError::Ok);  // no Busy for letting go
+  wait_idle();
+  for (int id = 1; id <= 4; ++id) EXPECT_EQ(model.servo(id)->torque(), 0x00) << id;
+}
+
 TEST_F(BusFixture, SynchronisedMoveIsOneBroadcastSJog) {
   init_torque_on();
   const size_t before = link.frames.size();

@@ -80,6 +80,7 @@ uint8_t Servo::status_detail() const {
 
 double Servo::on_byte(uint8_t b, double t_s, std::vector<uint8_t>* reply) {
   advance(t_s);
+  if (t_s < last_t_) t_s = last_t_;  // time never runs backwards for a servo
   if (disconnected_ || t_s < deaf_until_) return -1;
   rx_last_t_ = t_s;
   switch (rx_len_) {

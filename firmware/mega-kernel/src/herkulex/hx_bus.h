@@ -115,7 +115,9 @@ class Bus {
   // Sequences (start now, finish in update()); Ok = accepted, Busy if one is running.
   // init: per servo ACK policy 1, clear status, torque = cfg.init_torque, read range + status.
   HxError start_init(uint32_t now_us);
-  HxError set_torque(Torque t, uint32_t now_us);  // every servo, verified by reading back
+  // Every servo, verified by reading RAM 52 back. Free/Brake work before init and pre-empt a
+  // running sequence; On needs a completed init and no latched fault.
+  HxError set_torque(Torque t, uint32_t now_us);
   HxError clear(uint32_t now_us);  // clear status on every servo and the latched faults
   HxError read_register(uint8_t joint, Memory m, uint8_t addr, uint8_t len, uint32_t now_us);
   HxError write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t* bytes,

@@ -45,9 +45,18 @@ HxError Bus::start_init(uint32_t now_us) {
 }
 
 HxError Bus::set_torque(Torque t, uint32_t now_us) {
-  if (!ready_) return HxError::NotReady;
-  if (op_ != kOpNone) return HxError::Busy;
-  if (t == Torque::On && faulted()) return HxError::Faulted;
+  if (t == Torque::On) {
+    if (!ready_) return HxError::NotReady;
+    if (op_ != kOpNone) return HxError::Busy;
+    if (faulted()) return HxError::Faulted;
+  } else if (op_ != kOpNone) {
+    // Letting go is always allowed (M18, a fault handler): it pre-empts a running sequence.
+    if (waiting_ && unit_ == kUnitOp) {
+      waiting_ = false;
+      unit_ = kUnitNone;
+    }
+    op_ = kOpNone;
+  }
   op_torque_ = (uint8_t)t;
   if (t != Torque::On) torque_ = (uint8_t)t;  // refuse moves from now on, not after the check
   return start_op(kOpTorque, now_us);
