@@ -66,7 +66,11 @@ class SimProcess:
         try:
             self.info = json.loads(line)
         except json.JSONDecodeError as exc:
-            self.proc.wait(5)
+            try:
+                self.proc.wait(5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
             why = (self.proc.stderr.read() or line or "no output").strip().splitlines()
             self.stop()
             message = why[-1].removeprefix("redarm-sim: ") if why else "no output"

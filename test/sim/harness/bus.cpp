@@ -4,12 +4,59 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "servo_stub.h"
 #include "sim.h"
+
+#if VR_HAVE_HERKULEX_MODEL
+#include "herkulex_model.h"
+#include <string>
+#include <vector>
+#else
+#include "servo_stub.h"
+#endif
 
 namespace vr {
 
-static StubServoBus* g_bus = nullptr;
+#if VR_HAVE_HERKULEX_MODEL
+// The herkulex area's DRS-0101 models: bytes are handed over when complete on the wire.
+class ModelBus {
+ public:
+  ModelBus(const uint8_t* ids, int n) : bus_(std::vector<uint8_t>(ids, ids + n)) {}
+  void receive(uint8_t b, double t_s) { bus_.on_mcu_byte(b, t_s + bus_.byte_time_s()); }
+  int take_reply(double t_s, uint8_t* out, int max) {
+    // a byte whose start bit is due now enters the UART pacer, which spaces the frames
+    return bus_.take_reply(t_s + bus_.byte_time_s(), out, max);
+  }
+  void advance(double t_s) { bus_.advance(t_s); }
+  int count() const { return bus_.count(); }
+  uint8_t id(int i) const { return bus_.id(i); }
+  double angle_deg(int i) const { return bus_.angle_deg(i); }
+  bool inject(int i, const char* what, double arg, char* msg, int len) {
+    return bus_.inject(i, what, arg, g_sim.t_s(), msg, len);
+  }
+  bool spec(const char* text, char* msg, int len) {
+    std::string err;
+    if (bus_.apply_fault(text, g_sim.t_s(), &err)) return true;
+    snprintf(msg, len, "%s", err.c_str());
+    return false;
+  }
+  static const char* name() { return "herkulex_model"; }
+
+ private:
+  hxmodel::BusModel bus_;
+};
+#else
+class ModelBus : public StubServoBus {
+ public:
+  using StubServoBus::StubServoBus;
+  bool spec(const char*, char* msg, int len) {
+    snprintf(msg, len, "fault specs need the herkulex models (test/sim/models/)");
+    return false;
+  }
+  static const char* name() { return "stub"; }
+};
+#endif
+
+static ModelBus* g_bus = nullptr;
 static double g_reported[8];
 static bool g_have_report = false;
 static uint64_t g_next_joint_cycle = 0;
@@ -38,7 +85,8 @@ bool bus_setup(Sim& s, const char* ids, char* err, int errlen) {
     snprintf(err, errlen, "empty servo id list");
     return false;
   }
-  g_bus = new StubServoBus(list, n);
+  g_bus = new ModelBus(list, n);
+  if (s.opt.verbose) log_line("servo bus: %d servos (%s)", n, ModelBus::name());
   return true;
 }
 
@@ -79,10 +127,18 @@ void bus_tick(Sim& s) {
 void bus_after_reset(Sim& s) { g_next_joint_cycle = s.avr->cycle; }
 
 bool bus_command(Sim& s, const char* cmd, char* msg, int msglen) {
+  if (!strncmp(cmd, "fault ", 6)) {  // the model's own spec grammar (docs/herkulex.md)
+    if (!g_bus->spec(cmd + 6, msg, msglen)) return false;
+    trace_event("fault", "\"spec\":\"%s\"", cmd + 6);
+    log_line("t=%.4f s: fault injected: %s", s.t_s(), cmd + 6);
+    snprintf(msg, msglen, "%s", cmd + 6);
+    return true;
+  }
   char what[32] = "", argtext[32] = "";
   int id = -1;
   if (sscanf(cmd, "servo %d %31s %31s", &id, what, argtext) < 2) {
-    snprintf(msg, msglen, "want: servo ID silent|corrupt RATE|overload|overheat|push DEG|clear");
+    snprintf(msg, msglen, "want: servo ID silent|corrupt RATE|overload|overheat|push DEG|clear ..., "
+             "or fault SPEC");
     return false;
   }
   int index = -1;
@@ -93,15 +149,17 @@ bool bus_command(Sim& s, const char* cmd, char* msg, int msglen) {
     return false;
   }
   double arg = 1;
-  if (!strcmp(what, "silent")) arg = strcmp(argtext, "off") == 0 ? 0 : 1;
+  if (!strcmp(what, "silent") || !strcmp(what, "disconnect"))
+    arg = strcmp(argtext, "off") == 0 ? 0 : 1;
   else if (!strcmp(what, "corrupt")) arg = argtext[0] ? atof(argtext) : 1.0;
-  else if (!strcmp(what, "push")) arg = atof(argtext);
+  else if (!strcmp(what, "push") || !strcmp(what, "junk")) arg = strtod(argtext, nullptr);
   if (!strcmp(what, "corrupt") && (arg < 0 || arg > 1)) {
     snprintf(msg, msglen, "corrupt RATE is a fraction 0..1");
     return false;
   }
   if (!g_bus->inject(index, what, arg, msg, msglen)) {
-    snprintf(msg, msglen, "unknown fault '%s' (silent, corrupt, overload, overheat, push, clear)",
+    snprintf(msg, msglen, "unknown fault '%s' (silent, corrupt, overload, overheat, voltage, driver, "
+             "push, disconnect, junk, clear)",
              what);
     return false;
   }

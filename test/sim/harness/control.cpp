@@ -149,7 +149,8 @@ void control_host_io(Sim& s) {
 
 bool run_command(Sim& s, const char* cmd, char* reply, int replylen) {
   while (*cmd == ' ') cmd++;
-  if (!strncmp(cmd, "servo ", 6)) return bus_command(s, cmd, reply, replylen);
+  if (!strncmp(cmd, "servo ", 6) || !strncmp(cmd, "fault ", 6))
+    return bus_command(s, cmd, reply, replylen);
   if (!strncmp(cmd, "at ", 3)) {
     if (!control_schedule(s, cmd + 3, reply, replylen)) return false;
     snprintf(reply, replylen, "scheduled");

@@ -32,6 +32,12 @@ static double wall_s() {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+static double cpu_s() {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 void log_line(const char* fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
@@ -45,12 +51,14 @@ void request_reset(const char* cause) { g_sim.pending_reset_cause = cause; }
 void request_quit() { g_quit = 1; }
 
 void stats_json(char* out, int len) {
-  double wall = wall_s() - g_wall0, sim = g_sim.t_s();
+  double wall = wall_s() - g_wall0, sim = g_sim.t_s(), cpu = cpu_s();
   snprintf(out, len,
            "{\"ok\":true,\"t_s\":%.7f,\"cycles\":%llu,\"wall_s\":%.3f,\"speed\":%.3f,"
+           "\"cpu_s\":%.3f,\"speed_cpu\":%.3f,"
            "\"idle_fraction\":%.4f,\"resets\":%llu,\"min_sp\":%u,\"usb_rx\":%llu,\"usb_tx\":%llu,"
            "\"wifi_rx\":%llu,\"wifi_tx\":%llu,\"bus_rx\":%llu,\"bus_tx\":%llu,\"state\":%d}",
-           sim, (unsigned long long)g_sim.avr->cycle, wall, wall > 0 ? sim / wall : 0,
+           sim, (unsigned long long)g_sim.avr->cycle, wall, wall > 0 ? sim / wall : 0, cpu,
+           cpu > 0 ? sim / cpu : 0,
            g_sim.avr->cycle ? (double)g_sim.idle_cycles / g_sim.avr->cycle : 0,
            (unsigned long long)g_sim.resets, profile_min_sp(),
            (unsigned long long)g_sim.usb.rx_bytes, (unsigned long long)g_sim.usb.tx_bytes,
@@ -79,7 +87,15 @@ static void on_sleep(avr_t* avr, avr_cycle_count_t how_long) {
   if (avr->gdb && g_core_sleep) g_core_sleep(avr, how_long);
 }
 
-static void on_signal(int) { g_quit = 1; }
+static void on_signal(int) {
+  g_quit = 1;
+  if (g_sim.avr && g_sim.avr->gdb) {
+    // simavr may be blocked in accept() waiting for gdb to come back (and sleeps 5 s when that
+    // is interrupted): leave at once, cleaning up only with async-signal-safe calls
+    if (g_sim.opt.control) unlink(g_sim.opt.control);
+    _exit(0);
+  }
+}
 
 static int usage(const char* why) {
   if (why) fprintf(stderr, "redarm-sim: %s\n", why);
@@ -341,17 +357,16 @@ int main(int argc, char** argv) {
   }
   pins_setup(s);
   eeprom_io(s.avr, false);
-  if (s.opt.gdb_port) {
-    s.avr->gdb_port = s.opt.gdb_port;
-    if (s.opt.gdb_wait) s.avr->state = cpu_Stopped;
-    avr_gdb_init(s.avr);
-  }
   make_link(s.opt.link_usb, s.usb.pty_path);
   make_link(s.opt.link_wifi, s.wifi.pty_path);
   signal(SIGPIPE, SIG_IGN);
-  signal(SIGTERM, on_signal);
-  signal(SIGINT, on_signal);
-  signal(SIGHUP, on_signal);
+  // no SA_RESTART: a signal must break simavr's blocking accept() when gdb has detached
+  struct sigaction sa;
+  memset(&sa, 0, sizeof(sa));
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
 
   printf("{\"usb\":\"%s\",\"wifi\":\"%s\",\"trace\":%s%s%s,\"control\":%s%s%s,\"gdb\":%d,"
          "\"elf\":\"%s\",\"fast\":%s,\"pid\":%d}\n",
@@ -360,6 +375,12 @@ int main(int argc, char** argv) {
          s.opt.control ? "\"" : "", s.opt.gdb_port, s.opt.elf, s.opt.fast ? "true" : "false",
          (int)getpid());
   fflush(stdout);
+  dup2(2, 1);  // the JSON line is the only thing on stdout; libsimavr's chatter goes to stderr
+  if (s.opt.gdb_port) {
+    s.avr->gdb_port = s.opt.gdb_port;
+    if (s.opt.gdb_wait) s.avr->state = cpu_Stopped;
+    avr_gdb_init(s.avr);
+  }
   trace_event("boot", "\"elf\":\"%s\",\"fast\":%s", s.opt.elf, s.opt.fast ? "true" : "false");
   g_wall0 = wall_s();
   run(s);
@@ -370,8 +391,10 @@ int main(int argc, char** argv) {
   trace_close();
   eeprom_io(s.avr, true);
   double wall = wall_s() - g_wall0;
-  log_line("ran %.3f s simulated in %.3f s (%.2fx real time), MCU asleep %.1f%%, %llu reset(s)",
-           s.t_s(), wall, wall > 0 ? s.t_s() / wall : 0,
+  double cpu = cpu_s();
+  log_line("ran %.3f s simulated in %.3f s (%.2fx real time; %.2fx per CPU second), "
+           "MCU asleep %.1f%%, %llu reset(s)",
+           s.t_s(), wall, wall > 0 ? s.t_s() / wall : 0, cpu > 0 ? s.t_s() / cpu : 0,
            s.avr->cycle ? 100.0 * s.idle_cycles / s.avr->cycle : 0.0,
            (unsigned long long)s.resets);
   pins_report();
