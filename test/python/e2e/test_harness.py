@@ -99,7 +99,6 @@ def test_stack_watermark(probe):
                                             ("wdt", None, "watchdog")])
 def test_survives_crash_halt_watchdog(probe, cmd, kind, cause):
     usb = Port(probe.usb)
-    usb.read_until(lambda l: l.startswith("@boot"), timeout_s=5)
     usb.send(cmd)
     reset = probe.trace.wait_for(lambda e: e["kind"] == "reset", timeout_s=10)
     assert reset and reset["cause"] == cause
