@@ -133,14 +133,18 @@ class Link:
                     base += float(word[1:])
         return base
 
-    def handshake(self, connect_timeout_s=5.0, attempt_s=0.6):
-        """`M110 N0` until the kernel answers: proves it is there and sets the line numbers."""
+    def handshake(self, connect_timeout_s=5.0, attempt_s=0.6, boot_wait_s=0.0):
+        """`M110 N0` until the kernel answers: proves it is there and sets the line numbers.
+        `boot_wait_s`: first give a board that resets on open (a Mega on USB) that long to say
+        `@boot`, so the first lines do not land in its bootloader."""
         deadline = time.monotonic() + connect_timeout_s
         noise = 0
         with self._lock:
             self._drain()
             self._busy = True
             try:
+                if boot_wait_s > 0:
+                    self._await_boot(min(boot_wait_s, connect_timeout_s))
                 while True:
                     boots = self.boot_seen
                     self.write_line("M110 N0" if self.numbered else "M115")
@@ -161,6 +165,19 @@ class Link:
                                             timeout_s=connect_timeout_s)
             finally:
                 self._busy = False
+
+    def _await_boot(self, timeout_s):
+        end = time.monotonic() + timeout_s
+        while (left := end - time.monotonic()) > 0:
+            try:
+                item = self._inbox.get(timeout=left)
+            except queue.Empty:
+                return
+            if isinstance(item, Closed):
+                self._inbox.put(item)
+                return
+            if isinstance(item, Event) and item.kind == "boot":
+                return
 
     def _await_reply(self, timeout_s):
         """The next final reply within timeout_s (None if none) and how many other lines came."""

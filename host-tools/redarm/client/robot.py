@@ -1,6 +1,8 @@
 """The robot for scripts: `with connect(port) as arm: arm.move_to(...)`, one method per action."""
 import math
+import os
 import queue
+import re
 
 from ..errors import RedarmError
 from .errors import CommandInvalid, RobotError
@@ -13,6 +15,17 @@ from .table import Table
 from .transport import DEFAULT_BAUD, Transport
 
 SOLUTION_TYPES = ("RR", "RL", "LR", "LL")
+BOOT_WAIT_S = 2.5  # a Mega resets when its USB port opens; its bootloader waits about 1.5 s
+_USB_SERIAL_RE = re.compile(r"^/dev/(tty(ACM|USB)\d+|serial/.+|cu\..+)$|^COM\d+$")
+
+
+def _resets_on_open(port):
+    """A real USB serial device (DTR resets the board); ptys and sockets do not."""
+    try:
+        real = os.path.realpath(port)
+    except (OSError, ValueError):
+        real = port
+    return bool(_USB_SERIAL_RE.match(port) or _USB_SERIAL_RE.match(real))
 
 
 def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None, numbered=True,
@@ -29,7 +42,8 @@ def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None,
         arm = Arm(link)
         if on_event:
             arm.on_event(on_event)
-        reply = link.handshake(connect_timeout_s=connect_timeout_s)
+        reply = link.handshake(connect_timeout_s=connect_timeout_s,
+                               boot_wait_s=BOOT_WAIT_S if _resets_on_open(port) else 0.0)
         if not reply.ok:
             raise RobotError(reply.code, table.error_name(reply.code),
                              reply.text or table.error_text(reply.code), line="M110 N0")

@@ -12,7 +12,7 @@ from .transport import Closed
 
 FALLBACK_WINDOW = 2      # lines in flight when the kernel reports no free slots
 MAX_WINDOW = 16
-DEFAULT_RX_BYTES = 64    # the Arduino core's receive ring, unless the table says otherwise
+DEFAULT_RX_BYTES = 128   # half the kernel's 256-byte receive ring, unless the table says otherwise
 QUIET_S = 0.25           # after a resend request: how long silence means the rest was lost
 POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often, backing off to this
 MAX_PROBES = 3           # timeouts on one line before giving up (each re-sends it)
@@ -129,12 +129,11 @@ class Exchange:
             except queue.Empty:
                 now = time.monotonic()
                 if self.stale:
-                    for _ in range(self.stale):  # merged or swallowed lines: no reply will come
-                        self.inflight.popleft()
-                    self.stale = 0
+                    self._end_drain()  # lines lost or glued together: no reply will come
                 elif self.inflight:
                     self._on_timeout()
                     last_progress = time.monotonic()
+                    quiet_until = last_progress + self.quiet_s
                 elif poll and now - last_progress >= self.link.timeout_s:
                     raise ReplyTimeout(f"the kernel reports a full queue and no @status came for "
                                        f"{self.link.timeout_s:g} s", line="?", timeout_s=self.link.timeout_s)
@@ -186,6 +185,9 @@ class Exchange:
             if live >= self.max_window:
                 return
             idx = self.send_ptr
+            if self.done[idx]:  # acknowledged while its neighbours were being sent again
+                self.send_ptr += 1
+                continue
             if live and (self.barrier[idx] or self.barrier[self.inflight[-1].idx]):
                 return
             if self.num[idx] is None:
@@ -202,6 +204,12 @@ class Exchange:
                 self.credit -= 1
 
     # -- replies -----------------------------------------------------------------------------
+    # Every line gets exactly one reply, in order, so replies are matched to transmissions
+    # first in, first out. When that order can no longer be trusted (a resend request, a
+    # timeout) the lines in flight become "stale": nothing new is sent until each has been
+    # answered or the link has been quiet for quiet_s (lines lost or glued together get no
+    # reply); then sending resumes from the first line not yet acknowledged. `ok N:<n>` (M2304)
+    # names its line, so acknowledgements stay exact even then.
     def _on_reply(self, reply: Reply):
         if not self.inflight:
             self.link._publish(reply)  # a late reply to an earlier exchange: shown, not used
@@ -209,18 +217,18 @@ class Exchange:
         tx = self.inflight.popleft()
         if self.stale:
             self.stale -= 1
-            if not reply.ok and reply.resend is None and not self.done[tx.idx]:
-                self._finish(tx.idx, reply)  # it ran and failed: the re-send will be refused
-            self.data = []
+            self._on_stale_reply(tx, reply)
+            if not self.stale:
+                self._end_drain()
             return
         if reply.resend is not None and self.link.numbered:
             self.data = []
-            self._rewind(reply.resend, drain=True)
+            self._rewind(reply.resend)
             return
         if self.link.numbered and not reply.ok and \
                 self.link.table.error_name(reply.code) in TRANSPORT_ERRORS:
             self.data = []
-            self._rewind(self.num[tx.idx], drain=True)
+            self._rewind(self.num[tx.idx])
             return
         if reply.ok and self.link.numbered and reply.tokens.get("N"):
             tx = self._match_ack(tx, reply)
@@ -228,19 +236,51 @@ class Exchange:
                 return
         self._finish(tx.idx, reply)
 
+    def _on_stale_reply(self, tx, reply):
+        self.data, data = [], self.data
+        if reply.resend is not None:
+            self._accepted_below(reply.resend)
+            return
+        if reply.ok:
+            n_ack = _int(reply.tokens.get("N")) if self.link.numbered else None
+            idx = self._index_or_none(n_ack) if n_ack is not None else tx.idx
+            if idx is not None and not self.done[idx]:
+                reply.data = data
+                if self.num[idx] is not None:
+                    self._accepted_below(self.num[idx])
+                self._finish(idx, reply)
+            return
+        if self.link.table.error_name(reply.code) not in TRANSPORT_ERRORS and not self.done[tx.idx]:
+            reply.data = data
+            self._finish(tx.idx, reply)  # it ran and failed: that stands
+
+    def _end_drain(self):
+        self.inflight.clear()
+        self.stale = 0
+        first = next((i for i in range(self.send_ptr) if not self.done[i]), self.send_ptr)
+        self.send_ptr = first
+
+    def _accepted_below(self, n):
+        """The kernel has every line numbered below n: those whose reply was lost are done."""
+        for i, v in enumerate(self.num):
+            if v is not None and v < n and not self.done[i]:
+                self.done[i] = True
+                self.result.acked += 1
+                self.result.lost_replies += 1
+
     def _match_ack(self, tx, reply):
         """`ok N:<last line>` names the line it answers: replies lost on the way back show up
         as a number beyond the front line, a late reply as one before it."""
-        try:
-            n_ack = int(reply.tokens["N"])
-        except ValueError:
+        n_ack = _int(reply.tokens["N"])
+        if n_ack is None:
             return tx
         while self.num[tx.idx] < n_ack and self.inflight:
-            self.done[tx.idx] = True  # the kernel took it; its reply was lost
-            self.result.acked += 1
-            self.result.lost_replies += 1
+            if not self.done[tx.idx]:
+                self.done[tx.idx] = True  # the kernel took it; its reply was lost
+                self.result.acked += 1
+                self.result.lost_replies += 1
             tx = self.inflight.popleft()
-        if self.num[tx.idx] > n_ack:
+        if self.num[tx.idx] != n_ack or self.done[tx.idx]:
             self.inflight.appendleft(tx)
             self.link._publish(reply)  # a late reply to a line already settled
             return None
@@ -269,30 +309,36 @@ class Exchange:
             if self.halt_on_error:
                 self.link.realtime("!")
 
-    def _rewind(self, n, drain):
+    def _rewind(self, n):
+        """The kernel wants line n next: everything before it arrived; after the lines in
+        flight have drained, send again from n."""
         idx = self._index_of(n)
         count = self.resends_at.get(n, 0) + 1
         self.resends_at[n] = count
         if count > MAX_RESENDS_PER_LINE:
-            raise ProtocolViolation(f"the kernel refused line {n} (`{self.cmds[idx]}`) {count - 1} times; "
-                                    "the link is too noisy or the kernel's numbering is off")
-        for i in range(len(self.cmds)):
-            if i < idx and self.num[i] is not None and not self.done[i]:
-                self.done[i] = True  # the kernel has it: its reply was lost on the way back
-                self.result.acked += 1
-                self.result.lost_replies += 1
-            elif i >= idx and self.done[i] and self.replies[i] is None:
-                self.done[i] = False
+            raise ProtocolViolation(f"the kernel refused line {n} (`{self.cmds[min(idx, len(self.cmds) - 1)]}`) "
+                                    f"{count - 1} times; the link is too noisy or the kernel's numbering is off")
+        self._accepted_below(n)
+        for i in range(idx, len(self.cmds)):
+            if self.done[i] and self.replies[i] is None:
+                self.done[i] = False  # assumed lost-reply, but the kernel says it never took it
+                self.result.acked -= 1
+                self.result.lost_replies -= 1
         if self.credit is not None:  # refused lines took no slot
-            self.credit += len(self.inflight) + (1 if drain else 0)
+            self.credit += len(self.inflight) + 1
         self.send_ptr = idx
         self.epoch += 1
         self.result.resends += 1
-        if drain:
-            self.stale = len(self.inflight)
-        else:
-            self.inflight.clear()
-            self.stale = 0
+        self.stale = len(self.inflight)
+        if not self.stale:
+            self._end_drain()
+
+    def _index_or_none(self, n):
+        first = self.num[0]
+        if first is None or n is None or not first <= n < first + len(self.cmds):
+            return None
+        idx = n - first
+        return idx if self.num[idx] == n else None
 
     def _index_of(self, n):
         first = self.num[0]
@@ -311,11 +357,15 @@ class Exchange:
                                 f"(lines {first}..{sent[-1] if sent else first})")
 
     def _on_timeout(self):
+        """No reply in time: maybe slow, maybe lost. Drain what is in flight (quietly), then
+        send again from the first line not acknowledged; the kernel's numbering refuses a
+        line it already has and names the one it wants."""
         tx = self.inflight[0]
         if self.link.numbered and self.probes < MAX_PROBES:
             self.probes += 1
             self.result.timeouts += 1
-            self._rewind(self.num[tx.idx], drain=False)
+            self.epoch += 1
+            self.stale = len(self.inflight)
             return
         t = self.timeouts_s[tx.idx]
         lineno = self.sources[tx.idx] if self.sources else None
@@ -338,3 +388,10 @@ class Exchange:
 def _is_barrier(table, text):
     command = table.commands.get(text.split()[0])
     return bool(command and BARRIER_FLAGS & {str(f).lower() for f in command.flags})
+
+
+def _int(value):
+    try:
+        return int(value)
+    except (TypeError, ValueError):
+        return None

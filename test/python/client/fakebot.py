@@ -42,6 +42,7 @@ class FakeRobot:
         self.bogus_resend = None      # answer the next numbered line with resend:<this>
         self.blocked = 0              # G0/G1 that came with the queue full (flow control failed)
         self.executed = []
+        self.transcript = []  # ("line", text, None) / ("reply", text, dropped), in order
         self.received = []
         self.state = "idle"
         self.pose = {"X": 200.0, "Y": 0.0, "Z": 30.0, "R": 0.0, "A": 0.0, "B": 0.0, "C": 0.0, "D": 0.0}
@@ -159,6 +160,7 @@ class FakeRobot:
                     self._glue = line  # the newline was lost: the next line sticks to this one
                     continue
                 if idx in self.drop_in:
+                    self.transcript.append(("dropped", line, None))
                     continue
                 if idx in self.corrupt_in and line:
                     mid = len(line) // 2
@@ -182,6 +184,7 @@ class FakeRobot:
             time.sleep(self.reply_delay_s)
         if self.chatter:
             self.emit(self.status_line())
+        self.transcript.append(("reply", line, idx in self.drop_reply))
         if idx not in self.drop_reply:
             self.emit(line)
 
@@ -209,6 +212,7 @@ class FakeRobot:
             if line is None:
                 return
             self.received.append(line)
+            self.transcript.append(("line", line, None))
             if self.silent:
                 continue
             self._handle(line)

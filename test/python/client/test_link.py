@@ -212,14 +212,14 @@ def test_keepalive_extends_the_timeout(table):
 
 
 def test_wait_without_keepalive_times_out(table):
-    bot = FakeRobot(move_s=0.8)
+    bot = FakeRobot(move_s=1.6)  # longer than 4 tries of 0.1 s plus their quiet drains
     try:
         with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1, wait_timeout_s=0.1) as arm:
             arm.move_to(100, 0)
             t0 = time.monotonic()
             with pytest.raises(ReplyTimeout, match="no reply to `M400` within 0.1 s"):
                 arm.wait()
-            assert time.monotonic() - t0 < 1.5
+            assert time.monotonic() - t0 < 1.6
     finally:
         bot.close()
 
@@ -340,5 +340,16 @@ def test_stop_from_another_thread_ends_a_stream(table):
             assert bot.state == "stopped" and len(bot.executed) < len(MOVES)
             arm.reset()
             arm.emergency_stop()  # a single M112 is no stream: its own @stop is expected
+    finally:
+        bot.close()
+
+
+def test_replies_slower_than_the_timeout_change_nothing(table):
+    bot = FakeRobot(queue_slots=8)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.3) as arm:
+            bot.reply_delay_s = 0.04  # 8 in flight: the last waits 0.32 s, past its timeout
+            result = arm.stream(MOVES[:24])
+        assert bot.executed == MOVES[:24] and result.acked == 24 and result.timeouts >= 1
     finally:
         bot.close()
