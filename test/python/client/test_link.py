@@ -347,9 +347,9 @@ def test_stop_from_another_thread_ends_a_stream(table):
 def test_replies_slower_than_the_timeout_change_nothing(table):
     bot = FakeRobot(queue_slots=8)
     try:
-        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.3) as arm:
-            bot.reply_delay_s = 0.04  # 8 in flight: the last waits 0.32 s, past its timeout
-            result = arm.stream(MOVES[:24])
-        assert bot.executed == MOVES[:24] and result.acked == 24 and result.timeouts >= 1
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1) as arm:
+            bot.reply_delay_s = 0.15  # every reply comes after its line's timeout
+            result = arm.stream(MOVES[:6])
+        assert bot.executed == MOVES[:6] and result.acked == 6 and result.timeouts >= 1
     finally:
         bot.close()
