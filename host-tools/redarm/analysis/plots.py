@@ -85,8 +85,11 @@ def plot_zones(zmap: ZoneMap, path) -> None:
         rgba[has] = matplotlib.colors.to_rgba(TYPE_COLOURS[name])
         sub.imshow(rgba, origin="lower", extent=extent, interpolation="nearest")
         _workspace_axes(sub, reach, zmap.obstacles)
-        sub.set_title(f"type {name}: {has.sum() * zmap.cell_area_mm2:.0f} mm²", fontsize=9)
+        parts = zmap.type_summary()[name]["regions"]
+        sub.set_title(f"type {name}: {has.sum() * zmap.cell_area_mm2:.0f} mm², {parts} part(s)", fontsize=9)
         sub.tick_params(labelsize=7)
+        if t % 2:
+            sub.set_ylabel("")
     fig.suptitle(f"redarm workspace, grid {zmap.resolution_mm:g} mm ({zmap.method})", y=0.99)
     _save(fig, path)
 

@@ -25,6 +25,22 @@ def register(sub):
     p.set_defaults(func=run)
 
 
+def _compare(out: dict, with_obstacles: bool) -> dict:
+    """Our map beside the thesis's statements (Fig. 2.6: ten zones; Fig. 2.8: with its obstacle
+    the RR and LL zones each fall into two separate parts)."""
+    split = sorted(name for name, t in out["types"].items() if t["regions"] >= 2)
+    known = [s["thesis_zone"] for s in out["type_sets"] if s["thesis_zone"]]
+    result = {"distinct_sets": out["zone_count"], "thesis_zones": 10,
+              "matching_thesis_sets": len(known),
+              "new_sets": [s["types"] for s in out["type_sets"] if not s["thesis_zone"]],
+              "types_in_several_parts": split}
+    if with_obstacles:
+        result["thesis_says"] = "with the obstacle at (195, 90), side 80: RR and LL each in two parts"
+    else:
+        result["thesis_says"] = "ten zones for the default arm"
+    return result
+
+
 def run(args) -> int:
     from ..analysis.zones import zone_map  # matplotlib and friends only when asked for
 
@@ -52,6 +68,7 @@ def run(args) -> int:
         "workspace_area_mm2": round(sum(s["area_mm2"] for s in sets), 3),
         "type_sets": sets, "types": zmap.type_summary(),
     }
+    out["thesis_comparison"] = _compare(out, bool(obstacles))
     if args.plot:
         from ..analysis.plots import plot_zones
         plot_zones(zmap, args.plot)
@@ -60,6 +77,9 @@ def run(args) -> int:
         emit_json(out)
     else:
         print(f"{len(sets)} distinct type sets (thesis: 10), grid {resolution:g} mm, {zmap.method}")
+        split = out["thesis_comparison"]["types_in_several_parts"]
+        if split:
+            print(f"  types in several separate parts: {', '.join(split)}")
         for s in sets:
             zone = f"zone {s['thesis_zone']:>2}" if s["thesis_zone"] else "new    "
             print(f"  {zone}  {'+'.join(s['types']):<12} {s['area_mm2']:>10.0f} mm2  regions {s['regions']}")
