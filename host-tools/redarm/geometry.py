@@ -39,8 +39,9 @@ def as_squares(obstacles) -> np.ndarray:
     return sq
 
 
-def segments_hit_squares(p0, p1, squares) -> np.ndarray:
-    """(..., M) True where segment p0-p1 (..., 2) touches square m (M, 3).
+def segments_hit_squares(p0, p1, squares, margin_mm: float = 0.0) -> np.ndarray:
+    """(..., M) True where segment p0-p1 (..., 2) touches square m (M, 3), each square grown
+    by margin_mm on every side (a clearance for the links' width).
 
     Separating axes of a segment and a box: x, y, and the segment's normal. The segment meets
     the closed box exactly when no axis separates them; a zero-length segment is a point.
@@ -49,7 +50,7 @@ def segments_hit_squares(p0, p1, squares) -> np.ndarray:
     p1 = np.asarray(p1, dtype=float)[..., None, :]
     sq = as_squares(squares) if not isinstance(squares, np.ndarray) else squares
     centre = sq[:, :2]
-    half = 0.5 * sq[:, 2]
+    half = 0.5 * sq[:, 2] + float(margin_mm)
     lo = np.minimum(p0, p1)
     hi = np.maximum(p0, p1)
     overlap = np.all((hi >= centre - half[:, None]) & (lo <= centre + half[:, None]), axis=-1)
@@ -60,16 +61,16 @@ def segments_hit_squares(p0, p1, squares) -> np.ndarray:
     return overlap & (across <= extent)
 
 
-def points_collide(points, squares) -> np.ndarray:
+def points_collide(points, squares, margin_mm: float = 0.0) -> np.ndarray:
     """(...) True where any link of the chain points (..., P, 2) touches any square."""
     sq = as_squares(squares) if not isinstance(squares, np.ndarray) else squares
     if sq.shape[0] == 0:
         return np.zeros(np.shape(points)[:-2], dtype=bool)
     pts = np.asarray(points, dtype=float)
-    hits = segments_hit_squares(pts[..., :-1, :], pts[..., 1:, :], sq)  # (..., P-1, M)
+    hits = segments_hit_squares(pts[..., :-1, :], pts[..., 1:, :], sq, margin_mm)  # (..., P-1, M)
     return np.any(hits, axis=(-1, -2))
 
 
-def config_collides(q, squares, arm=None) -> np.ndarray:
+def config_collides(q, squares, arm=None, margin_mm: float = 0.0) -> np.ndarray:
     """(...) True where configuration q (..., 3|4) has a link touching a square."""
-    return points_collide(joint_points(q, arm), squares)
+    return points_collide(joint_points(q, arm), squares, margin_mm)

@@ -20,7 +20,7 @@ EXTRA_COLOURS = ["#999999", "#66c2a5", "#fc8d62", "#8da0cb", "#e78ac3", "#a6d854
 
 def _save(fig, path):
     try:
-        fig.savefig(path, dpi=110, bbox_inches="tight")
+        fig.savefig(path, dpi=100)
     except OSError as exc:
         raise RedarmError(f"cannot write plot {path}: {exc}") from None
     finally:
@@ -65,8 +65,10 @@ def plot_zones(zmap: ZoneMap, path) -> None:
     half = zmap.resolution_mm / 2
     extent = (zmap.x_mm[0] - half, zmap.x_mm[-1] + half, zmap.y_mm[0] - half, zmap.y_mm[-1] + half)
     reach = zmap.arm.reach_mm
-    fig = plt.figure(figsize=(15, 8))
-    grid = fig.add_gridspec(2, 4, width_ratios=[2.2, 2.2, 1, 1])
+    fig = plt.figure(figsize=(15, 9.5))
+    grid = fig.add_gridspec(2, 4, width_ratios=[2.2, 2.2, 1, 1], left=0.06, right=0.98, top=0.9,
+                            bottom=0.22, wspace=0.35, hspace=0.3)
+    summary = zmap.type_summary()
     ax = fig.add_subplot(grid[:, :2])
     ax.imshow(image, origin="lower", extent=extent, interpolation="nearest")
     _workspace_axes(ax, reach, zmap.obstacles)
@@ -85,7 +87,7 @@ def plot_zones(zmap: ZoneMap, path) -> None:
         rgba[has] = matplotlib.colors.to_rgba(TYPE_COLOURS[name])
         sub.imshow(rgba, origin="lower", extent=extent, interpolation="nearest")
         _workspace_axes(sub, reach, zmap.obstacles)
-        parts = zmap.type_summary()[name]["regions"]
+        parts = summary[name]["regions"]
         sub.set_title(f"type {name}: {has.sum() * zmap.cell_area_mm2:.0f} mm², {parts} part(s)", fontsize=9)
         sub.tick_params(labelsize=7)
         if t % 2:
@@ -97,6 +99,7 @@ def plot_zones(zmap: ZoneMap, path) -> None:
 def plot_service_angle(sa, path, arm) -> None:
     """The arm at configurations reaching the point, and the psi and tool intervals as bars."""
     fig, (ax, bars) = plt.subplots(1, 2, figsize=(14, 6.5), gridspec_kw={"width_ratios": [1.1, 1]})
+    fig.subplots_adjust(left=0.06, right=0.9, top=0.88, bottom=0.1, wspace=0.25)
     _workspace_axes(ax, arm.reach_mm)
     wrist = np.array([sa.x_mm, sa.y_mm])
     seen = set()
@@ -112,10 +115,13 @@ def plot_service_angle(sa, path, arm) -> None:
     ax.set_title(f"Configurations reaching P = ({sa.x_mm:g}, {sa.y_mm:g}) mm")
 
     rows = list(TYPE_NAMES) + ["tool φ"]
-    for p in sa.pieces:
+    group_of = {i: g for g, members in enumerate(sa.groups) for i in members}
+    for i, p in enumerate(sa.pieces):
         y = TYPE_NAMES.index(p.type)
         lo, hi = math.degrees(p.from_rad), math.degrees(p.to_rad)
         bars.barh(y, max(hi - lo, 0.6), left=lo, color=TYPE_COLOURS[p.type], height=0.6)
+        if len(sa.groups) > 1:  # which pieces the arm can sweep between without leaving P
+            bars.text(0.5 * (lo + hi), y - 0.36, f"group {group_of[i] + 1}", ha="center", fontsize=7)
     for lo, hi, _ in sa.tool_intervals():
         bars.barh(4, math.degrees(hi - lo), left=math.degrees(lo), color="0.45", height=0.6)
     bars.set_yticks(range(len(rows)), rows)

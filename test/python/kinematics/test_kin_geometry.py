@@ -62,3 +62,10 @@ def test_arm_against_the_thesis_obstacle():
 def test_bad_obstacles(text):
     with pytest.raises(InputError):
         parse_obstacle(text)
+
+
+def test_margin_grows_the_square():
+    p0, p1 = np.array([-2.0, 1.5]), np.array([2.0, 1.5])
+    assert not segments_hit_squares(p0, p1, SQ)[0]
+    assert segments_hit_squares(p0, p1, SQ, margin_mm=0.5)[0]
+    assert not segments_hit_squares(p0, p1, SQ, margin_mm=0.49)[0]
