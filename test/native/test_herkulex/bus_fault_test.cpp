@@ -141,6 +141,17 @@ TEST_F(Faults, CorruptedRepliesAreRetriedThenReported) {
   EXPECT_EQ(bus.servo(1).fault, HxError::BadChecksum);
 }
 
+TEST_F(Faults, PositionJunkAndGarbageSizeBytesAreSurvived) {
+  inject("junk:1:0x6000");  // §6 #15a: bits 10..15 of the position word
+  inject("badsize:2:0.1");  // §6 #15b: firmware 0.90's garbage size byte in read ACKs
+  ASSERT_EQ(bus.move(q, 300, us()), HxError::Ok);
+  run(1.0);
+  EXPECT_FALSE(bus.faulted());
+  EXPECT_GT(bus.stats().retries, 0u);
+  EXPECT_NEAR(bus.position_deg(0), q[0], 0.17f);
+  EXPECT_NEAR(bus.position_deg(1), q[1], 0.17f);
+}
+
 TEST_F(Faults, InvalidPacketFlagIsClearedNotReported) {
   // A request to servo 2 corrupted on the way (checksum broken): the servo flags 0x08 / 0x04.
   link.inject_raw(hex("FF FF 0A 02 03 00 00 34 01 60"));

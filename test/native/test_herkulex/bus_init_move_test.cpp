@@ -160,6 +160,20 @@ TEST_F(BusFixture, StopHoldsWhereTheServosAre) {
   EXPECT_FALSE(bus.faulted());
 }
 
+TEST_F(BusFixture, StopStillHoldsNearWhenTheFlagIsIgnored) {
+  for (int id = 1; id <= 4; ++id) model.servo(id)->options().stop_flag_holds = false;  // [INF]
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  const float q[4] = {90, 90, 90, 90};
+  ASSERT_EQ(bus.move(q, 2000, us()), HxError::Ok);
+  run(0.8);
+  ASSERT_EQ(bus.stop(us()), HxError::Ok);  // the tags carry the last measured positions
+  const double at_stop = model.servo(1)->exact_position_count();
+  run(0.5);
+  EXPECT_FALSE(model.servo(1)->moving());
+  EXPECT_NEAR(model.servo(1)->exact_position_count(), at_stop, 10.0);  // within a poll round
+}
+
 TEST_F(BusFixture, JogWaitsForThePollInFlightThenGoesOut) {
   init_torque_on();
   bus.set_poll_period_us(1);

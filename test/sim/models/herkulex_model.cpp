@@ -67,6 +67,7 @@ bool BusModel::inject(int index, const char* what, double arg, double now_s, cha
   else if (w == "disconnect") s.set_disconnected(arg != 0);
   else if (w == "corrupt") s.set_corrupt_rate(arg, (uint32_t)(index + 1));
   else if (w == "junk") s.set_position_junk((uint16_t)arg);
+  else if (w == "badsize") s.set_bad_size_rate(arg);
   else if (w == "overload") s.schedule_condition(0x10, now_s, now_s);
   else if (w == "driver") s.schedule_condition(0x20, now_s, now_s);
   else if (w == "overheat" || w == "overtemp") s.schedule_condition(0x04, now_s, INFINITY);
@@ -150,6 +151,9 @@ bool BusModel::apply_fault(const std::string& spec, double now_s, std::string* e
   } else if (kind == "corrupt") {
     if (arg.empty() || num < 0 || num > 1) return fail("corrupt needs a rate in 0..1");
     s->set_corrupt_rate(num, (uint32_t)id);
+  } else if (kind == "badsize") {
+    if (arg.empty() || num < 0 || num > 1) return fail("badsize needs a rate in 0..1");
+    s->set_bad_size_rate(num);
   } else if (kind == "junk") {
     s->set_position_junk(arg.empty() ? 0x6000 : (uint16_t)strtol(arg.c_str(), nullptr, 0));
   } else if (kind == "overload" || kind == "driver") {
@@ -162,8 +166,8 @@ bool BusModel::apply_fault(const std::string& spec, double now_s, std::string* e
     if (arg.empty()) return fail("push needs an offset in degrees");
     s->schedule_push((float)num, t_on, t_off);
   } else {
-    return fail("unknown kind (silent, disconnect, corrupt, junk, overload, driver, overtemp, "
-                "voltage, push, clear)");
+    return fail("unknown kind (silent, disconnect, corrupt, junk, badsize, overload, driver, "
+                "overtemp, voltage, push, clear)");
   }
   return true;
 }

@@ -31,6 +31,8 @@ struct ServoOptions {
   OutOfRangeGoal out_of_range = OutOfRangeGoal::ClampAndFlag;
   bool acceleration_profile = true;  // trapezoid from Acceleration Ratio / Max Accel Time
   bool collide_replies = true;       // overlapping ACKs (broadcast STAT) AND together on the wire
+  bool stop_flag_holds = true;       // SET bit 0 stops where the servo is (false: flag ignored,
+                                     // the tag's JOG value is the goal as usual)
   double boot_time_s = 0.1;          // REBOOT: deaf for this long, then EEP -> RAM
   uint8_t temperature_raw = 0x60;    // room temperature, raw ADC (85 C = 0xDF)
   uint8_t voltage_raw = 100;         // 7.4 V at 0.074 V per count
@@ -72,6 +74,9 @@ class Servo {
   void set_disconnected(bool on) { disconnected_ = on; }  // hears nothing at all
   void set_corrupt_rate(double p, uint32_t seed = 1);  // probability an ACK gets one bit flipped
   void set_position_junk(uint16_t bits) { junk_ = (uint16_t)(bits & 0xFC00); }  // §6 #15a
+  // §6 #15b: firmware 0.90 sometimes sends a garbage Packet Size byte in RAM_READ ACKs (the
+  // checksums still cover the true size). Probability per read ACK.
+  void set_bad_size_rate(double p) { bad_size_p_ = p; }
   // A hardware condition (Status Error bits, e.g. 0x10 overload, 0x04 temperature) present
   // from t_on to t_off (t_off <= t_on: a one-shot event). While present it (re)asserts.
   void schedule_condition(uint8_t error_bits, double t_on, double t_off);
@@ -133,6 +138,7 @@ class Servo {
   // Faults.
   bool silent_ = false, disconnected_ = false;
   double corrupt_p_ = 0;
+  double bad_size_p_ = 0;
   std::mt19937 rng_;
   uint16_t junk_ = 0;
   uint32_t executed_ = 0;
@@ -159,12 +165,14 @@ class BusModel {
 
   // Fault injection by ID (false when no such servo). Also by spec string, for the harness's
   // command line and scripts; grammar in docs/herkulex.md, e.g. "silent:2", "corrupt:3:0.1",
-  // "overload:1@2.5", "overtemp:4@3.0-8.0", "push:2:15@1.0-3.0", "disconnect:1", "junk:1:0x6000".
+  // "overload:1@2.5", "overtemp:4@3.0-8.0", "push:2:15@1.0-3.0", "disconnect:1", "junk:1:0x6000",
+  // "badsize:1:0.05", "clear:2".
   bool apply_fault(const std::string& spec, double now_s, std::string* err);
 
   // The harness's vocabulary (test/sim/harness/bus.cpp), by bus index: "silent" (arg 1/0),
   // "corrupt" (rate), "overload", "overheat" (until "clear"), "push" (deg, until "clear"),
-  // "voltage", "driver", "disconnect" (1/0), "junk" (bits), "clear". msg gets a one-line result.
+  // "voltage", "driver", "disconnect" (1/0), "junk" (bits), "badsize" (rate), "clear".
+  // msg gets a one-line result.
   bool inject(int index, const char* what, double arg, double now_s, char* msg, int len);
   int count() const { return (int)servos_.size(); }
   uint8_t id(int index) const { return servos_[index]->id(); }

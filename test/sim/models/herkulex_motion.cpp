@@ -108,7 +108,7 @@ void Servo::end_faults(double t_s) {
   for (Push& p : pushes_)
     if (p.t_off > t_s) p.t_off = p.t_on > t_s ? p.t_on : t_s;
   silent_ = disconnected_ = false;
-  corrupt_p_ = 0;
+  corrupt_p_ = bad_size_p_ = 0;
   junk_ = 0;
 }
 

@@ -215,6 +215,9 @@ void Servo::finish_ack(std::vector<uint8_t>* reply, size_t start) {
     reply->resize(start);
     return;
   }
+  if (bad_size_p_ > 0 && f[4] == 0x44 &&
+      std::uniform_real_distribution<double>(0, 1)(rng_) < bad_size_p_)
+    f[2] = (uint8_t)std::uniform_int_distribution<int>(0, 255)(rng_);
   if (corrupt_p_ > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < corrupt_p_) {
     const size_t i = start + std::uniform_int_distribution<size_t>(0, size - 1)(rng_);
     (*reply)[i] ^= (uint8_t)(1u << std::uniform_int_distribution<int>(0, 7)(rng_));
@@ -299,7 +302,7 @@ void Servo::exec_jog(bool individual, const uint8_t* d, uint8_t n, double t_s) {
     if (!(ram_[2] & ram_[48]))
       ram_[53] = (uint8_t)(((set >> 2) & 1) | (((set >> 3) & 1) << 1) | (((set >> 4) & 1) << 2));
     if ((mode != 0) != turn_mode_) continue;  // mode changes need torque off
-    if (set & 0x01) {
+    if ((set & 0x01) && opt_.stop_flag_holds) {
       stop_here(t_s);
       continue;
     }

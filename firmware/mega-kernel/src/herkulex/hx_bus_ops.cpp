@@ -118,6 +118,11 @@ HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
 
 HxError Bus::stop(uint32_t now_us) {
   if (!link_ || count_ == 0) return HxError::NotReady;
+  // Hold at the measured position; a servo never heard from is left out rather than sent a
+  // guessed goal (a servo that ignored the stop flag would go there).
+  bool any = false;
+  for (uint8_t i = 0; i < count_; ++i) any = any || servo_[i].seen;
+  if (!any) return HxError::NotReady;
   jog_pending_ = false;
   stop_pending_ = true;
   start_next(now_us);
@@ -126,20 +131,20 @@ HxError Bus::stop(uint32_t now_us) {
 
 void Bus::send_jog(uint32_t now_us) {
   JogTag tags[kMaxServos];
+  uint8_t n = 0;
   for (uint8_t i = 0; i < count_; ++i) {
-    tags[i].id = cal_[i].id;
-    tags[i].playtime_ticks = 0;
-    if (stop_pending_) {
-      tags[i].jog = servo_[i].count;  // ignored by the servo with the stop flag; kept sane
-      tags[i].set = kSetStop;
-    } else {
-      tags[i].jog = jog_count_[i];
-      tags[i].set = kSetLedGreen;
-    }
+    if (stop_pending_ && !servo_[i].seen) continue;
+    JogTag& t = tags[n++];
+    t.id = cal_[i].id;
+    t.playtime_ticks = 0;
+    t.jog = stop_pending_ ? servo_[i].count : jog_count_[i];
+    t.set = stop_pending_ ? (uint8_t)kSetStop : (uint8_t)kSetLedGreen;
   }
   const uint8_t ticks = stop_pending_ ? 0 : jog_ticks_;
-  if (build_s_jog(tx_, sizeof(tx_), kBroadcastId, ticks, tags, count_).error != CodecError::Ok)
-    return;  // cannot happen with validated counts; never send a half-built packet
+  if (build_s_jog(tx_, sizeof(tx_), kBroadcastId, ticks, tags, n).error != CodecError::Ok) {
+    stop_pending_ = jog_pending_ = false;  // cannot happen with validated counts
+    return;
+  }
   send(kUnitNone, 0, 0, now_us);
   ++stats_.jogs;
   stop_pending_ = jog_pending_ = false;
