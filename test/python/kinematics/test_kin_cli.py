@@ -79,3 +79,23 @@ def test_subprocess_error_has_no_trace():
                           text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT / "host-tools")}, timeout=60)
     assert proc.returncode == 2
     assert proc.stderr.startswith("redarm service-angle:") and "Traceback" not in proc.stderr
+
+
+def test_ik_command(capsys):
+    code, out, _ = _run(capsys, "ik", "250", "100", "--from", "0", "88", "-88", "0", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["type"] == "RL"
+    assert data["joints_deg"] == pytest.approx([0, 90, -90, 0], abs=1e-3)
+    assert data["types_available"] == ["RR", "RL", "LR", "LL"]
+    code, out, _ = _run(capsys, "ik", "250", "100", "--type", "LL", "--phi", "10", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["type"] == "LL" and data["phi_deg"] == pytest.approx(10)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["ik", "500", "0"], "no configuration"), (["ik", "200", "100", "--type", "RL"], "not by RL"),
+    (["ik", "100", "-200", "--phi", "90"], "phi = 90"), (["ik", "nan", "0"], "finite"),
+])
+def test_ik_errors(capsys, argv, words):
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and out == "" and words in err and len(err.strip().splitlines()) == 1

@@ -97,3 +97,31 @@ def test_every_interval_end_is_an_active_constraint_to_1e_9():
                 assert gap < 1e-9, (targets[i], TYPE_NAMES[t], end, np.degrees(th))
                 checked += 1
     assert checked > 100
+
+
+def test_intervals_for_another_arm_with_asymmetric_limits():
+    """Nothing is tied to the thesis arm: other links and one-sided limits agree with sampling."""
+    from redarm.arm import ArmModel
+
+    arm = ArmModel(link_mm=np.array([120.0, 140.0, 60.0, 0.0]), base_height_mm=100.0,
+                   min_rad=np.radians([-120, -30, -150, -90]), max_rad=np.radians([60, 135, 20, 90]),
+                   max_speed_rad_s=np.ones(4))
+    rng = np.random.default_rng(8)
+    targets = rng.uniform(-330, 330, (120, 2))
+    sets = psi_intervals(targets, arm)
+    sol = ik_sampled(targets, K, arm)
+    psi = np.broadcast_to(sol.psi_rad[:, None], sol.valid.shape[1:])
+    found = 0
+    for i in range(len(targets)):
+        iv = sets.intervals(i)
+        for t, name in enumerate(TYPE_NAMES):
+            got = psi[sol.valid[i] & (sol.types[i] == t)]
+            spans = np.reshape(iv[name], (-1, 2))
+            inside = np.any((got[:, None] >= spans[:, 0] - 1e-9) & (got[:, None] <= spans[:, 1] + 1e-9), axis=1)
+            assert inside.all(), (targets[i], name)
+            for lo, hi in spans:
+                if hi - lo > 2 * STEP:
+                    found += 1
+                    ins = got[(got >= lo - 1e-9) & (got <= hi + 1e-9)]
+                    assert ins.min() - lo <= STEP + 1e-9 and hi - ins.max() <= STEP + 1e-9
+    assert found > 30
