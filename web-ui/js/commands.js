@@ -34,15 +34,16 @@ export class Commands {
     return ch ? { line: (mm) => `M280 P${ch.index} S${fmt(mm)}`, via: `M280 P${ch.index}` } : null;
   }
 
+  // The gripper: an FT90M channel of M280 whose help names it (continuous %), else a gripper command.
   _grip() {
-    const c = this.p.find(/gripper|grip\b/i).find((c) => !/^G[01]$/.test(c.code) && c.code !== "M280");
-    if (c) {
-      const w = (c.words || []).find((w) => w.unit === "%") || (c.words || []).find((w) => /open|%|percent/i.test(w.help || ""))
-        || (c.words || [])[0];
-      if (w) return { line: (pct) => `${c.code} ${w.letter}${fmt(pct)}`, via: `${c.code} ${w.letter}`, unit: w.unit || "" };
-    }
     const ch = this._m280Channel(/grip/i);
-    return ch ? { line: (pct) => `M280 P${ch.index} S${fmt(pct)}`, via: `M280 P${ch.index}`, unit: "" } : null;
+    if (ch) return { line: (pct) => `M280 P${ch.index} S${fmt(pct)}`, via: `M280 P${ch.index}`, unit: "%" };
+    const c = this.p.find(/gripper/i).find((c) => /open|close|position/i.test(c.summary || "") && (c.words || []).length);
+    if (c) {
+      const w = (c.words || []).find((w) => w.unit === "%") || c.words[0];
+      return { line: (pct) => `${c.code} ${w.letter}${fmt(pct)}`, via: `${c.code} ${w.letter}`, unit: w.unit || "" };
+    }
+    return null;
   }
 
   _m280Channel(re) {
@@ -92,12 +93,22 @@ export class Commands {
     return out;
   }
 
+  // Stored sequences (docs/protocol.md): record appends the *current* pose, so saving a
+  // sequence from the editor drives the arm through its points while recording each one.
   _sequences() {
-    const found = this.p.find(/sequence/i);
-    this.seqCommands = found;
-    this.seqSave = null;
-    if (!this.p.ok) { this.seqNote = "No command table: run and export work; saving to the robot needs the kernel's stored-sequence commands."; return; }
-    if (!found.length) { this.seqNote = "The kernel's table has no stored-sequence commands: run and export work, saving to the robot does not."; return; }
-    this.seqNote = `Stored sequences on the robot: ${found.map((c) => `${c.code} (${c.summary})`).join(", ")}.`;
+    const rec = this.p.find(/record.*sequence/i)[0], list = this.p.find(/list sequences/i)[0];
+    const play = this.p.find(/play a sequence/i)[0], clear = this.p.find(/clear sequences/i)[0];
+    this.seq = rec && play && clear ? { rec: rec.code, list: list && list.code, play: play.code, clear: clear.code } : null;
+    this.diag = (this.p.find(/diagnos/i)[0] || {}).code || null;
+    this.home = this.has("G28") ? "G28" : null;
+    if (!this.p.ok) this.seqNote = "No command table: run and export work; saving to the robot needs the kernel's stored-sequence commands.";
+    else if (!this.seq) this.seqNote = "The kernel's table has no stored-sequence commands: run and export work, saving to the robot does not.";
+    else this.seqNote = `Slots 0..7 on the robot: save (${this.seq.clear}, then each point moved to and recorded with ${this.seq.rec}), play (${this.seq.play}), load (${this.seq.list}).`;
+  }
+
+  saveLines(points, slot) {
+    const out = [`${this.seq.clear} S${slot}`];
+    for (const p of points) out.push(...this.pointLines(p), ...(this.has("M400") ? ["M400"] : []), `${this.seq.rec} S${slot}`);
+    return out;
   }
 }

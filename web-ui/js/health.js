@@ -2,7 +2,8 @@
 import { POSE_KEYS } from "./status.js";
 
 const LABELS = { V: "voltage V", T: "temperature °C", E: "error bits", err: "errors", fault: "fault",
-  temp: "temperature °C", volt: "voltage V", load: "load" };
+  F: "latched fault", temp: "temperature °C", volt: "voltage V", load: "load", W: "Wi-Fi link",
+  MA: "measured θ1 °", MB: "measured θ2 °", MC: "measured θ3 °", MD: "measured θ4 °" };
 
 export class Health {
   constructor(gridEl, faultsEl, noteEl) {
@@ -15,8 +16,11 @@ export class Health {
 
   // Keys from @status (not the pose) and KEY:VALUE tokens of diagnostic lines.
   take(tokens, src) {
-    for (const [k, v] of Object.entries(tokens)) {
-      if (POSE_KEYS.includes(k)) continue;
+    // a diagnostic line about one servo ("servo:2 V:7.4 T:31") files its keys under that servo
+    const id = tokens.servo ?? tokens.id ?? tokens.ID;
+    for (let [k, v] of Object.entries(tokens)) {
+      if (POSE_KEYS.includes(k) || k === "servo" || k === "id" || k === "ID") continue;
+      if (id !== undefined && src !== "@status") k = `${k}${id}`;
       this.values.set(k, { v, src, t: Date.now() });
       this._dirty = true;
     }
@@ -56,6 +60,7 @@ export class Health {
 }
 
 function badValue(base, v) {
+  if (base === "F") return !(v === "none" || v === 0);
   if (["E", "err", "fault"].includes(base)) return !(v === 0 || v === "0" || v === "0x00" || v === "none" || v === "");
   if ((base === "T" || base === "temp") && typeof v === "number") return v > 70;
   if ((base === "V" || base === "volt") && typeof v === "number") return v < 6.5 || v > 10;

@@ -91,22 +91,39 @@ export class Arm {
     return mask;
   }
 
-  // The zone map (thesis Fig. 2.6): a grid of type masks over the reach square, step in mm.
-  zones(stepMm = 6, samples = 90) {
-    const r = this.l[0] + this.l[1] + this.l[2];
+  // The zone map (thesis Fig. 2.6): a grid (step in mm) of the types that reach each cell.
+  // Forward sampling of the joint box, fine enough that no step moves the tool more than
+  // 0.8 of a cell: theta4 = 0 (phi free), and for each (theta2, theta3) the tool point in link
+  // 1's frame is rotated by every theta1 from a table, so the inner loop has no trigonometry.
+  zones(stepMm = 4) {
+    const [l1, l2, l3, l4] = this.l;
+    const l34 = l3 + l4, r = l1 + l2 + l34;
+    const lo = this.min.map((v) => v * D), hi = this.max.map((v) => v * D);
+    const grid = (i, len) => {
+      const n = Math.max(2, Math.ceil((hi[i] - lo[i]) / ((0.8 * stepMm) / Math.max(len, 1e-9))) + 1);
+      return Float64Array.from({ length: n }, (_, k) => lo[i] + ((hi[i] - lo[i]) * k) / (n - 1));
+    };
+    const t1 = grid(0, r), t2 = grid(1, l2 + l34), t3 = grid(2, l34);
+    const c1 = t1.map(Math.cos), s1 = t1.map(Math.sin);
     const n = Math.ceil((2 * r) / stepMm) + 1;
     const mask = new Uint8Array(n * n);
-    const area = new Map();
-    for (let j = 0; j < n; j++) {
-      const y = -r + j * stepMm;
-      for (let i = 0; i < n; i++) {
-        const x = -r + i * stepMm;
-        if (x * x + y * y > r * r) continue;
-        const m = this.typeMask(x, y, samples);
-        mask[j * n + i] = m;
-        if (m) area.set(m, (area.get(m) || 0) + stepMm * stepMm);
+    const inv = 1 / stepMm;
+    const d4ok = lo[3] <= 0 && hi[3] >= 0;
+    for (let b = 0; b < t2.length && d4ok; b++) {
+      const cb = Math.cos(t2[b]), sb = Math.sin(t2[b]);
+      for (let c = 0; c < t3.length; c++) {
+        const a23 = t2[b] + t3[c];
+        const px = l1 + l2 * cb + l34 * Math.cos(a23), py = l2 * sb + l34 * Math.sin(a23);
+        const bit = 1 << ((t2[b] < 0 ? 2 : 0) + (t3[c] < 0 ? 1 : 0));
+        for (let a = 0; a < t1.length; a++) {
+          const i = Math.round((c1[a] * px - s1[a] * py + r) * inv);
+          const j = Math.round((s1[a] * px + c1[a] * py + r) * inv);
+          mask[j * n + i] |= bit;
+        }
       }
     }
+    const area = new Map();
+    for (const m of mask) if (m) area.set(m, (area.get(m) || 0) + stepMm * stepMm);
     return { n, step: stepMm, origin: -r, mask, area };
   }
 }

@@ -18,6 +18,9 @@ export class Link extends EventTarget {
     this.rttMs = null;
     this.connect();
     setInterval(() => this._ping(), 5000);
+    // leaving the page (or the back-forward cache keeping it) must free the socket and control
+    addEventListener("pagehide", () => { const ws = this.ws; this.ws = null; clearTimeout(this._retry); if (ws) ws.close(1000, "page hidden"); });
+    addEventListener("pageshow", (ev) => { if (ev.persisted) this.connect(); });
   }
 
   emit(type, detail) { this.dispatchEvent(new CustomEvent(type, { detail })); }
@@ -36,6 +39,7 @@ export class Link extends EventTarget {
 
   _set(state, why = "") {
     this.state = state;
+    if (state === "online" && this.role === "control") sessionStorage.setItem("redarm.control", "1");
     this.emit("state", { state, why, role: this.role, retryAt: this.retryAt });
   }
 
@@ -93,6 +97,9 @@ export class Link extends EventTarget {
         break;
       case "role":
         this.role = m.role;
+        // a reloaded page may arrive before the bridge has seen its old socket close: when
+        // control is then freed, a page of this tab that had control takes it back
+        if (m.controller === null && sessionStorage.getItem("redarm.control") === "1" && !(this.hello && this.hello.pin)) this.take();
         this.emit("role", m);
         this._set(this.state);
         break;
@@ -116,5 +123,5 @@ export class Link extends EventTarget {
   sendLine(line) { return this.sendRaw(line); }
   stop() { return this.sendRaw("!"); }
   take(pin) { return this.sendControl(pin ? { type: "take", pin } : { type: "take" }); }
-  release() { return this.sendControl({ type: "release" }); }
+  release() { sessionStorage.removeItem("redarm.control"); return this.sendControl({ type: "release" }); }
 }

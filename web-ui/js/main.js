@@ -12,7 +12,7 @@ import { SequenceEditor } from "./sequence.js";
 import { buildMovePanel } from "./move.js";
 
 const $ = (id) => document.getElementById(id);
-const metrics = { draws: [], statusCount: 0 };
+const metrics = { draws: [], statuses: [], statusCount: 0 }; // read by the browser tests
 const app = (window.redarm = { metrics, pose: null, state: null });
 
 tabs();
@@ -89,10 +89,17 @@ armReady = Promise.all([fetchJson("/arm.json"), Protocol.load()]).then(([armDesc
     run: async (lines) => { for (const l of lines.concat(cmds.has("M400") ? ["M400"] : [])) await send(l); },
     note: $("snote"),
   });
+  app.seq = seq;
   wireSequence(seq);
   listCommands(proto);
+  $("hquery").hidden = !cmds.diag;
+  $("hquery").textContent = cmds.diag ? `Read servo status (${cmds.diag})` : "";
+  $("hquery").addEventListener("click", () => send(cmds.diag).then((r) => {
+    for (const l of r.data) health.take(parseTokens(l), cmds.diag);
+    health.render();
+  }).catch(() => {}));
   if (!proto.ok) banner("The kernel's command table (/protocol.json) is not available: only the console and STOP work until it is.");
-  setTimeout(() => computeZones(arm), 30); // after first paint: zones cost ~0.2 s of script
+  computeZones(arm);
   renderConn({ state: link.state });
 });
 
@@ -104,6 +111,8 @@ function send(line) {
 function onStatus(line, recv, seqNo) {
   const t = parseTokens(line);
   metrics.statusCount++;
+  metrics.statuses.push({ seq: seqNo, A: Number(t.A), wall_ms: Date.now() });
+  if (metrics.statuses.length > 300) metrics.statuses.shift();
   app.state = t;
   const q = ["A", "B", "C", "D"].map((k) => Number(t[k]) || 0);
   app.pose = { A: q[0], B: q[1], C: q[2], D: q[3], Z: t.Z, G: t.G };
@@ -147,7 +156,7 @@ function renderConn({ state, why }) {
     const e = $(id);
     if (e.tagName === "FORM") e.querySelector("button").disabled = !ctl; else e.disabled = !ctl || !protocol.ok;
   }
-  if (seq) $("ssave").disabled = !ctl || !cmds.seqSave;
+  for (const id of ["ssave", "splay", "sload", "hquery"]) $(id).disabled = !ctl || !cmds;
 }
 
 function renderRole(m) { if (link.hello) link.hello.controller = m.controller; renderConn({ state: link.state }); }
@@ -166,15 +175,28 @@ function banner(text, bad) {
   b.classList.toggle("bad", !!bad);
 }
 
-// --- zones, computed once after first paint (about 0.1 s of script) from /arm.json
+// --- zones: computed from /arm.json in a worker (forward sampling, tens of ms unloaded),
+// so they always match the arm served and never hold up the first paint or the controls
 function computeZones(arm) {
+  const show = (z) => {
+    view.setZones(z);
+    if (matchMedia("(max-width: 860px)").matches) $("zones").open = false;
+    $("legend").innerHTML = zoneLegend(z.area).filter((e) => e.cm2 >= 5).map((e) =>
+      `<div><i style="background:rgb(${e.rgb})"></i>${e.names.join(" ")} <small>${Math.round(e.cm2)} cm²</small></div>`).join("");
+  };
   const t0 = performance.now();
-  const z = arm.zones(5, 72);
-  metrics.zones_ms = performance.now() - t0;
-  view.setZones(z);
-  if (matchMedia("(max-width: 860px)").matches) $("zones").open = false;
-  $("legend").innerHTML = zoneLegend(z.area).filter((e) => e.cm2 >= 5).map((e) =>
-    `<div><i style="background:rgb(${e.rgb})"></i>${e.names.join(" ")} <small>${Math.round(e.cm2)} cm²</small></div>`).join("");
+  try {
+    const w = new Worker(new URL("./zones-worker.js", import.meta.url), { type: "module" });
+    w.onmessage = ({ data }) => {
+      metrics.zones_ms = data.ms;
+      metrics.zones_ready_ms = performance.now() - t0;
+      show({ ...data, area: new Map(data.area) });
+      w.terminate();
+    };
+    w.postMessage({ arm: arm.desc, step: 4 });
+  } catch {
+    show(arm.zones(6)); // no module workers: a coarser map on the main thread
+  }
 }
 
 // --- sequence tab
@@ -191,12 +213,26 @@ function wireSequence(s) {
     a.click();
     URL.revokeObjectURL(a.href);
   });
-  $("ssave").addEventListener("click", async () => {
-    if (!cmds.seqSave) return;
-    try {
-      $("snote").textContent = await cmds.seqSave(s.points, send);
-    } catch (e) { $("snote").textContent = `Saving failed: ${e.message}`; }
+  const slot = () => Number($("sslot").value);
+  const robot = async (what, fn) => {
+    try { $("snote").textContent = `${what}…`; await fn(); $("snote").textContent = `${what}: done.`; }
+    catch (e) { $("snote").textContent = `${what} failed: ${e.message}`; }
+  };
+  $("ssave").addEventListener("click", () => {
+    if (!cmds.seq || !s.points.length) return;
+    if (!confirm(`Saving drives the arm through the ${s.points.length} points and records each into slot ${slot()}. Go?`)) return;
+    robot(`Saving to slot ${slot()}`, async () => { for (const l of cmds.saveLines(s.points, slot())) await send(l); });
   });
+  $("splay").addEventListener("click", () => cmds.seq && robot(`Playing slot ${slot()}`, () => send(`${cmds.seq.play} S${slot()}`)));
+  $("sload").addEventListener("click", () => cmds.seq && cmds.seq.list && robot(`Loading slot ${slot()}`, async () => {
+    const r = await send(`${cmds.seq.list} S${slot()}`);
+    const pts = r.data.map(parseTokens).filter((t) => ["A", "B", "C", "D"].every((k) => typeof t[k] === "number"));
+    if (!pts.length) throw new Error("the robot listed no points");
+    s.points = pts.map((t) => ({ A: t.A, B: t.B, C: t.C, D: t.D, Z: t.Z ?? 0, G: t.G ?? 0 }));
+    s.persist();
+    s.render();
+  }));
+  for (const id of ["ssave", "splay", "sload"]) $(id).hidden = !cmds.seq;
   $("snote").textContent = cmds.seqNote;
 }
 

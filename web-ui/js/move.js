@@ -26,6 +26,8 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
     });
     inp.addEventListener("change", () => {
       dragging = -1;
+      targetUntil = performance.now() + 400;
+      sliders[i].hold = { value: Number(inp.value), until: performance.now() + 8000 };
       const q = [null, null, null, null];
       q[i] = Number(inp.value);
       go([cmds.jointLine(q, feed())]);
@@ -37,7 +39,7 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
 
   const feedEl = $("feed");
   if (cmds.feed) {
-    $("feed-unit").textContent = cmds.feed.unit || "";
+    $("feed-unit").textContent = cmds.feed.unit ? `${cmds.feed.unit}${/deg\/min/.test(cmds.feed.help || "") ? " (deg/min for joints)" : ""}` : "";
     feedEl.placeholder = "kernel default";
     feedEl.title = cmds.feed.help || "";
   } else feedEl.closest("label").hidden = true;
@@ -59,6 +61,11 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
     try { await send(line); motorsOn = !motorsOn; renderMotors(); } catch (e) { note(e.message, true); }
   });
   $("clear").addEventListener("click", () => go(["M999"]));
+  if (cmds.home) {
+    $("home").hidden = false;
+    $("home").title = `${cmds.home}: every joint to 0, Z and gripper to their home`;
+    $("home").addEventListener("click", () => go([cmds.home]));
+  }
 
   // --- Cartesian
   const num = (id) => { const v = $(id).value; return v === "" ? null : Number(v); };
@@ -86,6 +93,7 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
       straight: $("cline").checked, fromDeg: current || [0, 0, 0, 0], feed: feed() });
     if (r.error) { note(r.error, true); return; }
     view.setTarget(r.q);
+    targetUntil = performance.now() + 400;
     go(r.lines).then(() => r.note && note(r.note));
   });
 
@@ -109,21 +117,28 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
   $("tnote").textContent = tnote.join("; ") + ".";
 
   let current = null;
+  let targetUntil = 0;
+  const pendingTarget = () => performance.now() < targetUntil; // the ghost stays until the move starts
   return {
     note,
     status(t, q) {
       current = q;
       sliders.forEach((s, i) => {
         if (i === dragging) return;
-        s.inp.value = q[i];
+        // after a change the slider keeps the commanded angle until the joint gets there
+        if (s.hold && (Math.abs(q[i] - s.hold.value) < 0.5 || performance.now() > s.hold.until || t.state === "stopped" || t.state === "fault")) s.hold = null;
+        if (!s.hold) s.inp.value = q[i];
         s.out.textContent = `${q[i].toFixed(1)}°`;
+        s.out.classList.toggle("lag", !!s.hold);
       });
       if (typeof t.Z === "number" && document.activeElement !== z) { z.value = t.Z; zv.textContent = `${t.Z.toFixed(1)} mm`; }
       if (typeof t.G === "number" && document.activeElement !== grip) { grip.value = t.G; gv.textContent = `${Math.round(t.G)} %`; }
-      for (const k of ["motors", "torque", "M"]) {
-        if (t[k] !== undefined) { motorsOn = t[k] === 1 || t[k] === "on" || t[k] === "1"; renderMotors(); break; }
+      // docs/protocol.md: idle = torque free; holding and moving = motors on
+      if (t.state === "idle" || t.state === "holding" || t.state === "moving") {
+        const on = t.state !== "idle";
+        if (on !== motorsOn) { motorsOn = on; renderMotors(); }
       }
-      if (t.state === "idle" && dragging < 0) view.setTarget(null);
+      if ((t.state === "idle" || t.state === "holding") && dragging < 0 && !pendingTarget()) view.setTarget(null);
     },
   };
 }

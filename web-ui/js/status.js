@@ -28,4 +28,4 @@ export function parseError(line) {
   return m ? { code: Number(m[1]), resend: m[2] ? Number(m[2]) : null, text: m[3] } : null;
 }
 
-export const POSE_KEYS = ["state", "X", "Y", "Z", "R", "A", "B", "C", "D", "G", "type", "Q", "kind"];
+export const POSE_KEYS = ["state", "X", "Y", "Z", "R", "A", "B", "C", "D", "G", "type", "Q", "kind", "P", "N"];

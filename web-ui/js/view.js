@@ -57,18 +57,21 @@ export class ArmView {
   toWorld(px, py) { return [(px - this.ox) / this.s, (this.oy - py) / this.s]; }
 
   setZones(z) {
-    // an image of the mask grid, one pixel per cell, drawn scaled (smoothed) under everything
-    const img = new ImageData(z.n, z.n);
-    for (let j = 0; j < z.n; j++) for (let i = 0; i < z.n; i++) {
-      const m = z.mask[j * z.n + i];
+    // one pixel per cell, drawn scaled under everything; cells on a zone's border are drawn
+    // stronger, which outlines each zone like the thesis's Fig. 2.6
+    const n = z.n, img = new ImageData(n, n);
+    for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
+      const m = z.mask[j * n + i];
       if (!m) continue;
       const names = maskNames(m);
       const rgb = [0, 1, 2].map((k) => names.reduce((s, t) => s + TYPE_RGB[t][k], 0) / names.length);
-      const o = ((z.n - 1 - j) * z.n + i) * 4;
-      img.data.set([rgb[0], rgb[1], rgb[2], 58 + 8 * names.length], o);
+      const edge = (i > 0 && z.mask[j * n + i - 1] !== m) || (i < n - 1 && z.mask[j * n + i + 1] !== m)
+        || (j > 0 && z.mask[(j - 1) * n + i] !== m) || (j < n - 1 && z.mask[(j + 1) * n + i] !== m);
+      const o = ((n - 1 - j) * n + i) * 4;
+      img.data.set([rgb[0], rgb[1], rgb[2], edge ? 150 : 62 + 6 * names.length], o);
     }
     const off = document.createElement("canvas");
-    off.width = off.height = z.n;
+    off.width = off.height = n;
     off.getContext("2d").putImageData(img, 0, 0);
     this.zoneImg = { off, z };
     this.request();
@@ -102,6 +105,7 @@ export class ArmView {
       const { off, z } = this.zoneImg;
       const [sx, sy] = this.toScreen(z.origin - z.step / 2, z.origin + z.step * (z.n - 0.5));
       g.imageSmoothingEnabled = true;
+      g.imageSmoothingQuality = "high";
       g.drawImage(off, sx, sy, z.n * z.step * this.s, z.n * z.step * this.s);
     }
     this._trail(g);
@@ -169,6 +173,8 @@ export class ArmView {
       g.setLineDash([]);
       return;
     }
+    g.fillStyle = "#30363d";
+    g.beginPath(); g.arc(...pts[0], lw * 1.3, 0, 2 * Math.PI); g.fill();
     g.strokeStyle = "rgba(0,0,0,0.45)";
     g.lineWidth = lw + 4;
     g.beginPath(); g.moveTo(...pts[0]); for (const p of pts.slice(1)) g.lineTo(...p); g.stroke();

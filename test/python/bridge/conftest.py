@@ -6,8 +6,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from bridge_util import make_bridge  # noqa: E402
 from fake_mega import FakeMega  # noqa: E402
-from redarm.bridge import BridgeThread, Policy  # noqa: E402
 
 
 @pytest.fixture
@@ -15,19 +15,6 @@ def mega():
     m = FakeMega()
     yield m
     m.close()
-
-
-FAKE_PROTOCOL = Path(__file__).resolve().parent / "fake_protocol.json"
-
-
-def make_bridge(port, **policy):
-    """A bridge on a free port; /protocol.json is the fake Mega's table (the kernel's may not exist yet)."""
-    from redarm.bridge.static import StaticFiles
-
-    base = dict(line_max=96, status_ms=100)
-    base.update(policy)
-    return BridgeThread(port, "127.0.0.1", 0, policy=Policy(**base),
-                        static=StaticFiles(protocol_json=FAKE_PROTOCOL))
 
 
 @pytest.fixture

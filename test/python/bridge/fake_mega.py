@@ -27,6 +27,7 @@ class FakeMega:
         self.motors = False
         self.state = "idle"
         self.z_mm, self.grip = 30.0, 100.0
+        self.sequences = {}
         self.received = []  # every line, as the Mega saw it
         self.realtime = []  # real-time bytes in arrival order
         self.raw = bytearray()
@@ -102,35 +103,68 @@ class FakeMega:
             if abs(d) > 1e-6:
                 moving = True
                 self.joints[i] += max(-self.speed * dt, min(self.speed * dt, d))
-        if self.state in ("idle", "moving"):
-            self.state = "moving" if moving else "idle"
+        if self.state in ("idle", "holding", "moving"):
+            self.state = "moving" if moving else ("holding" if self.motors else "idle")
 
     def _line(self, line: str):
+        """The subset of docs/protocol.md the UI uses, with the kernel's states and error codes."""
         words = dict(WORD.findall(line.upper()))
         cmd = line.split()[0].upper() if line.split() else ""
+        stopped = self.state in ("stopped", "fault")
+        if stopped and cmd not in ("M999", "M18", "M114", "M115", "M122", "M2411", "M2413"):
+            self.send("error:16 stopped: send M999 first")
+            return
         if cmd == "M115":
             self.send("FIRMWARE_NAME:redarm-fake PROTOCOL_VERSION:1")
         elif cmd == "M17":
             self.motors = True
+            self.state = "holding"
         elif cmd == "M18":
             self.motors = False
+            if not stopped:
+                self.state = "idle"
         elif cmd == "M999":
-            self.state = "idle"
+            self.state = "holding" if self.motors else "idle"
         elif cmd == "M114":
-            self.send(self.status_line()[len("@status state:idle "):].replace("@", ""))
-        elif cmd in ("G0", "G1") and any(k in words for k in "ABCD"):
+            self.send(self.status_line()[len("@status "):].split(" ", 1)[1])
+        elif cmd == "M122":
+            for i, v in enumerate(self.joints):
+                self.send(f"servo:{i + 1} status:0x00 V:7.4 T:{31 + i}")
+        elif cmd in ("G0", "G1", "G28"):
             if not self.motors:
-                self.send("error:27 motors are off: send M17")
+                self.send("error:18 motors are off: send M17")
                 return
+            if cmd == "G28":
+                self.target = [0.0] * 4
             for i, w in enumerate("ABCD"):
                 if w in words:
                     v = float(words[w])
                     if not -90 <= v <= 90:
-                        self.send(f"error:22 {w}{v} outside the joint limits")
+                        self.send(f"error:13 {w}{v} outside the joint limits")
                         return
                     self.target[i] = v
+            if "Z" in words:
+                self.z_mm = float(words["Z"])
             self.state = "moving"
-        elif cmd not in ("G4", "M400", "G0", "G1", "M280", "M503"):
+        elif cmd == "M280":
+            if words.get("P") == "0":
+                self.z_mm = float(words.get("S", self.z_mm))
+            else:
+                self.grip = float(words.get("S", self.grip))
+        elif cmd == "M2410":
+            self.sequences.setdefault(int(words.get("S", 0)), []).append(
+                (list(self.target), self.z_mm, self.grip))
+        elif cmd == "M2411":
+            for q, z, g in self.sequences.get(int(words.get("S", 0)), []):
+                self.send(" ".join(f"{w}:{v:.2f}" for w, v in zip("ABCD", q)) + f" Z:{z:.1f} G:{g:.0f}")
+        elif cmd == "M2412":
+            pts = self.sequences.get(int(words.get("S", 0)), [])
+            if pts:
+                self.target = list(pts[-1][0])
+                self.state = "moving"
+        elif cmd == "M2413":
+            self.sequences.pop(int(words.get("S", 0)), None)
+        elif cmd not in ("G4", "M400", "M503", "M154"):
             self.send(f"error:1 unknown command {cmd}")
             return
         self.send("ok Q:8")

@@ -10,7 +10,7 @@ from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 from wsclient import WsClient
 
-from conftest import make_bridge
+from bridge_util import make_bridge
 from fake_mega import FakeMega
 from redarm.bridge import serial_link
 

@@ -89,7 +89,7 @@ def test_controller_leaving_frees_control_and_reconnect_resumes_seq(bridge, mega
 
 
 def test_client_cap_closes_with_1013(mega):
-    from conftest import make_bridge
+    from bridge_util import make_bridge
     from websockets.exceptions import ConnectionClosed
 
     br = make_bridge(mega.path, max_clients=2)
@@ -114,7 +114,7 @@ def test_client_cap_closes_with_1013(mega):
 
 
 def test_pin_guards_take_over(mega):
-    from conftest import make_bridge
+    from bridge_util import make_bridge
 
     br = make_bridge(mega.path, pin="4711")
     try:
@@ -133,7 +133,7 @@ def test_pin_guards_take_over(mega):
 
 
 def test_app_ping_and_idle_eviction(mega):
-    from conftest import make_bridge
+    from bridge_util import make_bridge
     from websockets.exceptions import ConnectionClosed
     from websockets.sync.client import connect
 
