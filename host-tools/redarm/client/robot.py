@@ -6,7 +6,6 @@ import re
 
 from ..errors import RedarmError
 from .errors import CommandInvalid, RobotError
-from .framing import Event
 from .link import DEFAULT_TIMEOUT_S, DEFAULT_WAIT_TIMEOUT_S, Link
 from .program import Program, check_lines
 from .reports import Info, Pose, Status

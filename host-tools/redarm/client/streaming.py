@@ -5,8 +5,9 @@ from dataclasses import dataclass, field
 import queue
 import time
 
-from .errors import PortDisconnected, ProtocolViolation, ReplyTimeout, RobotError, RobotHalted
-from .framing import Data, Event, Reply, numbered
+from .acks import Acks
+from .errors import PortDisconnected, ReplyTimeout, RobotHalted
+from .framing import Data, Event, numbered
 from .link import KEEPALIVE_KINDS
 from .transport import Closed
 
@@ -15,12 +16,8 @@ MAX_WINDOW = 16
 DEFAULT_RX_BYTES = 128   # half the kernel's 256-byte receive ring, unless the table says otherwise
 QUIET_S = 0.25           # after a resend request: how long silence means the rest was lost
 POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often, backing off to this
-MAX_PROBES = 3           # timeouts on one line before giving up (each re-sends it)
-MAX_RESENDS_PER_LINE = 10
 BARRIER_FLAGS = {"waits", "sync"}  # the reply comes when the action ends: alone in flight
 HALT_EVENTS = {"fault", "error", "stop", "boot"}  # the kernel stopped motion (or reset) on its own
-# errors that only a damaged line can cause (the client checked it before sending): send it again
-TRANSPORT_ERRORS = {"overflow", "bad_character", "line_too_long"}
 
 
 @dataclass
@@ -42,7 +39,7 @@ class _Tx:
         self.idx, self.epoch, self.nbytes = idx, epoch, nbytes
 
 
-class Exchange:
+class Exchange(Acks):
     """One run of lines through a link. `on_ack(index, reply)` is called per acknowledged line;
     `sources[i]` (file line numbers) make errors point at the user's file."""
 
@@ -203,177 +200,6 @@ class Exchange:
             if self.credit is not None:
                 self.credit -= 1
 
-    # -- replies -----------------------------------------------------------------------------
-    # Every line gets exactly one reply, in order, so replies are matched to transmissions
-    # first in, first out. When that order can no longer be trusted (a resend request, a
-    # timeout) the lines in flight become "stale": nothing new is sent until each has been
-    # answered or the link has been quiet for quiet_s (lines lost or glued together get no
-    # reply); then sending resumes from the first line not yet acknowledged. `ok N:<n>` (M2304)
-    # names its line, so acknowledgements stay exact even then.
-    def _on_reply(self, reply: Reply):
-        if not self.inflight:
-            self.link._publish(reply)  # a late reply to an earlier exchange: shown, not used
-            return
-        tx = self.inflight.popleft()
-        if self.stale:
-            self.stale -= 1
-            self._on_stale_reply(tx, reply)
-            if not self.stale:
-                self._end_drain()
-            return
-        if reply.resend is not None and self.link.numbered:
-            self.data = []
-            self._rewind(reply.resend)
-            return
-        if self.link.numbered and not reply.ok and \
-                self.link.table.error_name(reply.code) in TRANSPORT_ERRORS:
-            self.data = []
-            self._rewind(self.num[tx.idx])
-            return
-        if reply.ok and self.link.numbered and reply.tokens.get("N"):
-            tx = self._match_ack(tx, reply)
-            if tx is None:
-                return
-        self._finish(tx.idx, reply)
-
-    def _on_stale_reply(self, tx, reply):
-        self.data, data = [], self.data
-        if reply.resend is not None:
-            self._accepted_below(reply.resend)
-            return
-        if reply.ok:
-            n_ack = _int(reply.tokens.get("N")) if self.link.numbered else None
-            idx = self._index_or_none(n_ack) if n_ack is not None else tx.idx
-            if idx is not None and not self.done[idx]:
-                reply.data = data
-                if self.num[idx] is not None:
-                    self._accepted_below(self.num[idx])
-                self._finish(idx, reply)
-            return
-        if self.link.table.error_name(reply.code) not in TRANSPORT_ERRORS and not self.done[tx.idx]:
-            reply.data = data
-            self._finish(tx.idx, reply)  # it ran and failed: that stands
-
-    def _end_drain(self):
-        self.inflight.clear()
-        self.stale = 0
-        first = next((i for i in range(self.send_ptr) if not self.done[i]), self.send_ptr)
-        self.send_ptr = first
-
-    def _accepted_below(self, n):
-        """The kernel has every line numbered below n: those whose reply was lost are done."""
-        for i, v in enumerate(self.num):
-            if v is not None and v < n and not self.done[i]:
-                self.done[i] = True
-                self.result.acked += 1
-                self.result.lost_replies += 1
-
-    def _match_ack(self, tx, reply):
-        """`ok N:<last line>` names the line it answers: replies lost on the way back show up
-        as a number beyond the front line, a late reply as one before it."""
-        n_ack = _int(reply.tokens["N"])
-        if n_ack is None:
-            return tx
-        while self.num[tx.idx] < n_ack and self.inflight:
-            if not self.done[tx.idx]:
-                self.done[tx.idx] = True  # the kernel took it; its reply was lost
-                self.result.acked += 1
-                self.result.lost_replies += 1
-            tx = self.inflight.popleft()
-        if self.num[tx.idx] != n_ack or self.done[tx.idx]:
-            self.inflight.appendleft(tx)
-            self.link._publish(reply)  # a late reply to a line already settled
-            return None
-        return tx
-
-    def _finish(self, idx, reply):
-        reply.data, self.data = self.data, []
-        self.done[idx] = True
-        self.replies[idx] = reply
-        self.link.acked_since_sync += 1
-        if reply.ok:
-            self.result.acked += 1
-            if reply.free_slots is not None:
-                self.credit = reply.free_slots - self._live()
-            if self.on_ack:
-                self.on_ack(idx, reply)
-            return
-        table = self.link.table
-        text = reply.text or table.error_text(reply.code)
-        lineno = self.sources[idx] if self.sources else None
-        err = RobotError(reply.code, table.error_name(reply.code), text, line=self.cmds[idx],
-                         lineno=lineno, source=self.source_name)
-        if self.result.error is None:
-            self.result.error = err
-            self.stopped = True
-            if self.halt_on_error:
-                self.link.realtime("!")
-
-    def _rewind(self, n):
-        """The kernel wants line n next: everything before it arrived; after the lines in
-        flight have drained, send again from n."""
-        idx = self._index_of(n)
-        count = self.resends_at.get(n, 0) + 1
-        self.resends_at[n] = count
-        if count > MAX_RESENDS_PER_LINE:
-            raise ProtocolViolation(f"the kernel refused line {n} (`{self.cmds[min(idx, len(self.cmds) - 1)]}`) "
-                                    f"{count - 1} times; the link is too noisy or the kernel's numbering is off")
-        self._accepted_below(n)
-        for i in range(idx, len(self.cmds)):
-            if self.done[i] and self.replies[i] is None:
-                self.done[i] = False  # assumed lost-reply, but the kernel says it never took it
-                self.result.acked -= 1
-                self.result.lost_replies -= 1
-        if self.credit is not None:  # refused lines took no slot
-            self.credit += len(self.inflight) + 1
-        self.send_ptr = idx
-        self.epoch += 1
-        self.result.resends += 1
-        self.stale = len(self.inflight)
-        if not self.stale:
-            self._end_drain()
-
-    def _index_or_none(self, n):
-        first = self.num[0]
-        if first is None or n is None or not first <= n < first + len(self.cmds):
-            return None
-        idx = n - first
-        return idx if self.num[idx] == n else None
-
-    def _index_of(self, n):
-        first = self.num[0]
-        sent = [v for v in self.num if v is not None]
-        if first is not None and first <= n <= sent[-1]:
-            return n - first
-        if sent and n == sent[-1] + 1:
-            return len(sent)  # everything sent has arrived; replies were lost
-        if n == self.link.origin_n and self.link.acked_since_sync == 0 and first is not None:
-            # the kernel counts from the M110 number itself: follow it
-            shift = first - n
-            self.num = [None if v is None else v - shift for v in self.num]
-            self.link.next_n -= shift
-            return 0
-        raise ProtocolViolation(f"the kernel asked to resend line {n}, which this exchange never sent "
-                                f"(lines {first}..{sent[-1] if sent else first})")
-
-    def _on_timeout(self):
-        """No reply in time: maybe slow, maybe lost. Drain what is in flight (quietly), then
-        send again from the first line not acknowledged; the kernel's numbering refuses a
-        line it already has and names the one it wants."""
-        tx = self.inflight[0]
-        if self.link.numbered and self.probes < MAX_PROBES:
-            self.probes += 1
-            self.result.timeouts += 1
-            self.epoch += 1
-            self.stale = len(self.inflight)
-            return
-        t = self.timeouts_s[tx.idx]
-        lineno = self.sources[tx.idx] if self.sources else None
-        where = f"{self.source_name}:{lineno}: " if self.source_name and lineno else ""
-        tries = f" (sent {self.probes + 1} times)" if self.link.numbered else ""
-        raise ReplyTimeout(f"{where}no reply to `{self.cmds[tx.idx]}` within {t:g} s{tries}",
-                           line=self.cmds[tx.idx], timeout_s=t)
-
     def _resync(self):
         """After a failed exchange: tell the kernel where numbering stands, unnumbered."""
         n = self.link.next_n - 1
@@ -388,10 +214,3 @@ class Exchange:
 def _is_barrier(table, text):
     command = table.commands.get(text.split()[0])
     return bool(command and BARRIER_FLAGS & {str(f).lower() for f in command.flags})
-
-
-def _int(value):
-    try:
-        return int(value)
-    except (TypeError, ValueError):
-        return None

@@ -1,7 +1,6 @@
 """The byte pipe to the robot over pyserial (device paths, ptys, `socket://host:port`), with a
 reader thread that turns the incoming bytes into lines."""
 import os
-import queue
 import threading
 
 import serial

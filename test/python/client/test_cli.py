@@ -1,12 +1,10 @@
 """`redarm send/run/status` against the fake kernel: output, --json, exit codes, one-line errors."""
 import json
-import os
 import signal
 import subprocess
 import sys
 import time
 
-import pytest
 
 from redarm.cli import main
 from conftest import FIXTURE_TABLE

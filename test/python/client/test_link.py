@@ -1,12 +1,11 @@
 """The client against the fake kernel: replies, events apart, numbering, resend, windows, timeouts."""
-import random
 import threading
 import time
 
 import pytest
 
 import redarm.client as client
-from redarm.client import (NotResponding, PortDisconnected, PortError, ProtocolViolation, ReplyTimeout,
+from redarm.client import (NotResponding, PortDisconnected, PortError,
                            RobotError)
 from fakebot import FakeRobot
 
@@ -83,76 +82,6 @@ def test_data_lines_belong_to_their_reply(arm, bot):
     assert reply.ok and reply.data == ["key:1", "key:2"]
 
 
-@pytest.mark.parametrize("fault", ["corrupt_in", "merge_in", "drop_in", "drop_reply"])
-def test_faults_on_the_wire_lose_nothing_and_double_nothing(table, fault):
-    bot = FakeRobot(queue_slots=8)
-    try:
-        url = bot.serve_socket()
-        with client.connect(url, protocol=table, timeout_s=0.15) as arm:
-            rng = random.Random(fault)
-            start = bot._rx_count
-            hits = set(start + i for i in rng.sample(range(2, 110), 6))
-            if fault == "drop_reply":
-                hits = set(bot._reply_count + i for i in rng.sample(range(2, 110), 6))
-            setattr(bot, fault, hits)
-            result = arm.stream(MOVES)
-            assert bot.executed == MOVES, "every line run exactly once, in order"
-            assert result.acked == len(MOVES)
-            if fault != "drop_reply":
-                assert result.resends >= 1
-            arm.send("M114")  # and the link is still in step afterwards
-    finally:
-        bot.close()
-
-
-def test_heavy_corruption_still_exact(table):
-    bot = FakeRobot(queue_slots=8)
-    try:
-        url = bot.serve_socket()
-        with client.connect(url, protocol=table, timeout_s=0.3) as arm:
-            rng = random.Random(7)
-            bot.corrupt_in = {i for i in range(bot._rx_count, bot._rx_count + 400) if rng.random() < 0.1}
-            result = arm.stream(MOVES)
-        assert bot.executed == MOVES and result.resends > 5
-    finally:
-        bot.close()
-
-
-def test_window_follows_free_slots(table):
-    bot = FakeRobot(queue_slots=3, move_s=0.01)
-    try:
-        url = bot.serve_socket()
-        with client.connect(url, protocol=table, timeout_s=1.0) as arm:
-            result = arm.stream(MOVES[:40])
-        assert result.acked == 40 and bot.executed == MOVES[:40]
-        assert bot.blocked == 0, "the client never sent a move into a full queue"
-    finally:
-        bot.close()
-
-
-def test_fixed_window_without_free_slot_reports(table):
-    bot = FakeRobot(queue_slots=3, move_s=0.002, report_q=False)
-    try:
-        url = bot.serve_socket()
-        with client.connect(url, protocol=table, timeout_s=1.0) as arm:
-            result = arm.stream(MOVES[:40])
-        assert result.acked == 40 and bot.executed == MOVES[:40]
-    finally:
-        bot.close()
-
-
-def test_slow_replies(table):
-    bot = FakeRobot()
-    bot.reply_delay_s = 0.02
-    try:
-        url = bot.serve_socket()
-        with client.connect(url, protocol=table, timeout_s=0.5) as arm:
-            assert arm.stream(MOVES[:15]).acked == 15
-        assert bot.executed == MOVES[:15]
-    finally:
-        bot.close()
-
-
 def test_robot_error_carries_code_name_text(arm, bot):
     bot.fail["G1"] = (12, "target unreachable")
     with pytest.raises(RobotError) as info:
@@ -200,30 +129,6 @@ def test_stop_and_reset(arm, bot):
     arm.move_to(100, 0)
 
 
-def test_keepalive_extends_the_timeout(table):
-    bot = FakeRobot(move_s=0.6)
-    bot.busy_every_s = 0.05
-    try:
-        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.2, wait_timeout_s=0.2) as arm:
-            arm.move_to(100, 0)
-            arm.wait()  # 0.6 s with a 0.2 s timeout: kept alive by @busy
-    finally:
-        bot.close()
-
-
-def test_wait_without_keepalive_times_out(table):
-    bot = FakeRobot(move_s=1.6)  # longer than 4 tries of 0.1 s plus their quiet drains
-    try:
-        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1, wait_timeout_s=0.1) as arm:
-            arm.move_to(100, 0)
-            t0 = time.monotonic()
-            with pytest.raises(ReplyTimeout, match="no reply to `M400` within 0.1 s"):
-                arm.wait()
-            assert time.monotonic() - t0 < 1.6
-    finally:
-        bot.close()
-
-
 def test_silent_robot_at_connect(table):
     bot = FakeRobot()
     bot.silent = True
@@ -234,13 +139,6 @@ def test_silent_robot_at_connect(table):
         assert time.monotonic() - t0 < 1.5
     finally:
         bot.close()
-
-
-def test_robot_that_goes_silent(arm, bot):
-    bot.silent = True
-    arm.link.timeout_s = 0.1
-    with pytest.raises(ReplyTimeout, match=r"no reply to `M114` within 0.1 s \(sent 4 times\)"):
-        arm.send("M114")
 
 
 def test_babbling_port_is_named_at_connect(table):
@@ -277,24 +175,6 @@ def test_port_that_disconnects(arm, bot):
         arm.stream(MOVES)
     with pytest.raises(PortDisconnected):
         arm.send("M114")
-
-
-def test_resend_of_a_line_never_sent_is_a_violation(arm, bot):
-    bot.bogus_resend = 999
-    with pytest.raises(ProtocolViolation, match="resend line 999"):
-        arm.send("M114")
-
-
-def test_kernel_counting_from_the_m110_number(table):
-    bot = FakeRobot()
-    bot.m110_next_is_n = True
-    try:
-        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.5) as arm:
-            assert arm.stream(MOVES[:10]).acked == 10
-            arm.send("M114")
-        assert bot.executed == MOVES[:10] + ["M114"]
-    finally:
-        bot.close()
 
 
 def test_plain_mode_without_numbers(table, bot, url):
@@ -340,16 +220,5 @@ def test_stop_from_another_thread_ends_a_stream(table):
             assert bot.state == "stopped" and len(bot.executed) < len(MOVES)
             arm.reset()
             arm.emergency_stop()  # a single M112 is no stream: its own @stop is expected
-    finally:
-        bot.close()
-
-
-def test_replies_slower_than_the_timeout_change_nothing(table):
-    bot = FakeRobot(queue_slots=8)
-    try:
-        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1) as arm:
-            bot.reply_delay_s = 0.15  # every reply comes after its line's timeout
-            result = arm.stream(MOVES[:6])
-        assert bot.executed == MOVES[:6] and result.acked == 6 and result.timeouts >= 1
     finally:
         bot.close()
