@@ -17,7 +17,8 @@ std::string hexof(BuildResult r) {
 }
 
 TEST(Codec, TorqueOn) {
-  EXPECT_EQ(hexof(build_torque(buf, sizeof buf, 0xFD, Torque::On)), "FF FF 0A FD 03 A0 5E 34 01 60");
+  EXPECT_EQ(hexof(build_torque(buf, sizeof buf, 0xFD, Torque::On)),
+            "FF FF 0A FD 03 A0 5E 34 01 60");
 }
 
 TEST(Codec, Stat) {
@@ -30,7 +31,9 @@ TEST(Codec, StatAck) {
             "FF FF 09 FD 47 F2 0C 00 40");
 }
 
-TEST(Codec, Reboot) { EXPECT_EQ(hexof(build_reboot(buf, sizeof buf, 0xFD)), "FF FF 07 FD 09 F2 0C"); }
+TEST(Codec, Reboot) {
+  EXPECT_EQ(hexof(build_reboot(buf, sizeof buf, 0xFD)), "FF FF 07 FD 09 F2 0C");
+}
 
 TEST(Codec, RamReadLedAndItsAck) {
   EXPECT_EQ(hexof(build_ram_read(buf, sizeof buf, 0xFD, ram::kLedControl, 1)),
@@ -80,10 +83,9 @@ TEST(Codec, SJogExamples) {
 
 TEST(Codec, IJogExamples) {
   JogTag t = {512, kSetLedGreen, 0xFD, 60};
-  EXPECT_EQ(hexof(build_i_jog(buf, sizeof buf, 0xFD, &t, 1)), "FF FF 0C FD 05 32 CC 00 02 04 FD 3C");
-  JogTag turn = {320, kSetTurnMode | kSetLedBlue | kSetStop, 0xFD, 60};
-  // M-p46's turn example: PWM 320 = 0x0140 with SET 0x0A; its data bytes read 40 01 0A.
-  turn.set = kSetTurnMode | kSetLedBlue;
+  EXPECT_EQ(hexof(build_i_jog(buf, sizeof buf, 0xFD, &t, 1)),
+            "FF FF 0C FD 05 32 CC 00 02 04 FD 3C");
+  JogTag turn = {320, kSetTurnMode | kSetLedBlue, 0xFD, 60};  // M-p46: PWM 320, SET 0x0A
   EXPECT_EQ(hexof(build_i_jog(buf, sizeof buf, 0xFD, &turn, 1)),
             "FF FF 0C FD 05 7E 80 40 01 0A FD 3C");
   JogTag two[2] = {{512, kSetLedGreen, 1, 60}, {256, kSetLedRed, 2, 90}};
@@ -106,7 +108,8 @@ TEST(Codec, LimitsAndBadArguments) {
   EXPECT_EQ(build_ram_read(buf, sizeof buf, 1, 0, 0).error, CodecError::BadArgument);
   uint8_t big[kMaxDataSize] = {0};
   EXPECT_EQ(build_ram_write(buf, sizeof buf, 1, 0, big, kMaxDataSize - 2).size, kMaxPacketSize);
-  EXPECT_EQ(build_ram_write(buf, sizeof buf, 1, 0, big, kMaxDataSize - 1).error, CodecError::TooLong);
+  EXPECT_EQ(build_ram_write(buf, sizeof buf, 1, 0, big, kMaxDataSize - 1).error,
+            CodecError::TooLong);
   JogTag tags[54] = {};
   EXPECT_EQ(build_s_jog(buf, sizeof buf, kBroadcastId, 1, tags, 53).size, 7 + 1 + 4 * 53);
   EXPECT_EQ(build_s_jog(buf, sizeof buf, kBroadcastId, 1, tags, 54).error, CodecError::TooLong);

@@ -167,7 +167,7 @@ TEST_F(Model, UnknownCommandAndRangeErrors) {
   EXPECT_EQ(s(1).status_detail(), kDetExceedRegRange);
   EXPECT_NE(s(1).ram(ram::kVoltage), 9);
   tx(build_clear_status(f, sizeof f, 1));
-  EXPECT_EQ(tx(build_ram_read(f, sizeof f, 1, 0, 74), 0.02).size(), 11u + 74);  // the whole map reads
+  EXPECT_EQ(tx(build_ram_read(f, sizeof f, 1, 0, 74), 0.02).size(), 11u + 74);  // whole map
 }
 
 TEST_F(Model, ReadOnlyDetailBitsIgnoreWrites) {

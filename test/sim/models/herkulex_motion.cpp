@@ -30,7 +30,8 @@ void Servo::start_move(uint16_t goal, uint8_t ticks, uint8_t set, double t_s) {
     if (acc > ram_[9] * kTick_s) acc = ram_[9] * kTick_s;
   }
   // The servo cannot beat its maximum speed: stretch the move (the peak is dist / (T - acc)).
-  if (dist > 0 && (total - acc <= 0 || dist / (total - acc) > kMaxSpeedCountsPerS)) total = dist / kMaxSpeedCountsPerS + acc;
+  if (dist > 0 && (total - acc <= 0 || dist / (total - acc) > kMaxSpeedCountsPerS))
+    total = dist / kMaxSpeedCountsPerS + acc;
   if (dist == 0) total = 0;
   t_acc_ = acc;
   t_total_ = total;

@@ -55,7 +55,7 @@ BusConfig default_bus_config() {
   return c;
 }
 
-Bus::Bus() : link_(nullptr), count_(0), parser_(rx_buf_, sizeof(rx_buf_)) {
+Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(rx_buf_)) {
   memset(&cfg_, 0, sizeof(cfg_));
   memset(cal_, 0, sizeof(cal_));
   memset(servo_, 0, sizeof(servo_));
@@ -87,7 +87,8 @@ static bool cal_ok(const JointCal& c) {
 }
 
 HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const BusConfig& cfg) {
-  if (!link || !joints || count == 0 || count > kMaxServos || cfg.baud == 0)
+  // 57600 is the slowest HerkuleX rate; below 39063 baud the byte time would not fit 16 bits.
+  if (!link || !joints || count == 0 || count > kMaxServos || cfg.baud < 39063)
     return HxError::BadArgument;
   for (uint8_t i = 0; i < count; ++i) {
     if (!cal_ok(joints[i])) return HxError::BadArgument;
@@ -98,6 +99,8 @@ HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const 
   parser_ = Parser(rx_buf_, sizeof(rx_buf_));  // the copy pointed at the temporary's buffer
   link_ = link;
   cfg_ = cfg;
+  const uint32_t q8 = (2560000000UL + cfg.baud - 1) / cfg.baud;  // 10 bits x 1e6 us x 256
+  byte_us_q8_ = q8 > 0xFFFFu ? 0xFFFFu : (uint16_t)q8;  // saturates below 39 kbaud
   count_ = count;
   for (uint8_t i = 0; i < count; ++i) {
     cal_[i] = joints[i];
@@ -116,9 +119,9 @@ void Bus::set_calibration(uint8_t joint, const JointCal& cal) {
   ready_ = false;  // the range must be intersected with the servo's again
 }
 
-uint32_t Bus::wire_us(uint8_t bytes) const {
-  return ((uint32_t)bytes * 10000000UL + cfg_.baud - 1) / cfg_.baud;  // 10 bits per byte
-}
+// Wire time of `bytes` at the configured baud, 10 bits each. The per-byte time is kept in
+// 1/256 us so this costs a multiply, not a 32-bit division (~45 us on the AVR).
+uint32_t Bus::wire_us(uint8_t bytes) const { return ((uint32_t)bytes * byte_us_q8_ + 255u) >> 8; }
 
 // Write tx_[0..size) to the link; when reply_len > 0 a transaction of `unit` is now in flight.
 void Bus::send(Unit unit, uint8_t joint, uint8_t reply_len, uint32_t now_us) {
@@ -259,17 +262,18 @@ bool Bus::take_fault(Fault* out) {
   return false;
 }
 
+// Hot path of every move (4 calls): multiplications only, no float division (~500 cycles on
+// the AVR each), and one float -> integer conversion.
 bool Bus::joint_to_count(uint8_t joint, float joint_deg, uint16_t* count) const {
   if (joint >= count_ || !(joint_deg > -1000.0f && joint_deg < 1000.0f)) return false;  // NaN too
   const JointCal& c = cal_[joint];
-  const float servo_deg = (float)c.direction * joint_deg + c.zero_deg;
-  const float f = servo_deg / kDegPerCount + (float)kCenterCount;
-  const float lo = (float)servo_[joint].min_count, hi = (float)servo_[joint].max_count;
-  if (f < lo - 0.5f || f > hi + 0.5f) return false;
-  long n = (long)(f + 0.5f);
-  if (n < servo_[joint].min_count) n = servo_[joint].min_count;
-  if (n > servo_[joint].max_count) n = servo_[joint].max_count;
-  *count = (uint16_t)n;
+  const float servo_deg = c.direction < 0 ? c.zero_deg - joint_deg : c.zero_deg + joint_deg;
+  const float f = servo_deg * (1.0f / kDegPerCount) + ((float)kCenterCount + 0.5f);
+  // f = exact count + 0.5: within half a count of the range counts as on it (clamped).
+  const uint16_t lo = servo_[joint].min_count, hi = servo_[joint].max_count;
+  if (!(f >= (float)lo && f <= (float)hi + 1.0f)) return false;
+  uint16_t n = (uint16_t)f;  // truncating f rounds the exact count
+  *count = n > hi ? hi : n;
   return true;
 }
 
@@ -295,7 +299,7 @@ bool Bus::all_in_position() const {
 
 uint8_t Bus::ms_to_ticks(float ms) {
   if (!(ms > 0.0f)) return 0;
-  const float t = ms / kTickMs + 0.5f;
+  const float t = ms * (1.0f / kTickMs) + 0.5f;
   return t >= (float)kMaxPlaytimeTicks ? kMaxPlaytimeTicks : (uint8_t)t;
 }
 

@@ -59,7 +59,7 @@ struct JointCal {
 };
 
 struct BusConfig {
-  uint32_t baud;             // wire rate for timeouts (117647 on the Mega at "115200")
+  uint32_t baud;             // wire rate for timeouts (117647 on the Mega at "115200"), >= 39063
   uint16_t reply_margin_us;  // servo latency allowance beyond wire time
   uint8_t max_retries;       // extra attempts after the first
   uint8_t init_torque;       // Torque value set by init (Torque::Free/Brake/On)
@@ -175,6 +175,7 @@ class Bus {
   JointCal cal_[kMaxServos];
   ServoState servo_[kMaxServos];
   uint8_t count_;
+  uint16_t byte_us_q8_;  // one byte's wire time in 1/256 us
   BusStats stats_;
 
   uint8_t tx_[32];  // the one TX buffer (largest packet: S_JOG of 4 = 24 bytes)

@@ -197,7 +197,8 @@ bool Bus::op_request(uint32_t now_us) {
       if (op_step_ == 0) r = build_ack_policy(tx_, sizeof(tx_), id, AckPolicy::ReadsOnly);
       else if (op_step_ == 1) r = build_clear_status(tx_, sizeof(tx_), id);
       else if (op_step_ == 2) r = build_torque(tx_, sizeof(tx_), id, (Torque)op_torque_);
-      else if (op_step_ == 3) r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
+      else if (op_step_ == 3)
+        r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
       else r = build_ram_read(tx_, sizeof(tx_), id, ram::kTorqueControl, kStatusLen);
       reply = op_step_ == 3 ? (uint8_t)(11 + kRangeLen) : op_step_ == 4 ? kStatusAckLen : 0;
       break;
@@ -218,8 +219,9 @@ bool Bus::op_request(uint32_t now_us) {
       break;
     case kOpWrite:
       if (op_step_ == 0)
-        r = op_mem_ == Memory::Ram ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
-                                   : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
+        r = op_mem_ == Memory::Ram
+                ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
+                : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
       else r = build_stat(tx_, sizeof(tx_), id);
       reply = op_step_ == 0 ? 0 : 9;
       break;
@@ -270,7 +272,8 @@ void Bus::op_reply(const Ack& a) {
     op_next_joint(HxError::TorqueRefused);
     return;
   }
-  if (op_ == kOpRead) memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
+  if (op_ == kOpRead)
+    memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
   op_next_joint(op_ == kOpRead || op_ == kOpWrite ? HxError::Ok : f);
 }
 
