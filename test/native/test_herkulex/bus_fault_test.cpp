@@ -128,6 +128,19 @@ TEST_F(Faults, ASilentServoIsReportedAfterTheRetries) {
   EXPECT_EQ(f.error, HxError::NoReply);
   EXPECT_EQ(bus.stats().timeouts, 3u);
   EXPECT_EQ(bus.move(q, 500, us()), HxError::Faulted);
+  // Left out of the polling until clear(); the others go on being polled.
+  const size_t to4 = count_frames(4, 0x04, ram::kTorqueControl);
+  const size_t to1 = count_frames(1, 0x04, ram::kTorqueControl);
+  run(0.1);
+  EXPECT_EQ(count_frames(4, 0x04, ram::kTorqueControl), to4);
+  EXPECT_GT(count_frames(1, 0x04, ram::kTorqueControl), to1 + 8);  // ~14 in 100 ms
+  inject("silent:4:0");
+  ASSERT_EQ(bus.clear(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+  run(0.05);
+  EXPECT_GT(count_frames(4, 0x04, ram::kTorqueControl), to4);
+  EXPECT_FALSE(bus.faulted());
 }
 
 TEST_F(Faults, CorruptedRepliesAreRetriedThenReported) {

@@ -177,7 +177,16 @@ void Bus::start_next(uint32_t now_us) {
     }
   }
   if (poll_period_us_ && ready_ && reached(now_us, last_poll_us_ + poll_period_us_)) {
-    const uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    // A servo that stopped answering is left alone until clear(): each try costs a timeout
+    // (~5 ms) that the others' polls would wait behind.
+    uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    uint8_t tries = count_;
+    while (tries && (servo_[j].fault == HxError::NoReply ||
+                     servo_[j].fault == HxError::BadChecksum)) {
+      j = (uint8_t)((j + 1) % count_);
+      --tries;
+    }
+    if (!tries) return;
     if (build_ram_read(tx_, sizeof(tx_), cal_[j].id, ram::kTorqueControl, kStatusLen).error !=
         CodecError::Ok)
       return;
