@@ -36,6 +36,8 @@ def run(args) -> int:
                   "span_deg": _deg(p.to_rad - p.from_rad)} for p in sa.pieces]
     out = {
         "x_mm": args.x_mm, "y_mm": args.y_mm,
+        "point": "end of link 3" + (" (the tool: l4 = 0)" if arm.link_mm[3] == 0 else
+                                    f" (the tool is l4 = {arm.link_mm[3]:g} mm further along phi)"),
         "types": sorted({p.type for p in sa.pieces}),
         "intervals": intervals,
         "total_deg": _deg(sa.total_rad()),

@@ -76,10 +76,17 @@ class SampledIK:
         return onehot.sum(axis=(-2, -3))
 
 
+MAX_SAMPLES = 1_000_000
+
+
 def sample_psi(k_samples: int) -> np.ndarray:
-    k = int(k_samples)
-    if k < 2:
-        raise InputError("k_samples must be at least 2")
+    """psi_k = linspace(-pi, pi, K), both ends included (the thesis's sampling)."""
+    try:
+        k = int(k_samples)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"k_samples must be an integer, got {k_samples!r}") from None
+    if k != k_samples or not 2 <= k <= MAX_SAMPLES:
+        raise InputError(f"k_samples must be an integer from 2 to {MAX_SAMPLES}, got {k_samples!r}")
     return np.linspace(-np.pi, np.pi, k)
 
 

@@ -98,3 +98,20 @@ def test_unreachable_and_bad_points():
 def test_union_measure_wraps():
     assert math.isclose(union_measure_mod_2pi([(-0.5, 0.5), (2 * math.pi - 0.7, 2 * math.pi + 0.1)]), 1.2)
     assert math.isclose(union_measure_mod_2pi([(0, 7.0)]), 2 * math.pi)
+
+
+def _cells(zmap, names):
+    value = sum(1 << TYPE_NAMES.index(n) for n in names)
+    x, y = np.meshgrid(zmap.x_mm, zmap.y_mm)
+    return np.stack([x[zmap.mask == value], y[zmap.mask == value]], -1)
+
+
+def test_zones_4_and_5_are_never_continuous_zone_6_is_both(zones10):
+    """Thesis: in zones 4 (RR, RL, LL) and 5 (RR, LL) the orientations fall into separate
+    groups (Fig. 2.11a, b); in zone 6 some points are continuous and some are not (Fig. 2.11c)."""
+    for names in (("LL", "RL", "RR"), ("LL", "RR"), ("LL", "LR", "RR")):
+        cells = _cells(zones10, names)
+        assert len(cells) > 0
+        assert not any(service_angle(*p).continuous for p in cells[::3])
+    zone6 = {service_angle(*p).continuous for p in _cells(zones10, TYPE_NAMES)[::5]}
+    assert zone6 == {True, False}

@@ -119,3 +119,9 @@ def test_jacobian_and_manipulability():
     num = np.stack([(fk(q0 + h * e)[[0, 1, 3]] - fk(q0 - h * e)[[0, 1, 3]]) / (2 * h) for e in np.eye(4)], -1)
     assert np.allclose(jacobian(q0), num, atol=1e-5)
     assert manipulability(np.zeros(4)) == 0.0
+
+
+@pytest.mark.parametrize("k", [1, 0, -5, 2.5, float("nan"), 10**9, "many"])
+def test_bad_sample_counts(k):
+    with pytest.raises(InputError):
+        ik_sampled([200.0, 100.0], k)
