@@ -22,3 +22,12 @@ def probe():
     yield sim
     sim.stop()
     log.close()
+
+
+@pytest.fixture(scope="module")
+def robot():
+    """The kernel ELF on the virtual robot (fast), one boot per test module."""
+    from .robot import kernel_or_skip
+    r = kernel_or_skip()
+    yield r
+    r.close()

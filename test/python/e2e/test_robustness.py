@@ -1,0 +1,188 @@
+"""Numbered lines through a noisy link, the stop bound, and 10,000 lines of garbage."""
+import random
+import threading
+import time
+
+from .robot import ARM, COUNT_DEG, jog_targets
+
+
+def checksum(text):
+    cs = 0
+    for ch in text.encode("latin-1"):
+        cs ^= ch
+    return cs
+
+
+NOISE = [c for c in range(0x20, 0x7F) if c not in (0x21, 0x3F)] + list(range(0x80, 0x100))
+
+
+def corrupt(data: bytes, rng, rate):
+    """Each byte replaced with probability rate (never by a real-time byte: those act at once)."""
+    out = bytearray(data)
+    hits = 0
+    for i in range(len(out)):
+        if rng.random() < rate:
+            out[i] = rng.choice([c for c in NOISE if c != out[i]])
+            hits += 1
+    return bytes(out), hits
+
+
+def test_numbered_lines_with_one_percent_corruption(robot):
+    """Relative moves in check mode: the planned position is the exact sum of what was executed,
+    so a line lost, doubled or executed corrupted shows in the final M114."""
+    rng = random.Random(11)
+    robot.ok("M17")
+    robot.ok("G90")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    robot.ok("M2303 S1")
+    robot.ok("G91")
+    robot.ok("M110 N0")
+    total = [0.0] * 4
+    n, sent_bytes, corrupted, resends = 0, 0, 0, 0
+    lines = 400
+    while n < lines:
+        n += 1
+        steps = []
+        for j in range(4):
+            d = round(rng.uniform(0.1, 2.0), 2)
+            if total[j] + d > 40 or (total[j] - d > -40 and rng.random() < 0.5):
+                d = -d
+            steps.append(d)
+        body = f"N{n} G0 A{steps[0]:.2f} B{steps[1]:.2f} C{steps[2]:.2f} D{steps[3]:.2f}"
+        line = f"{body}*{checksum(body)}"
+        while True:
+            data, hits = corrupt(line.encode() + b"\n", rng, 0.01)
+            corrupted += hits
+            sent_bytes += len(data)
+            robot.usb.write(data)
+            reply = robot.reply(robot.usb, timeout_s=2)
+            if reply.final is None:  # the newline itself was hit: end the damaged line
+                robot.usb.write(b"\n")
+                reply = robot.reply(robot.usb, timeout_s=5)
+                while reply.final is not None and "resend" not in reply.final and not reply.ok:
+                    reply = robot.reply(robot.usb, timeout_s=1)
+            if reply.ok:
+                break
+            resends += 1
+            assert reply.final is not None, f"no reply to line {n}"
+            if "resend:" in reply.final:
+                want = int(reply.final.split("resend:")[1].split()[0])
+                assert want == n, f"asked to resend {want}, we are at {n}: {reply.final}"
+            # any other error (bad character, too long): the line was not executed; send again
+        for j in range(4):
+            total[j] += steps[j]
+    r = robot.ok("M114")
+    robot.ok("G90")
+    robot.ok("M2303 S0")
+    pos = dict(t.split(":", 1) for t in next(l for l in r.data if "A:" in l).split() if ":" in t)
+    got = [float(pos[k]) for k in "ABCD"]
+    print(f"{lines} numbered lines, {sent_bytes} bytes, {corrupted} corrupted, {resends} resends")
+    assert corrupted > 0.005 * sent_bytes
+    assert all(abs(g - t) < 0.02 for g, t in zip(got, total)), (got, total)
+
+
+def last_motion_time(robot, since_t):
+    robot.trace.poll()
+    joints = [e for e in robot.trace.of_kind("joints") if e["t_s"] >= since_t]
+    last, prev = since_t, None
+    for e in joints:
+        if prev is not None and e["deg"] != prev:
+            last = e["t_s"]
+        prev = e["deg"]
+    return last
+
+
+def stop_latency(robot, how):
+    robot.ok("M17")
+    robot.ok("G0 A-80 B0 C0 D0")
+    robot.wait_idle()
+    robot.ok("G0 A80 B0 C0 D0 F1200")  # 160 degrees at 20 deg/s: 8 s
+    start = robot.trace.wait_for(lambda e: e["kind"] == "joints" and e["deg"][0] > -70, timeout_s=30)
+    assert start, "the move did not start"
+    before = len(robot.trace.events)
+    if how == "!":
+        robot.usb.write(b"!")
+    else:
+        robot.usb.send("M112")
+    rx = robot.trace.wait_for(lambda e: e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
+                              and ("21" if how == "!" else "4d313132") in e["hex"], since=before)
+    assert rx
+    t_cmd = rx["t_s"] + (0 if how == "!" else 4 * 10 / 117647)  # M112: its last byte
+    time.sleep(0.5)
+    robot.sim.control("stats")
+    t_stop = last_motion_time(robot, t_cmd)
+    angle = robot.joints()[0]
+    robot.ok("M999")
+    return t_stop - t_cmd, angle
+
+
+def test_stop_byte_and_m112_end_motion_within_bound(robot):
+    for how in ("!", "M112"):
+        latency, angle = stop_latency(robot, how)
+        print(f"{how}: motion ended {latency * 1000:.1f} ms after the command, at A={angle:.1f}")
+        assert angle < 75, "the arm went on to its target"
+        # joint samples are 10 ms apart: the bound includes one sample period
+        assert latency < 0.050, f"{how} took {latency * 1000:.1f} ms to stop the servos"
+
+
+def garbage_line(rng):
+    kind = rng.random()
+    if kind < 0.3:
+        return bytes(rng.randrange(256) for _ in range(rng.randrange(1, 120)))
+    if kind < 0.6:
+        return bytes(rng.choice(range(0x20, 0x7F)) for _ in range(rng.randrange(1, 100)))
+    letters = "GMXYZRABCDFTNPSVLH"
+    code = rng.choice(["G0", "G1", "G4", "M280", "M203", "M206", "M220", "M2301", "M2302", "M114",
+                       "M2300", "M110", "M999", "G91", "G90", "M17", "M2232", "M2510", "M569"])
+    words = []
+    for _ in range(rng.randrange(0, 6)):
+        value = rng.choice([f"{rng.uniform(-1000, 1000):.3f}", "nan", "inf", "-", "1e99",
+                            str(rng.randrange(-99999999, 99999999)), "RR", "ZZ", ""])
+        words.append(rng.choice(letters) + value)
+    return (" ".join([code] + words)).encode()
+
+
+def test_ten_thousand_lines_of_garbage(robot):
+    rng = random.Random(2024)
+    robot.ok("M17")
+    boots_before = robot.reset_count()
+    mark = len(robot.trace.events)
+    stop_reader = threading.Event()
+    received = []
+
+    def reader():
+        while not stop_reader.is_set():
+            chunk = robot.usb.ser.read(65536)
+            if chunk:
+                received.append(chunk)
+
+    t = threading.Thread(target=reader, daemon=True)
+    t.start()
+    payload = b"".join(garbage_line(rng) + b"\n" for _ in range(10000))
+    t0 = time.monotonic()
+    for i in range(0, len(payload), 4096):
+        robot.usb.ser.write(payload[i:i + 4096])
+    robot.usb.ser.write(b"\nM999\nM115\n")
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and b"FIRMWARE_NAME:redarm" not in b"".join(received[-50:]):
+        time.sleep(0.2)
+    stop_reader.set()
+    t.join(2)
+    wall = time.monotonic() - t0
+    text = b"".join(received)
+    print(f"10,000 garbage lines ({len(payload)} bytes) answered in {wall:.1f} s wall")
+    assert b"FIRMWARE_NAME:redarm" in text, "the kernel no longer answers M115"
+    assert robot.reset_count() == boots_before, "the kernel reset under garbage"
+    events = robot.trace.events[mark:]
+    lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
+    hi = [512 + j["max_deg"] / COUNT_DEG for j in ARM["joints"]]
+    ids = [j["servo_id"] for j in ARM["joints"]]
+    for servo, goal, setbits in jog_targets(events):
+        if servo in ids and not setbits & 0x20:  # a JOG-invalid tag moves nothing
+            k = ids.index(servo)
+            assert lo[k] - 1 <= goal <= hi[k] + 1, f"servo {servo} sent to count {goal}"
+    z = ARM["z_axis"]
+    for e in events:
+        if e["kind"] == "pwm" and e["active"] and e["pin"] == "z":
+            assert z["pulse_at_min_us"] - 2 <= e["us"] <= z["pulse_at_max_us"] + 2, e
