@@ -96,6 +96,26 @@ class Robot:
         deg = self.trace.last_joints()
         return [servo_to_joint(i, d) for i, d in enumerate(deg)]
 
+    def wait_joints(self, target, tol_deg=0.4, timeout_s=3.0):
+        """Until the servo models hold target (joint degrees, None = any); returns (ok, angles)."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            q = self.joints()
+            ok = all(t is None or abs(a - t) <= tol_deg for a, t in zip(q, target))
+            if ok or time.monotonic() > deadline:
+                return ok, q
+            time.sleep(0.02)
+
+    def wait_tool(self, x_mm, y_mm, tol_mm=1.5, timeout_s=3.0):
+        """Until FK of the servo models' angles puts the tool at (x, y); returns (ok, (x, y))."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            fx, fy, _ = fk(self.joints())
+            ok = math.hypot(fx - x_mm, fy - y_mm) <= tol_mm
+            if ok or time.monotonic() > deadline:
+                return ok, (fx, fy)
+            time.sleep(0.02)
+
     def tx_text(self, port):
         """Everything the MCU has sent on a port so far, from the trace."""
         self.trace.poll()

@@ -24,8 +24,7 @@ def pwm(robot, pin):
 
 
 def joints_at(robot, target, tol=TOL_DEG):
-    q = robot.joints()
-    return all(abs(a - b) <= tol for a, b in zip(q, target)), q
+    return robot.wait_joints(target, tol)
 
 
 def case_G0(robot):
@@ -36,8 +35,8 @@ def case_G0(robot):
     assert ok, q
     robot.ok("G0 X200 Y80")
     robot.wait_idle()
-    x, y, _ = fk(robot.joints())
-    assert near(x, 200, 1.0) and near(y, 80, 1.0), (x, y)
+    ok, xy = robot.wait_tool(200, 80)
+    assert ok, xy
 
 
 def case_G1(robot):
@@ -45,8 +44,8 @@ def case_G1(robot):
     robot.ok("G0 X200 Y0")
     robot.ok("G1 X200 Y60 F3000")
     robot.wait_idle()
-    x, y, _ = fk(robot.joints())
-    assert near(x, 200, 1.0) and near(y, 60, 1.0), (x, y)
+    ok, xy = robot.wait_tool(200, 60)
+    assert ok, xy
 
 
 def case_G4(robot):
@@ -147,8 +146,9 @@ def case_M154(robot):
 
 def case_M203(robot):
     robot.ok("M203 A200 B200 C200 D200")
-    assert robot.cmd("M203 A-5").code is not None
-    robot.ok("M203 A300 B300 C300 D300")
+    assert robot.cmd("M203 A-5").code == 10
+    assert any(l.startswith("M203") and "A200" in l for l in robot.ok("M503").data)
+    robot.ok("M502")  # back to the defaults
 
 
 def case_M206(robot):

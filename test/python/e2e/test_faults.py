@@ -29,5 +29,5 @@ def test_injected_fault_detected_reported_recovered(robot, name, command):
     robot.ok("M17")
     robot.ok("G0 A5 B5 C5 D5")
     robot.wait_idle()
-    q = robot.joints()
-    assert all(abs(a - 5) <= 0.4 for a in q), (name, q)
+    ok, q = robot.wait_joints([5, 5, 5, 5])
+    assert ok, (name, q)

@@ -29,6 +29,15 @@ def parse(path):
     return steps
 
 
+def matches(got, expected):
+    """Line by line fnmatch; a pattern `...` stands for any number of lines."""
+    if not expected:
+        return not got
+    if expected[0] == "...":
+        return any(matches(got[k:], expected[1:]) for k in range(len(got) + 1))
+    return bool(got) and fnmatch.fnmatchcase(got[0], expected[0]) and matches(got[1:], expected[1:])
+
+
 @pytest.mark.parametrize("path", GOLDEN, ids=[p.stem for p in GOLDEN])
 def test_golden_transcript(robot, path):
     assert GOLDEN, "no golden transcripts"
@@ -44,6 +53,4 @@ def test_golden_transcript(robot, path):
             got.append(reply)
             if FINAL.match(reply):
                 break
-        assert len(got) == len(expected) and all(
-            fnmatch.fnmatchcase(g, e) for g, e in zip(got, expected)), \
-            f"{path.name}: {line!r}\n expected {expected}\n got      {got}"
+        assert matches(got, expected), f"{path.name}: {line!r}\n expected {expected}\n got      {got}"

@@ -18,14 +18,14 @@ def test_joint_and_cartesian_moves_reach_their_targets(robot):
         target = [rng.uniform(-60, 60) for _ in range(4)]
         robot.ok("G0 A%.2f B%.2f C%.2f D%.2f" % tuple(target))
         robot.wait_idle()
-        q = robot.joints()
-        assert all(abs(a - b) <= 0.4 for a, b in zip(q, target)), (q, target)
+        ok, q = robot.wait_joints(target)
+        assert ok, (q, target)
     for x, y in [(250, 0), (200, 120), (150, -100), (280, 60)]:
         robot.ok(f"G0 X{x} Y{y}")
         robot.wait_idle()
-        fx, fy, _ = fk(robot.joints())
         # the servo's 0.325-degree counts over a 350 mm arm: about 1 mm at worst
-        assert math.hypot(fx - x, fy - y) < 1.5, (x, y, fx, fy)
+        ok, xy = robot.wait_tool(x, y)
+        assert ok, (x, y, xy)
 
 
 def test_g1_keeps_the_tool_on_its_line(robot):

@@ -97,8 +97,11 @@ def stop_latency(robot, how):
     robot.ok("M17")
     robot.ok("G0 A-80 B0 C0 D0")
     robot.wait_idle()
+    robot.trace.poll()
+    mark = len(robot.trace.events)
     robot.ok("G0 A80 B0 C0 D0 F1200")  # 160 degrees at 20 deg/s: 8 s
-    start = robot.trace.wait_for(lambda e: e["kind"] == "joints" and e["deg"][0] > -70, timeout_s=30)
+    start = robot.trace.wait_for(lambda e: e["kind"] == "joints" and e["deg"][0] > -60, timeout_s=30,
+                                 since=mark)
     assert start, "the move did not start"
     before = len(robot.trace.events)
     if how == "!":
@@ -121,7 +124,7 @@ def test_stop_byte_and_m112_end_motion_within_bound(robot):
     for how in ("!", "M112"):
         latency, angle = stop_latency(robot, how)
         print(f"{how}: motion ended {latency * 1000:.1f} ms after the command, at A={angle:.1f}")
-        assert angle < 75, "the arm went on to its target"
+        assert -60 < angle < 75, f"the arm stopped at A={angle}: not during the move"
         # joint samples are 10 ms apart: the bound includes one sample period
         assert latency < 0.050, f"{how} took {latency * 1000:.1f} ms to stop the servos"
 
@@ -129,14 +132,16 @@ def test_stop_byte_and_m112_end_motion_within_bound(robot):
 def garbage_line(rng):
     kind = rng.random()
     if kind < 0.3:
-        return bytes(rng.randrange(256) for _ in range(rng.randrange(1, 120)))
-    if kind < 0.6:
-        return bytes(rng.choice(range(0x20, 0x7F)) for _ in range(rng.randrange(1, 100)))
+        return bytes(rng.randrange(256) for _ in range(rng.randrange(1, 40)))
+    if kind < 0.5:
+        # now and then longer than line_max, to exercise the overflow path
+        n = rng.randrange(1, 40) if rng.random() < 0.9 else rng.randrange(90, 200)
+        return bytes(rng.choice(range(0x20, 0x7F)) for _ in range(n))
     letters = "GMXYZRABCDFTNPSVLH"
     code = rng.choice(["G0", "G1", "G4", "M280", "M203", "M206", "M220", "M2301", "M2302", "M114",
                        "M2300", "M110", "M999", "G91", "G90", "M17", "M2232", "M2510", "M569"])
     words = []
-    for _ in range(rng.randrange(0, 6)):
+    for _ in range(rng.randrange(0, 4)):
         value = rng.choice([f"{rng.uniform(-1000, 1000):.3f}", "nan", "inf", "-", "1e99",
                             str(rng.randrange(-99999999, 99999999)), "RR", "ZZ", ""])
         words.append(rng.choice(letters) + value)

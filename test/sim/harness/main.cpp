@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,7 +207,9 @@ static void handle_halt(Sim& s, bool* reported) {
     bool crashed = avr->state == cpu_Crashed;
     bool wdt = avr->data[0x60] & 0x08;  // WDTCSR.WDE: the watchdog would reset the chip
     const char* what = crashed ? "crash" : "halt";
-    const char* why = crashed ? "invalid instruction or jump outside flash"
+    // simavr prints the precise cause just before (bad opcode, jump outside flash, access
+    // outside RAM); a real chip would run on into garbage, which is no better
+    const char* why = crashed ? "simavr stopped the core: invalid opcode, PC or RAM access"
                               : "sleep with interrupts disabled";
     trace_event(what, "\"pc\":%u,\"reason\":\"%s\"", avr->pc, why);
     log_line("t=%.4f s: firmware %s at pc 0x%05x: %s", s.t_s(), what, avr->pc, why);
@@ -360,6 +363,7 @@ int main(int argc, char** argv) {
   make_link(s.opt.link_usb, s.usb.pty_path);
   make_link(s.opt.link_wifi, s.wifi.pty_path);
   signal(SIGPIPE, SIG_IGN);
+  prctl(PR_SET_PDEATHSIG, SIGTERM);  // a launcher that dies takes its simulator with it
   // no SA_RESTART: a signal must break simavr's blocking accept() when gdb has detached
   struct sigaction sa;
   memset(&sa, 0, sizeof(sa));

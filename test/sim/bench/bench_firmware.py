@@ -1,0 +1,271 @@
+#!/usr/bin/env python3
+"""make bench-firmware: cycle-exact figures of the kernel ELF on the virtual robot.
+
+Cycles of FK, IK and line parsing (bench markers in GPIOR0, or --profile on the ELF's symbols),
+the latency from a G0 line's last byte to its S_JOG's first byte on the bus, the G1 segment
+rate, the stream acceptance rate, free SRAM and the stack margin, and the simulator's own speed.
+Writes JSON (--out) and prints a table."""
+import argparse
+import json
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[3]
+sys.path.insert(0, str(ROOT / "host-tools"))
+sys.path.insert(0, str(ROOT / "test" / "python"))
+
+from redarm.paths import FIRMWARE_ELF  # noqa: E402
+from redarm.sim import SimProcess, TraceReader  # noqa: E402
+from e2e.simlink import Port  # noqa: E402
+
+CPU_HZ = 16_000_000
+FRAME_S = 10 / 117647.0  # one 8N1 frame at 115200 with U2X (UBRR 16)
+# What to time by entry/return when the kernel has no markers, found in `avr-nm -C`.
+PROBES = {"fk": "redarm::kin::forward(", "ik": "redarm::kin::solve_nearest(",
+          "ik_enumeration": "redarm::kin::solve_sampled(", "parse_line": "redarm::proto::parse_line(",
+          "dispatch_line": "redarm::app::dispatch_line("}
+MARKERS = {1: "fk", 2: "ik", 3: "ik_enumeration", 4: "parse_line", 5: "dispatch_line"}
+
+
+def symbols(elf):
+    out = subprocess.run(["avr-nm", "-C", "--defined-only", str(elf)], capture_output=True, text=True).stdout
+    table = {}
+    for line in out.splitlines():
+        parts = line.split(" ", 2)
+        if len(parts) == 3:
+            table[parts[2]] = (int(parts[0], 16), parts[1])
+    return table
+
+
+def static_ram(elf):
+    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True).stdout
+    sizes = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\.\w+)\s+(\d+)", out, re.M)}
+    return sizes.get(".data", 0) + sizes.get(".bss", 0) + sizes.get(".noinit", 0)
+
+
+def wait_reply(port, timeout_s=30):
+    line = port.read_until(lambda l: l.startswith("ok") or l.startswith("error:"), timeout_s)
+    return line[-1] if line else None
+
+
+def packets(stream):
+    i = 0
+    while i + 7 <= len(stream):
+        if stream[i] == 0xFF and stream[i + 1] == 0xFF and 7 <= stream[i + 2] <= 223:
+            yield i, stream[i + 4]
+            i += stream[i + 2]
+        else:
+            i += 1
+
+
+def bus_tx_bytes(events, since_cyc=0):
+    """(cycle, byte) of every bus byte the MCU sent after since_cyc (1 frame apart in a burst)."""
+    out = []
+    for e in events:
+        if e["kind"] == "uart" and e["port"] == "bus" and e["dir"] == "tx" and e["cyc"] >= since_cyc:
+            data = bytes.fromhex(e["hex"])
+            for k, b in enumerate(data):
+                out.append((e["cyc"] + round(k * FRAME_S * CPU_HZ), b))
+    return out
+
+
+def sjog_times(events, since_cyc=0):
+    stream = bus_tx_bytes(events, since_cyc)
+    raw = bytes(b for _, b in stream)
+    return [stream[i][0] for i, cmd in packets(raw) if cmd == 0x06]
+
+
+def measure_speed(sim, port, busy, seconds=3.0):
+    a = sim.control("stats")
+    t_end = time.monotonic() + seconds
+    n = 0
+    while time.monotonic() < t_end:
+        if busy:
+            port.send("M2301 X210 Y95")
+            wait_reply(port, 10)
+            n += 1
+        else:
+            time.sleep(0.1)
+    b = sim.control("stats")
+    return {"sim_per_wall": (b["t_s"] - a["t_s"]) / (b["wall_s"] - a["wall_s"]),
+            "sim_per_cpu": (b["t_s"] - a["t_s"]) / max(b["cpu_s"] - a["cpu_s"], 1e-9), "commands": n}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--elf", default=str(FIRMWARE_ELF))
+    ap.add_argument("--out", default=str(ROOT / "build" / "bench" / "firmware.json"))
+    args = ap.parse_args()
+    elf = Path(args.elf)
+    syms = symbols(elf)
+    probes = {}
+    for name, prefix in PROBES.items():
+        hit = next((addr for s, (addr, kind) in syms.items() if s.startswith(prefix) and kind in "Tt"), None)
+        if hit is not None:
+            probes[name] = hit
+    spec = ",".join(f"{n}=0x{a:x}" for n, a in probes.items())
+    sim = SimProcess(elf=elf, fast=True, extra_args=["--profile", spec] if spec else [],
+                     stderr=open(ROOT / "build" / "sim" / "bench-harness.log", "w"))
+    trace = TraceReader(sim.trace_path)
+    usb = Port(sim.usb)
+    result = {"elf": str(elf), "probes": {n: hex(a) for n, a in probes.items()}}
+    try:
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and not trace.of_kind("uart"):
+            time.sleep(0.05)
+        time.sleep(0.5)
+        usb.drain(0.2)
+        info = None
+        usb.send("M115")
+        for line in usb.read_until(lambda l: l.startswith("ok") or l.startswith("error"), 10) or []:
+            if line.startswith("FIRMWARE_NAME:redarm"):
+                info = line
+        result["m115"] = info
+        if info is None:
+            raise SystemExit("bench-firmware: the ELF does not answer M115 as the redarm kernel")
+        # the computations, each a few times
+        for _ in range(5):
+            usb.send("M2302 A10 B-20 C30 D5")
+            wait_reply(usb)
+            usb.send("M2301 X210 Y95")
+            wait_reply(usb)
+        usb.send("M17")
+        wait_reply(usb)
+        usb.send("G0 A0 B0 C0 D0")
+        wait_reply(usb)
+        usb.send("M400")
+        wait_reply(usb)
+        # latency: a G0's last byte to its S_JOG's first byte
+        lat = []
+        for k, (x, y) in enumerate([(250, 40), (200, 100), (260, -50), (180, 60), (230, 0)]):
+            trace.poll()
+            mark = len(trace.events)
+            line = f"G0 X{x} Y{y}"
+            usb.send(line)
+            wait_reply(usb)
+            usb.send("M400")
+            wait_reply(usb)
+            trace.poll()
+            ev = trace.events[mark:]
+            rx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
+            stream = [(e["cyc"] + round(i * FRAME_S * CPU_HZ), b) for e in rx
+                      for i, b in enumerate(bytes.fromhex(e["hex"]))]
+            nl = next(c for c, b in stream if b == 0x0A)
+            done = nl + round(FRAME_S * CPU_HZ)  # the stop bit of the newline
+            jogs = [c for c in sjog_times(ev, done)]
+            if jogs:
+                lat.append((jogs[0] - done) / CPU_HZ)
+        result["g0_to_sjog_ms"] = {"min": min(lat) * 1e3, "max": max(lat) * 1e3,
+                                   "mean": sum(lat) / len(lat) * 1e3, "n": len(lat)} if lat else None
+        # G1 segment rate on a long line
+        usb.send("G0 X180 Y-80")
+        wait_reply(usb)
+        usb.send("M400")
+        wait_reply(usb)
+        trace.poll()
+        start_cyc = trace.events[-1]["cyc"]
+        usb.send("G1 X260 Y90 F3000")
+        wait_reply(usb)
+        usb.send("M400")
+        wait_reply(usb, 60)
+        trace.poll()
+        jogs = sjog_times(trace.events, start_cyc)
+        if len(jogs) >= 3:
+            gaps = [(b - a) / CPU_HZ for a, b in zip(jogs, jogs[1:])]
+            gaps.sort()
+            med = gaps[len(gaps) // 2]
+            result["g1_segments"] = {"count": len(jogs), "rate_hz": 1 / med, "median_period_ms": med * 1e3,
+                                     "max_period_ms": max(gaps) * 1e3}
+        else:
+            result["g1_segments"] = {"count": len(jogs)}
+        # acceptance of a stream of short queued lines (check mode: validated, never moved)
+        usb.send("M2303 S1")
+        wait_reply(usb)
+        n_lines = 200
+        payload = b"".join(b"G0 A%d B0 C0 D0\n" % (i % 60) for i in range(n_lines))
+        trace.poll()
+        mark = len(trace.events)
+        usb.write(payload)
+        oks = 0
+        deadline = time.monotonic() + 120
+        while oks < n_lines and time.monotonic() < deadline:
+            line = usb.readline(5)
+            if line and (line.startswith("ok") or line.startswith("error")):
+                oks += 1
+        trace.poll()
+        ev = trace.events[mark:]
+        rx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
+        tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
+        if rx and tx and oks == n_lines:
+            t0 = rx[0]["t_s"]
+            t1 = tx[-1]["t_s"] + len(tx[-1]["hex"]) // 2 * FRAME_S
+            ideal = len(payload) * FRAME_S
+            result["stream_acceptance"] = {"lines": n_lines, "bytes": len(payload), "ideal_s": ideal,
+                                           "took_s": t1 - t0, "fraction_of_line_rate": ideal / (t1 - t0)}
+        usb.send("M2303 S0")
+        wait_reply(usb)
+        # simulator speed
+        result["sim_speed_idle"] = measure_speed(sim, usb, busy=False)
+        result["sim_speed_busy"] = measure_speed(sim, usb, busy=True)
+        stats = sim.control("stats")
+    finally:
+        sim.stop()
+    trace.poll()
+    cyc = {}
+    for e in trace.events:
+        if e["kind"] == "profile":
+            cyc.setdefault(e["name"], []).append(e["cycles"])
+        elif e["kind"] == "mark":
+            cyc.setdefault(MARKERS.get(e["id"], f"marker_{e['id']}"), []).append(e["cycles"])
+    result["cycles"] = {n: {"min": min(v), "max": max(v), "mean": sum(v) / len(v), "calls": len(v)}
+                        for n, v in cyc.items()}
+    ram = static_ram(elf)
+    heap_start = syms.get("__heap_start", syms.get("_end", (0, "")))[0] & 0xFFFF
+    result["static_ram_bytes"] = ram
+    result["min_sp"] = stats["min_sp"]
+    result["stack_margin_bytes"] = stats["min_sp"] - heap_start if heap_start else None
+    result["free_sram_bytes"] = 8192 - ram
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print_table(result)
+    print(f"bench-firmware: wrote {out}")
+
+
+def print_table(r):
+    rows = []
+    for name in ("fk", "ik", "ik_enumeration", "parse_line", "dispatch_line"):
+        c = r["cycles"].get(name)
+        rows.append((f"cycles {name}", f"{c['mean']:.0f} (min {c['min']}, max {c['max']}, {c['calls']} calls) = "
+                     f"{c['mean'] / 16:.0f} us" if c else "not measured (inlined or never called)"))
+    for name, c in r["cycles"].items():
+        if name not in ("fk", "ik", "ik_enumeration", "parse_line", "dispatch_line"):
+            rows.append((f"cycles {name}", f"{c['mean']:.0f} (min {c['min']}, max {c['max']})"))
+    g = r.get("g0_to_sjog_ms")
+    rows.append(("G0 last byte -> S_JOG first byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
+                 if g else "no S_JOG seen"))
+    s = r.get("g1_segments", {})
+    rows.append(("G1 segment rate", f"{s['rate_hz']:.1f} Hz (median {s['median_period_ms']:.2f} ms, max "
+                 f"{s['max_period_ms']:.2f} ms, {s['count']} S_JOG)" if "rate_hz" in s else
+                 f"{s.get('count', 0)} S_JOG seen"))
+    a = r.get("stream_acceptance")
+    rows.append(("stream acceptance at 115200", f"{100 * a['fraction_of_line_rate']:.1f} % of the line rate"
+                 if a else "not measured"))
+    rows.append(("static RAM", f"{r['static_ram_bytes']} of 8192 bytes"))
+    rows.append(("stack low-water (min SP)", f"0x{r['min_sp']:04x}"))
+    rows.append(("stack margin", f"{r['stack_margin_bytes']} bytes" if r["stack_margin_bytes"] is not None else "?"))
+    for k in ("sim_speed_idle", "sim_speed_busy"):
+        v = r[k]
+        rows.append((f"simulator speed, kernel {k.split('_')[-1]}",
+                     f"{v['sim_per_wall']:.2f}x real time ({v['sim_per_cpu']:.2f}x per CPU second)"))
+    width = max(len(a) for a, _ in rows)
+    print("firmware benchmark (cycle-exact on the virtual robot, 16 MHz)")
+    for a, b in rows:
+        print(f"  {a:<{width}}  {b}")
+
+
+if __name__ == "__main__":
+    main()
