@@ -47,6 +47,24 @@ TEST_F(BusFixture, InitReportsAMissingServo) {
   EXPECT_EQ(bus.servo(0).fault, HxError::Ok);  // the others are fine
 }
 
+TEST_F(BusFixture, TorqueOffWorksAfterAFailedInitAndPreemptsASequence) {
+  model.servo(2)->set_disconnected(true);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  ASSERT_FALSE(bus.ready());
+  EXPECT_EQ(bus.set_torque(Torque::On, us()), HxError::NotReady);
+  ASSERT_EQ(bus.set_torque(Torque::Free, us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(model.servo(1)->torque(), 0x00);
+  model.servo(2)->set_disconnected(false);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  run(0.001);
+  ASSERT_TRUE(bus.busy());
+  ASSERT_EQ(bus.set_torque(Torque::Free, us()), HxError::Ok);  // no Busy for letting go
+  wait_idle();
+  for (int id = 1; id <= 4; ++id) EXPECT_EQ(model.servo(id)->torque(), 0x00) << id;
+}
+
 TEST_F(BusFixture, SynchronisedMoveIsOneBroadcastSJog) {
   init_torque_on();
   const size_t before = link.frames.size();
@@ -140,6 +158,20 @@ TEST_F(BusFixture, StopHoldsWhereTheServosAre) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(model.servo(i + 1)->exact_position_count(), held[i]);
   EXPECT_EQ(count_frames(kBroadcastId, 0x06), 2u);
   EXPECT_FALSE(bus.faulted());
+}
+
+TEST_F(BusFixture, StopStillHoldsNearWhenTheFlagIsIgnored) {
+  for (int id = 1; id <= 4; ++id) model.servo(id)->options().stop_flag_holds = false;  // [INF]
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  const float q[4] = {90, 90, 90, 90};
+  ASSERT_EQ(bus.move(q, 2000, us()), HxError::Ok);
+  run(0.8);
+  ASSERT_EQ(bus.stop(us()), HxError::Ok);  // the tags carry the last measured positions
+  const double at_stop = model.servo(1)->exact_position_count();
+  run(0.5);
+  EXPECT_FALSE(model.servo(1)->moving());
+  EXPECT_NEAR(model.servo(1)->exact_position_count(), at_stop, 10.0);  // within a poll round
 }
 
 TEST_F(BusFixture, JogWaitsForThePollInFlightThenGoesOut) {

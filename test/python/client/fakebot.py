@@ -42,11 +42,14 @@ class FakeRobot:
         self.bogus_resend = None      # answer the next numbered line with resend:<this>
         self.blocked = 0              # G0/G1 that came with the queue full (flow control failed)
         self.executed = []
+        self.transcript = []  # ("line", text, None) / ("reply", text, dropped), in order
         self.received = []
         self.state = "idle"
         self.pose = {"X": 200.0, "Y": 0.0, "Z": 30.0, "R": 0.0, "A": 0.0, "B": 0.0, "C": 0.0, "D": 0.0}
         self.expected_n = None
         self.advanced_ok = False
+        self.check_mode = False
+        self.checked = []             # moves seen in check mode (validated, not run)
         self._moves = []  # completion times of queued moves
         self._lines = queue.Queue()
         self._wlock = threading.Lock()
@@ -157,6 +160,7 @@ class FakeRobot:
                     self._glue = line  # the newline was lost: the next line sticks to this one
                     continue
                 if idx in self.drop_in:
+                    self.transcript.append(("dropped", line, None))
                     continue
                 if idx in self.corrupt_in and line:
                     mid = len(line) // 2
@@ -180,6 +184,7 @@ class FakeRobot:
             time.sleep(self.reply_delay_s)
         if self.chatter:
             self.emit(self.status_line())
+        self.transcript.append(("reply", line, idx in self.drop_reply))
         if idx not in self.drop_reply:
             self.emit(line)
 
@@ -207,6 +212,7 @@ class FakeRobot:
             if line is None:
                 return
             self.received.append(line)
+            self.transcript.append(("line", line, None))
             if self.silent:
                 continue
             self._handle(line)
@@ -242,11 +248,17 @@ class FakeRobot:
                 return self.reply("error:1 unknown command")
             self.advanced_ok = words[1:] == ["S1"]
             return self.ok()
+        if code == "M2303":
+            self.check_mode = words[1:] == ["S1"]
+            return self.ok()
         if code in self.fail:
             err, text = self.fail[code]
             return self.reply(f"error:{err} {text}")
         if self.state == "stopped" and code not in ("M999", "M114", "M115"):
             return self.reply("error:16 stopped: send M999")
+        if self.check_mode and code in ("G0", "G1", "G4", "M280"):
+            self.checked.append(cmd)
+            return self.ok()
         self.executed.append(cmd)
         if code in ("G0", "G1"):
             if self.free() <= 0:

@@ -212,14 +212,14 @@ def test_keepalive_extends_the_timeout(table):
 
 
 def test_wait_without_keepalive_times_out(table):
-    bot = FakeRobot(move_s=0.8)
+    bot = FakeRobot(move_s=1.6)  # longer than 4 tries of 0.1 s plus their quiet drains
     try:
         with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1, wait_timeout_s=0.1) as arm:
             arm.move_to(100, 0)
             t0 = time.monotonic()
             with pytest.raises(ReplyTimeout, match="no reply to `M400` within 0.1 s"):
                 arm.wait()
-            assert time.monotonic() - t0 < 1.5
+            assert time.monotonic() - t0 < 1.6
     finally:
         bot.close()
 
@@ -316,3 +316,40 @@ def test_progress_callback_and_tqdm_like(arm):
     bar = Bar()
     arm.stream(MOVES[:7], progress=bar)
     assert bar.n == 7
+
+
+def test_a_fault_during_a_stream_stops_it(table):
+    bot = FakeRobot(queue_slots=4, move_s=0.02)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=1.0) as arm:
+            threading.Timer(0.15, lambda: bot.emit("@fault servo:2 what:overload")).start()
+            with pytest.raises(client.RobotHalted, match="servo fault while streaming: @fault servo:2"):
+                arm.stream(MOVES, source="job.gcode")
+            assert len(bot.executed) < len(MOVES)
+    finally:
+        bot.close()
+
+
+def test_stop_from_another_thread_ends_a_stream(table):
+    bot = FakeRobot(queue_slots=4, move_s=0.02)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=1.0) as arm:
+            threading.Timer(0.15, arm.stop).start()
+            with pytest.raises(client.RobotHalted, match="motion stopped while streaming"):
+                arm.stream(MOVES)
+            assert bot.state == "stopped" and len(bot.executed) < len(MOVES)
+            arm.reset()
+            arm.emergency_stop()  # a single M112 is no stream: its own @stop is expected
+    finally:
+        bot.close()
+
+
+def test_replies_slower_than_the_timeout_change_nothing(table):
+    bot = FakeRobot(queue_slots=8)
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1) as arm:
+            bot.reply_delay_s = 0.15  # every reply comes after its line's timeout
+            result = arm.stream(MOVES[:6])
+        assert bot.executed == MOVES[:6] and result.acked == 6 and result.timeouts >= 1
+    finally:
+        bot.close()
