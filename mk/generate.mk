@@ -3,9 +3,9 @@
 GENERATORS := tools/gen_arm_header.py
 GENERATORS += tools/gen_vectors.py
 .PHONY: generate check-generated
-generate:
-	@for g in $(GENERATORS); do python3 $$g || exit 1; done
-check-generated:
-	@for g in $(GENERATORS); do python3 $$g --check || exit 1; done
+generate: venv
+	@for g in $(GENERATORS); do $(PY) $$g || exit 1; done
+check-generated: venv
+	@for g in $(GENERATORS); do $(PY) $$g --check || exit 1; done
 	@echo "generated files are up to date"
 TEST_STEPS += check-generated
