@@ -5,11 +5,10 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fakebot import FakeRobot  # noqa: E402
+from fakebot import FIXTURE_TABLE, FakeRobot  # noqa: E402
 
 import redarm.client as client  # noqa: E402
 
-FIXTURE_TABLE = Path(__file__).resolve().parent / "protocol_fixture.json"
 
 
 @pytest.fixture

@@ -1,6 +1,7 @@
 """A fake redarm kernel for the client tests: speaks the TEAM.md grammar over a socket or a pty,
 with numbered lines, checksums, a move queue with free slots, events, and injectable faults."""
 import os
+from pathlib import Path
 import queue
 import re
 import select
@@ -9,6 +10,8 @@ import threading
 import time
 import tty
 
+FIXTURE_TABLE = Path(__file__).resolve().parent / "protocol_fixture.json"
+MOVES = [f"G0 X{100 + i} Y{i % 7}" for i in range(120)]  # a stream the tests send
 _NUM_RE = re.compile(r"^N(\d+) ([^*]*)\*(\d+)$")
 
 

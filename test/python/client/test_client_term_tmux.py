@@ -7,7 +7,7 @@ import uuid
 
 import pytest
 
-from conftest import FIXTURE_TABLE
+from fakebot import FIXTURE_TABLE
 
 pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux not installed")
 

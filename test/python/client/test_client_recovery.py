@@ -8,8 +8,7 @@ import pytest
 
 import redarm.client as client
 from redarm.client import ProtocolViolation, ReplyTimeout
-from fakebot import FakeRobot
-from test_link import MOVES
+from fakebot import MOVES, FakeRobot
 
 
 @pytest.mark.parametrize("fault", ["corrupt_in", "merge_in", "drop_in", "drop_reply"])

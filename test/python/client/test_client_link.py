@@ -7,9 +7,8 @@ import pytest
 import redarm.client as client
 from redarm.client import (NotResponding, PortDisconnected, PortError,
                            RobotError)
-from fakebot import FakeRobot
+from fakebot import MOVES, FakeRobot
 
-MOVES = [f"G0 X{100 + i} Y{i % 7}" for i in range(120)]
 
 
 def test_basic_commands_over_a_socket(arm, bot):

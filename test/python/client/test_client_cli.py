@@ -7,7 +7,7 @@ import time
 
 
 from redarm.cli import main
-from conftest import FIXTURE_TABLE
+from fakebot import FIXTURE_TABLE
 
 P = ["--protocol", str(FIXTURE_TABLE), "--timeout", "0.5", "--connect-timeout", "1"]
 
