@@ -68,7 +68,10 @@ def run(args) -> int:
         with open_arm(args) as arm:
             try:
                 if not args.no_check and check_mode_codes(table):
-                    arm.check(program, source=path)
+                    with tqdm(total=len(program), unit="line", desc=f"{path} (check)", leave=False,
+                              disable=args.no_progress or args.json, file=sys.stderr,
+                              dynamic_ncols=True) as check_bar:
+                        arm.check(program, source=path, progress=check_bar)
                 result = arm.stream(program, progress=bar, halt_on_error=args.halt_on_error, source=path)
                 if not args.no_wait and table.has("M400"):
                     arm.wait()

@@ -157,8 +157,9 @@ class Acks:
             return n - first
         if sent and n == sent[-1] + 1:
             return len(sent)  # everything sent has arrived; replies were lost
-        if n == self.link.origin_n and self.link.acked_since_sync == 0 and first is not None:
-            # the kernel counts from the M110 number itself: follow it
+        if self.link.acked_since_sync == 0 and first is not None and not any(self.done):
+            # nothing taken since the handshake (so nothing ran): the kernel counts from
+            # elsewhere (its M110 number itself, or an M110 that was lost): follow it
             shift = first - n
             self.num = [None if v is None else v - shift for v in self.num]
             self.link.next_n -= shift

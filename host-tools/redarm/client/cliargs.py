@@ -1,4 +1,6 @@
 """What the port-using subcommands (term, send, run, status) share: options and opening the arm."""
+import sys
+
 from .link import DEFAULT_TIMEOUT_S
 from .robot import connect
 from .transport import DEFAULT_BAUD
@@ -22,7 +24,8 @@ def add_port_options(p, port=True):
 
 def open_arm(args, on_event=None):
     return connect(args.port, baud=args.baud, timeout_s=args.timeout, protocol=args.protocol,
-                   numbered=not args.plain, connect_timeout_s=args.connect_timeout, on_event=on_event)
+                   numbered=not args.plain, connect_timeout_s=args.connect_timeout, on_event=on_event,
+                   on_warning=lambda text: print(f"redarm: warning: {text}", file=sys.stderr))
 
 
 def reply_dict(line, reply=None, error=None):

@@ -145,8 +145,8 @@ class Link:
             try:
                 if boot_wait_s > 0:
                     self._await_boot(min(boot_wait_s, connect_timeout_s))
+                refusals = 0
                 while True:
-                    boots = self.boot_seen
                     self.write_line("M110 N0" if self.numbered else "M115")
                     reply, junk = self._await_reply(min(attempt_s, max(0.05, deadline - time.monotonic())))
                     noise += junk
@@ -155,8 +155,10 @@ class Link:
                             self.next_n, self.origin_n, self.acked_since_sync = 1, 0, 0
                             self.need_sync = False
                             return reply
-                        if self.boot_seen == boots:
-                            return reply  # an error to M110: the caller decides
+                        # a half line left by an earlier session glued to ours: try again, twice
+                        refusals += 1
+                        if refusals >= 3:
+                            return reply  # the caller raises it
                     if time.monotonic() >= deadline:
                         hint = (f"; got {noise} lines that are not protocol replies (wrong baud rate?)"
                                 if noise else "")

@@ -3,9 +3,10 @@ import math
 import os
 import queue
 import re
+import warnings
 
 from ..errors import RedarmError
-from .errors import CommandInvalid, RobotError
+from .errors import CommandInvalid, NotResponding, RobotError
 from .link import DEFAULT_TIMEOUT_S, DEFAULT_WAIT_TIMEOUT_S, Link
 from .program import Program, check_lines
 from .reports import Info, Pose, Status
@@ -16,6 +17,22 @@ from .transport import DEFAULT_BAUD, Transport
 SOLUTION_TYPES = ("RR", "RL", "LR", "LL")
 BOOT_WAIT_S = 2.5  # a Mega resets when its USB port opens; its bootloader waits about 1.5 s
 _USB_SERIAL_RE = re.compile(r"^/dev/(tty(ACM|USB)\d+|serial/.+|cu\..+)$|^COM\d+$")
+
+
+def _check_identity(arm, port, on_warning):
+    """M115 says FIRMWARE_NAME:redarm and the protocol version the kernel speaks."""
+    if not arm.table.has("M115"):
+        return
+    info = arm.info()
+    if info.name and info.name != "redarm":
+        raise NotResponding(f"{port}: this is {info.name} firmware, not a redarm kernel")
+    arm.kernel_info = info
+    theirs = info.values.get("PROTOCOL_VERSION")
+    ours = arm.table.version
+    if theirs is not None and ours is not None and str(theirs) != str(ours):
+        text = (f"{port}: the kernel speaks protocol {theirs} but {arm.table.source} is version "
+                f"{ours}; lines are checked against the table's version")
+        (on_warning or (lambda t: warnings.warn(t, stacklevel=3)))(text)
 
 
 def _resets_on_open(port):
@@ -29,11 +46,13 @@ def _resets_on_open(port):
 
 def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None, numbered=True,
             connect_timeout_s=5.0, wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, on_event=None,
-            advanced_ok=True):
+            advanced_ok=True, on_warning=None):
     """Open `port` (a device, a pty, or `socket://host:port`), check that a redarm kernel answers,
     and return an `Arm`. `protocol` is a path to protocol.json or a `Table` (default: the repo's).
     With `advanced_ok` the kernel is asked (M2304 S1, when its table has it) to put its free
-    queue slots and line number in every `ok`, which the streaming window follows."""
+    queue slots and line number in every `ok`, which the streaming window follows. M115 then
+    proves it is a redarm kernel; a protocol version other than the table's is reported through
+    `on_warning(text)` (default: `warnings.warn`)."""
     table = protocol if isinstance(protocol, Table) else Table.load(protocol)
     transport = Transport(port, baud=baud)
     try:
@@ -51,6 +70,7 @@ def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None,
                 arm.send("M2304 S1")
             except RobotError:
                 pass  # an older kernel: the window then follows `@status` polls only
+        _check_identity(arm, port, on_warning)
         return arm
     except BaseException:
         transport.close()
@@ -64,6 +84,7 @@ class Arm:
     def __init__(self, link: Link):
         self.link = link
         self.table = link.table
+        self.kernel_info = None  # M115 at connect (an `Info`)
 
     # -- context and events ------------------------------------------------------------------
     def __enter__(self):
@@ -105,7 +126,7 @@ class Arm:
             ex.timeouts_s = [timeout_s]
         return ex.run().replies[0]
 
-    def check(self, lines, source=None):
+    def check(self, lines, source=None, progress=None):
         """Run `lines` through the kernel's check mode (M2303): every move is solved (IK, limits,
         type changes) in order but nothing moves. Raises RobotError naming the first bad line."""
         from .verbs import check_mode_codes
@@ -115,8 +136,11 @@ class Arm:
         on, off, codes = mode
         program = self._program(lines, source)
         keep = [(c, n) for c, n in zip(program.commands, program.linenos) if c.split()[0] in codes]
+        if hasattr(progress, "reset"):
+            progress.reset(total=len(keep))  # a tqdm bar: only the moves go through check mode
         ex = Exchange(self.link, [c for c, _ in keep], sources=[n for _, n in keep],
-                      source_name=source, keep_replies=False, halt_events=True)
+                      source_name=source, keep_replies=False, halt_events=True,
+                      on_ack=_progress_hook(progress, len(keep)))
         self.send(on)
         try:
             result = ex.run()
@@ -152,17 +176,7 @@ class Arm:
         if self.link.numbered:
             for cmd, lineno in zip(commands, sources):
                 self.link.prepare(cmd, lineno=lineno, source=source)  # M110 would break numbering
-        done = [0]
-
-        def on_ack(idx, reply):
-            done[0] += 1
-            if progress is None:
-                return
-            if hasattr(progress, "update"):
-                progress.update(1)
-            else:
-                progress(done[0], len(commands))
-
+        on_ack = _progress_hook(progress, len(commands))
         ex = Exchange(self.link, commands, sources=sources, source_name=source, window=window,
                       on_ack=on_ack, halt_on_error=halt_on_error, keep_replies=False, halt_events=True)
         try:
@@ -259,6 +273,21 @@ class Arm:
     def _verbs(self):
         from .verbs import Verbs
         return Verbs(self.table)
+
+
+def _progress_hook(progress, total):
+    """on_ack for an Exchange: a tqdm-like bar (`update`) or a callable(done, total)."""
+    if progress is None:
+        return None
+    done = [0]
+
+    def on_ack(idx, reply):
+        done[0] += 1
+        if hasattr(progress, "update"):
+            progress.update(1)
+        else:
+            progress(done[0], total)
+    return on_ack
 
 
 def _fmt(value, name):

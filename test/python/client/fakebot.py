@@ -27,7 +27,7 @@ class FakeRobot:
     received lines to corrupt, lose, or glue to the next), drop_reply (indices of replies lost on
     the way out), reply_delay_s, report_q (Q: in each ok), silent, fail (code -> (err, text)),
     queue_slots, move_s, busy_every_s (keepalive during M400/G4), chatter (an @status event
-    before every reply). `executed` lists the commands run, in order."""
+    before every reply). `executed` lists the commands run, in order (M115 left out)."""
 
     def __init__(self, queue_slots=4, move_s=0.0, report_q=True):
         # report_q: the kernel supports M2304 (Q: and N: in every ok once it is on)
@@ -42,6 +42,8 @@ class FakeRobot:
         self.chatter = False
         self.data_before_ok = []
         self.m110_next_is_n = False   # a kernel that counts from the M110 number itself
+        self.reply_m115 = "FIRMWARE_NAME:redarm FIRMWARE_VERSION:0.1 PROTOCOL_VERSION:1"
+        self.m110_ignored = False     # answers M110 ok but keeps its count (a lost or odd M110)
         self.bogus_resend = None      # answer the next numbered line with resend:<this>
         self.blocked = 0              # G0/G1 that came with the queue full (flow control failed)
         self.executed = []
@@ -244,6 +246,8 @@ class FakeRobot:
         code = words[0]
         if code == "M110":
             base = int(words[1][1:]) if len(words) > 1 else 0
+            if self.m110_ignored:
+                return self.ok()
             self.expected_n = base if self.m110_next_is_n else base + 1
             return self.ok()
         if code == "M2304":
@@ -262,7 +266,8 @@ class FakeRobot:
         if self.check_mode and code in ("G0", "G1", "G4", "M280"):
             self.checked.append(cmd)
             return self.ok()
-        self.executed.append(cmd)
+        if code != "M115":  # every connect asks it: kept out so tests read what they sent
+            self.executed.append(cmd)
         if code in ("G0", "G1"):
             if self.free() <= 0:
                 self.blocked += 1
@@ -292,7 +297,7 @@ class FakeRobot:
             self.reply(" ".join(f"{k}:{p[k]:.2f}" for k in "XYZRABCD") + " type:RR")
             return self.ok()
         if code == "M115":
-            self.reply("FIRMWARE_NAME:redarm FIRMWARE_VERSION:0.1 PROTOCOL_VERSION:1")
+            self.reply(self.reply_m115)
             return self.ok()
         if code == "M999":
             self.state = "idle"

@@ -24,8 +24,8 @@ def test_basic_commands_over_a_socket(arm, bot):
     arm.gripper(30)
     arm.move_z(12.5)
     arm.wait()
-    assert bot.executed[:2] == ["M115", "M114"]
-    assert bot.executed[2:] == ["M17", "G0 X150 Y20 Z10 R5 F40 TLR", "G0 A10 D-5", "G1 X160 Y20",
+    assert bot.executed[:1] == ["M114"]
+    assert bot.executed[1:] == ["M17", "G0 X150 Y20 Z10 R5 F40 TLR", "G0 A10 D-5", "G1 X160 Y20",
                                 "M280 P1 S30", "G0 Z12.5", "M400"]
     assert arm.pose().x == 160.0
 
@@ -34,7 +34,8 @@ def test_numbered_lines_start_after_m110(arm, bot):
     arm.send("M114")
     assert bot.received[0] == "M110 N0"
     assert bot.received[1].startswith("N1 M2304 S1*")  # Q: and N: in every ok, please
-    assert bot.received[2].startswith("N2 M114*")
+    assert bot.received[2].startswith("N2 M115*")  # is it a redarm kernel, which protocol?
+    assert bot.received[3].startswith("N3 M114*")
 
 
 def test_over_a_pty(table):
@@ -179,7 +180,7 @@ def test_port_that_disconnects(arm, bot):
 def test_plain_mode_without_numbers(table, bot, url):
     with client.connect(url, protocol=table, numbered=False, timeout_s=0.5) as arm:
         assert arm.stream(MOVES[:10]).acked == 10
-    assert bot.received[:3] == ["M115", "M2304 S1", MOVES[0]]
+    assert bot.received[:4] == ["M115", "M2304 S1", "M115", MOVES[0]]
 
 
 def test_progress_callback_and_tqdm_like(arm):
@@ -221,3 +222,17 @@ def test_stop_from_another_thread_ends_a_stream(table):
             arm.emergency_stop()  # a single M112 is no stream: its own @stop is expected
     finally:
         bot.close()
+
+
+def test_other_firmware_is_named(table, bot, url):
+    bot.reply_m115 = "FIRMWARE_NAME:Marlin 2.1 (Github)"
+    with pytest.raises(NotResponding, match="this is Marlin firmware, not a redarm kernel"):
+        client.connect(url, protocol=table, timeout_s=0.5)
+
+
+def test_protocol_version_mismatch_is_a_warning(table, bot, url):
+    bot.reply_m115 = "FIRMWARE_NAME:redarm PROTOCOL_VERSION:7"
+    said = []
+    with client.connect(url, protocol=table, timeout_s=0.5, on_warning=said.append) as arm:
+        arm.send("M114")
+    assert len(said) == 1 and "speaks protocol 7" in said[0]

@@ -139,3 +139,28 @@ def test_replies_slower_than_the_timeout_change_nothing(table):
         assert bot.executed == MOVES[:6] and result.acked == 6 and result.timeouts >= 1
     finally:
         bot.close()
+
+
+def test_half_line_left_by_an_earlier_session(table):
+    bot = FakeRobot()
+    try:
+        url = bot.serve_socket()
+        bot._glue = "G0 X1"  # bytes of a line whose newline never came
+        with client.connect(url, protocol=table, timeout_s=0.5) as arm:
+            arm.stream(MOVES[:5])
+        assert bot.executed == MOVES[:5]  # the glued line was refused, not run
+    finally:
+        bot.close()
+
+
+def test_kernel_that_kept_its_own_count(table):
+    bot = FakeRobot()
+    bot.expected_n = 57
+    bot.m110_ignored = True
+    try:
+        with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.5) as arm:
+            assert arm.stream(MOVES[:10]).acked == 10
+            arm.send("M114")
+        assert bot.executed == MOVES[:10] + ["M114"]
+    finally:
+        bot.close()
