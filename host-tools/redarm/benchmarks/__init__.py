@@ -40,9 +40,17 @@ def discover() -> dict:
 
 def best_of(func, repeat: int) -> float:
     """Best wall time of `repeat` runs in seconds (the least disturbed by a shared machine)."""
-    best = float("inf")
+    return best_wall_and_cpu(func, repeat)[0]
+
+
+def best_wall_and_cpu(func, repeat: int) -> tuple:
+    """Best wall time and best process CPU time of `repeat` runs, in seconds. On a machine
+    shared by several users the CPU time is the steadier figure: it leaves out the time the
+    process waited for a core."""
+    wall = cpu = float("inf")
     for _ in range(max(1, repeat)):
-        start = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         func()
-        best = min(best, time.perf_counter() - start)
-    return best
+        wall = min(wall, time.perf_counter() - w0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu

@@ -95,15 +95,33 @@ def fk(q, arm: ArmModel = None) -> np.ndarray:
     return out.T.reshape(lead + (4,))
 
 
+def cos_sin(a):
+    """(cos a, sin a) through t = tan(a/2), SIMD-fast in numpy where cos and sin are not."""
+    t = np.tan(np.multiply(a, 0.5))
+    w = np.multiply(t, t)
+    w += 1.0
+    np.divide(2.0, w, out=w)  # 1 + cos a
+    t *= w
+    w -= 1.0
+    return w, t
+
+
 def joint_points(q, arm: ArmModel = None) -> np.ndarray:
     """(..., 5, 2): base, joints 2..4 and tool in the plane, for drawing and collision checks."""
     arm = arm_or_default(arm)
     q = as_joints(q)
-    a = np.cumsum(q, axis=-1)
-    steps = np.stack([np.cos(a) * arm.link_mm, np.sin(a) * arm.link_mm], axis=-1)
-    pts = np.zeros(q.shape[:-1] + (5, 2))
-    pts[..., 1:, :] = np.cumsum(steps, axis=-2)
-    return pts
+    lead = q.shape[:-1]
+    a = q.reshape(-1, 4).T.copy()  # (4, N): each row contiguous for the SIMD passes
+    for i in range(1, 4):
+        a[i] += a[i - 1]
+    c, s = cos_sin(a)
+    c *= arm.link_mm[:, None]
+    s *= arm.link_mm[:, None]
+    pts = np.zeros((5, 2, a.shape[1]))
+    for i in range(4):
+        np.add(pts[i, 0], c[i], out=pts[i + 1, 0])
+        np.add(pts[i, 1], s[i], out=pts[i + 1, 1])
+    return pts.transpose(2, 0, 1).reshape(lead + (5, 2))
 
 
 def check_xy(xy) -> np.ndarray:

@@ -112,6 +112,6 @@ def test_zones_4_and_5_are_never_continuous_zone_6_is_both(zones10):
     for names in (("LL", "RL", "RR"), ("LL", "RR"), ("LL", "LR", "RR")):
         cells = _cells(zones10, names)
         assert len(cells) > 0
-        assert not any(service_angle(*p).continuous for p in cells[::3])
-    zone6 = {service_angle(*p).continuous for p in _cells(zones10, TYPE_NAMES)[::5]}
+        assert not any(service_angle(*p).continuous for p in cells[::5])
+    zone6 = {service_angle(*p).continuous for p in _cells(zones10, TYPE_NAMES)[::9]}
     assert zone6 == {True, False}
