@@ -29,9 +29,14 @@ def as_joints(q) -> np.ndarray:
     return q
 
 
+TWO_PI = 2.0 * np.pi
+
+
 def wrap_angle(a):
-    """Wrap to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
+    """Wrap to (-pi, pi]. By rint rather than np.mod, which is several times slower."""
+    a = np.asarray(a, dtype=float)
+    w = a - TWO_PI * np.rint(a * (1.0 / TWO_PI))
+    return np.where(w <= -np.pi, w + TWO_PI, w)
 
 
 def classify(q) -> np.ndarray:
@@ -97,6 +102,9 @@ def fk(q, arm: ArmModel = None) -> np.ndarray:
 
 def cos_sin(a):
     """(cos a, sin a) through t = tan(a/2), SIMD-fast in numpy where cos and sin are not."""
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 0:
+        return np.cos(a), np.sin(a)
     t = np.tan(np.multiply(a, 0.5))
     w = np.multiply(t, t)
     w += 1.0

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..arm import ArmModel
 from ..errors import InputError
-from .core import arm_or_default, check_xy, classify, within_limits, wrap_angle
+from .core import arm_or_default, check_xy, classify, cos_sin, within_limits, wrap_angle
 
 # |cos theta2| may exceed 1 by rounding on the reach circles: that much counts as reachable.
 REACH_SLACK = 1e-12
@@ -34,14 +34,16 @@ def ik_at(wrist_xy, psi_rad, arm: ArmModel = None, phi_rad=None, reach_slack=REA
     arm = arm_or_default(arm)
     l1, l2, l3, _ = arm.link_mm
     psi = np.asarray(psi_rad, dtype=float)
-    px = wrist_xy[..., 0] - l3 * np.cos(psi)  # end of link 2
-    py = wrist_xy[..., 1] - l3 * np.sin(psi)
+    cos_psi, sin_psi = cos_sin(psi)
+    px = wrist_xy[..., 0] - l3 * cos_psi  # end of link 2
+    py = wrist_xy[..., 1] - l3 * sin_psi
     c2 = (px * px + py * py - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
     possible = np.abs(c2) <= 1.0 + reach_slack
-    t2_abs = np.arccos(np.clip(c2, -1.0, 1.0))
-    s2 = np.sin(t2_abs)
+    c2 = np.clip(c2, -1.0, 1.0)
+    t2_abs = np.arccos(c2)
+    s2 = np.sqrt((1.0 - c2) * (1.0 + c2))  # sin(t2_abs) >= 0, without a libm sin
     base = np.arctan2(py, px)
-    off = np.arctan2(l2 * s2, l1 + l2 * np.cos(t2_abs))
+    off = np.arctan2(l2 * s2, l1 + l2 * c2)
     t1 = np.stack([wrap_angle(base - off), wrap_angle(base + off)], axis=-1)
     t2 = np.stack([t2_abs, -t2_abs], axis=-1)
     t3 = wrap_angle(psi[..., None] - t1 - t2)
