@@ -12,7 +12,11 @@ KERNEL_FLAGS := -std=gnu++14 -fno-exceptions -fno-threadsafe-statics -fpermissiv
 CORE_CXXFLAGS := -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -fpermissive -w
 FW_BUILD := $(BUILD)/mega-kernel
 KERNEL_SRCS := $(shell find firmware/mega-kernel/src -name '*.cpp' -not -path '*/board/native/*' | sort)
-CORE_CPP := $(filter-out %/WString.cpp,$(wildcard $(ARDUINO_AVR)/cores/arduino/*.cpp))  # String unused; its double ctor does not build on gcc 5
+# String is unused (its double constructor does not build on gcc 5); HardwareSerial is
+# replaced by board/avr/uart_avr.cpp (our own rings and receive interrupts, which pick out
+# the real-time bytes), so its ISRs must not be linked.
+CORE_CPP := $(filter-out %/WString.cpp %/HardwareSerial.cpp %/HardwareSerial0.cpp %/HardwareSerial1.cpp \
+  %/HardwareSerial2.cpp %/HardwareSerial3.cpp,$(wildcard $(ARDUINO_AVR)/cores/arduino/*.cpp))
 CORE_C := $(wildcard $(ARDUINO_AVR)/cores/arduino/*.c)
 CORE_S := $(wildcard $(ARDUINO_AVR)/cores/arduino/*.S)
 KERNEL_OBJS := $(patsubst %.cpp,$(FW_BUILD)/obj/%.o,$(KERNEL_SRCS))

@@ -206,5 +206,21 @@ constexpr uint32_t word_mask(const char* spec) {
   return mask;
 }
 
+// Letters whose type field starts with `type0` ('i' int, 't' type name, 'f' float).
+constexpr uint32_t word_mask_of_type(const char* spec, char type0) {
+  uint32_t mask = 0;
+  const char* item = spec;
+  for (const char* p = spec;; ++p) {
+    if (*p == '|' || *p == 0) {
+      if (item[0] >= 'A' && item[0] <= 'Z' && item[1] == ':' && item[2] == type0) {
+        mask |= (uint32_t)1 << (item[0] - 'A');
+      }
+      if (*p == 0) break;
+      item = p + 1;
+    }
+  }
+  return mask;
+}
+
 }  // namespace proto
 }  // namespace redarm

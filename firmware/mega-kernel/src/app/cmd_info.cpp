@@ -1,0 +1,199 @@
+// Reports and queries: position, status line, firmware info, diagnostics, IK/FK queries,
+// line numbering, report intervals, and the Wi-Fi link line from the D1 mini.
+#include "app/commands.h"
+#include "app/dispatch.h"
+#include "app/kernel.h"
+#include "app/servo_io.h"
+#include "board/clock.h"
+#include "board/system.h"
+#include "motion/queue.h"
+
+namespace redarm {
+namespace app {
+
+using proto::Err;
+using proto::Out;
+
+namespace {
+
+void print_pose(Out& o, const motion::PlanPose& p) {
+  kin::Pose t = kin::forward(kin::default_arm(), p.q);
+  o.str("X:").fixed(t.x_mm, 2).str(" Y:").fixed(t.y_mm, 2).str(" Z:").fixed(p.z_mm, 2);
+  o.str(" R:").fixed(motion::rad_to_deg(t.phi_rad), 2);
+  const char kNames[4] = {'A', 'B', 'C', 'D'};
+  for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.q.rad[j]), 2);
+  o.str(" G:").fixed(p.grip_pct, 0).str(" type:").str(kin::type_name(kin::classify(p.q)));
+}
+
+void print_measured(Out& o) {
+  float deg[4];
+  if (!servo_measured(deg)) return;
+  const char kNames[4] = {'A', 'B', 'C', 'D'};
+  for (uint8_t j = 0; j < 4; ++j) o.str(" M").ch(kNames[j]).ch(':').fixed(deg[j], 2);
+}
+
+Err interval(Ctx& c, uint16_t* ms) {
+  if (!c.w.has('S')) {
+    c.ok_begin();
+    c.out.str(" S:").fixed(*ms / 1000.0f, 2);
+    return Err::Ok;
+  }
+  float s = c.w.get('S');
+  if (!(s >= 0.0f && s <= 60.0f)) return Err::bad_value;
+  if (s > 0 && s < 0.05f) s = 0.05f;  // 20 Hz at most: status lines cost wire time
+  *ms = (uint16_t)(s * 1000.0f + 0.5f);
+  return Err::Ok;
+}
+
+}  // namespace
+
+void print_status(Out& o) {
+  Kernel& k = kernel();
+  o.str("@status state:").str(state_name(state())).ch(' ');
+  print_pose(o, k.exec.now());
+  o.str(" Q:").u32(k.queue.free_slots()).str(" F:").str(k.fault_name);
+  o.str(" P:").u32(k.exec.blocks_done()).str(" W:").u32(k.wifi_state);
+  if (k.check_mode) o.str(" check:1");
+  print_measured(o);
+  o.end();
+}
+
+void print_position(Out& o) {
+  print_pose(o, kernel().planner.pose());
+  print_measured(o);
+  o.end();
+}
+
+Err cmd_M114(Ctx& c) {
+  print_position(c.out);
+  return Err::Ok;
+}
+
+Err cmd_M115(Ctx& c) {
+  Out& o = c.out;
+  o.str("FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL_VERSION:");
+  o.u32(REDARM_PROTOCOL_VERSION).str(" MACHINE_TYPE:redarm-4R-planar LINE_MAX:");
+  o.u32(REDARM_LINE_MAX).str(" QUEUE:").u32(motion::kQueueSize);
+  o.str(" RAM_STATIC:").u32(board::ram_static()).str(" RAM_FREE:").u32(board::ram_free_now());
+  o.str(" STACK_MARGIN:").u32(board::stack_never_used()).end();
+  o.str("Cap:NUMBERED_LINES:1").end();
+  o.str("Cap:REALTIME_STOP_STATUS:1").end();
+  o.str("Cap:AUTOREPORT_STATUS:1").end();
+  o.str("Cap:ADVANCED_OK:1").end();
+  o.str("Cap:CHECK_MODE:1").end();
+  o.str("Cap:SEQUENCES:8").end();
+  o.str("Cap:EEPROM:1").end();
+  return Err::Ok;
+}
+
+Err cmd_M122(Ctx& c) {
+  Out& o = c.out;
+  Kernel& k = kernel();
+  herkulex::Bus& b = bus();
+  for (uint8_t j = 0; j < b.count(); ++j) {
+    const herkulex::ServoState& s = b.servo(j);
+    o.str("servo joint:").u32(j + 1).str(" seen:").u32(s.seen).str(" status:0x").hex8(s.status_error);
+    o.str(" detail:0x").hex8(s.status_detail).str(" torque:0x").hex8(s.torque);
+    o.str(" volt:").fixed(s.voltage_raw * 0.074f, 2).str(" temp_raw:").u32(s.temperature_raw);
+    o.str(" count:").u32(s.count).str(" fault:").str(herkulex::error_name(s.fault)).end();
+  }
+  const herkulex::BusStats& st = b.stats();
+  o.str("bus ready:").u32(b.ready()).str(" requests:").u32(st.requests).str(" replies:").u32(st.replies);
+  o.str(" timeouts:").u32(st.timeouts).str(" retries:").u32(st.retries);
+  o.str(" bad_checksums:").u32(st.bad_checksums).str(" jogs:").u32(st.jogs).end();
+  for (uint8_t p = 0; p < board::kCommandPorts; ++p) {
+    const PortStats& ps = port_stats(p);
+    o.str("port ").str(p == 0 ? "usb" : "wifi").str(" lines:").u32(ps.lines);
+    o.str(" errors:").u32(ps.errors).str(" resends:").u32(ps.resends).str(" last_n:").u32(ps.last_n);
+    o.str(" overruns:").u32(board::serial_rx_overruns((board::Port)p)).end();
+  }
+  o.str("memory static:").u32(board::ram_static()).str(" free:").u32(board::ram_free_now());
+  o.str(" stack_margin:").u32(board::stack_never_used()).str(" loop_max_us:").u32(k.loop_max_us);
+  o.str(" segment_hz:").fixed(k.exec.segment_rate_hz(), 1).end();
+  k.loop_max_us = 0;
+  return Err::Ok;
+}
+
+Err cmd_M110(Ctx& c) {
+  if (!c.w.has('N')) return Err::missing_word;
+  float n = c.w.get('N');
+  if (n < 0 || n > 99999999.0f) return Err::bad_value;
+  set_line_number(c.port, (uint32_t)n);
+  return Err::Ok;
+}
+
+Err cmd_M113(Ctx& c) { return interval(c, &kernel().busy_interval_ms); }
+
+Err cmd_M154(Ctx& c) {
+  Err e = interval(c, &kernel().status_interval_ms);
+  kernel().last_status_ms = board::millis_now();
+  return e;
+}
+
+Err cmd_M2301(Ctx& c) {
+  Kernel& k = kernel();
+  kin::Pose t = k.planner.tool();
+  float x = c.w.get_or('X', t.x_mm), y = c.w.get_or('Y', t.y_mm);
+  bool has_phi = c.w.has('R');
+  float phi = has_phi ? motion::deg_to_rad(c.w.get('R')) : t.phi_rad;
+  uint8_t policy = c.w.has('T') ? (uint8_t)c.w.get('T') : k.type_policy;
+  kin::PsiIntervals iv;
+  kin::IkStatus st = kin::feasible_psi(kin::default_arm(), x, y, &iv);
+  kin::Joints q;
+  Err e = k.planner.solve_target(x, y, has_phi, phi, policy, &q);
+  c.ok_begin();
+  c.out.str(" reach:").u32(e == Err::Ok ? 1 : 0).str(" types:");
+  bool any = false;
+  for (uint8_t ty = 0; ty < 4 && st == kin::IkStatus::Ok; ++ty) {
+    if (!iv.count[ty]) continue;
+    if (any) c.out.ch(',');
+    c.out.str(kin::type_name((kin::SolutionType)ty));
+    any = true;
+  }
+  if (!any) c.out.str("none");
+  if (e != Err::Ok) {
+    c.out.str(" error:").u32((uint8_t)e);
+    return Err::Ok;
+  }
+  const char kNames[4] = {'A', 'B', 'C', 'D'};
+  for (uint8_t j = 0; j < 4; ++j) c.out.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(q.rad[j]), 2);
+  c.out.str(" type:").str(kin::type_name(kin::classify(q)));
+  return Err::Ok;
+}
+
+Err cmd_M2302(Ctx& c) {
+  kin::Joints q = kernel().planner.pose().q;
+  const char kNames[4] = {'A', 'B', 'C', 'D'};
+  for (uint8_t j = 0; j < 4; ++j) {
+    if (c.w.has(kNames[j])) q.rad[j] = motion::deg_to_rad(c.w.get(kNames[j]));
+  }
+  kin::Pose t = kin::forward(kin::default_arm(), q);
+  c.ok_begin();
+  c.out.str(" X:").fixed(t.x_mm, 2).str(" Y:").fixed(t.y_mm, 2).str(" R:");
+  c.out.fixed(motion::rad_to_deg(t.phi_rad), 2).str(" type:").str(kin::type_name(kin::classify(q)));
+  c.out.str(" limits:").u32(kin::within_limits(kin::default_arm(), q) ? 1 : 0);
+  return Err::Ok;
+}
+
+Err cmd_M2304(Ctx& c) {
+  if (!c.w.has('S')) return Err::missing_word;
+  float s = c.w.get('S');
+  if (s != 0 && s != 1) return Err::bad_value;
+  kernel().advanced_ok = s == 1;
+  return Err::Ok;
+}
+
+Err cmd_M2700(Ctx& c) {
+  if (!c.w.has('S')) return Err::missing_word;
+  float s = c.w.get('S');
+  float n = c.w.get_or('C', 0);
+  if (s < 0 || s > 2 || n < 0 || n > 255) return Err::bad_value;
+  Kernel& k = kernel();
+  k.wifi_state = (uint8_t)s;
+  k.wifi_clients = (uint8_t)n;
+  k.wifi_seen_ms = board::millis_now() | 1;  // 0 means never
+  return Err::Ok;
+}
+
+}  // namespace app
+}  // namespace redarm

@@ -1,0 +1,133 @@
+// Stored sequences: record the pose (teach-in by hand with the motors off), list, play, clear.
+#include "app/commands.h"
+#include "app/kernel.h"
+#include "app/servo_io.h"
+#include "settings/sequences.h"
+
+namespace redarm {
+namespace app {
+
+using proto::Err;
+
+namespace {
+
+Err sequence_word(const proto::Words& w, uint8_t* s) {
+  if (!w.has('S')) return Err::missing_word;
+  float v = w.get('S');
+  if (v < 0 || v >= seq::kSequences) return Err::no_sequence;
+  *s = (uint8_t)v;
+  return Err::Ok;
+}
+
+void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
+  o.str("pt ").u32(i);
+  const char kNames[4] = {'A', 'B', 'C', 'D'};
+  for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.joint_rad[j]), 2);
+  o.str(" Z:").fixed(p.z_mm, 1).str(" G:").fixed(p.grip_pct, 0).str(p.linear ? " move:G1" : " move:G0").end();
+}
+
+}  // namespace
+
+Err cmd_M2410(Ctx& c) {
+  uint8_t s;
+  Err e = sequence_word(c.w, &s);
+  if (e != Err::Ok) return e;
+  Kernel& k = kernel();
+  seq::Point p;
+  const motion::PlanPose& now = k.exec.now();
+  float deg[4];
+  for (uint8_t j = 0; j < 4; ++j) p.joint_rad[j] = now.q.rad[j];
+  if (!k.torque_on) {
+    if (!servo_measured(deg)) return Err::servo_bus;
+    for (uint8_t j = 0; j < 4; ++j) p.joint_rad[j] = motion::deg_to_rad(deg[j]);
+  }
+  kin::Joints q;
+  for (uint8_t j = 0; j < 4; ++j) q.rad[j] = p.joint_rad[j];
+  if (!kin::within_limits(kin::default_arm(), q)) return Err::joint_limits;
+  p.z_mm = now.z_mm;
+  p.grip_pct = now.grip_pct;
+  p.linear = c.w.get_or('L', 0) == 1;
+  if (!seq::append(s, p)) return Err::storage;
+  c.ok_begin();
+  c.out.str(" S:").u32(s).str(" points:").u32(seq::count(s));
+  c.out.str(" free:").u32(seq::kCapacity - seq::used());
+  return Err::Ok;
+}
+
+Err cmd_M2411(Ctx& c) {
+  if (!c.w.has('S')) {
+    for (uint8_t s = 0; s < seq::kSequences; ++s) {
+      c.out.str("seq S:").u32(s).str(" points:").u32(seq::count(s)).end();
+    }
+    c.out.str("store used:").u32(seq::used()).str(" free:").u32(seq::kCapacity - seq::used()).end();
+    return Err::Ok;
+  }
+  uint8_t s;
+  Err e = sequence_word(c.w, &s);
+  if (e != Err::Ok) return e;
+  uint16_t cursor = 0, i = 0;
+  seq::Point p;
+  while (seq::next(s, &cursor, &p)) print_point(c.out, i++, p);
+  return Err::Ok;
+}
+
+// scratch: [0] log cursor, [1] loops left, [2] points queued.
+Err cmd_M2412(Ctx& c) {
+  Kernel& k = kernel();
+  uint8_t s;
+  Err e = sequence_word(c.w, &s);
+  if (e != Err::Ok) return e;
+  if (c.first_call) {
+    float loops = c.w.get_or('L', 1);
+    if (loops < 1 || loops > 10000) return Err::bad_value;
+    if (seq::count(s) == 0) return Err::no_sequence;
+    c.scratch[1] = (uint32_t)loops;
+  }
+  if (!k.check_mode && k.queue.full()) return kAgain;
+  uint16_t cursor = (uint16_t)c.scratch[0];
+  seq::Point p;
+  if (!seq::next(s, &cursor, &p)) {
+    if (--c.scratch[1] == 0) return Err::Ok;
+    c.scratch[0] = 0;
+    return kAgain;
+  }
+  c.scratch[0] = cursor;
+  motion::MoveRequest m = {};
+  m.port = c.port;
+  m.linear = p.linear;
+  m.feed_per_min = k.feed_per_min;
+  m.speed_factor = k.speed_factor;
+  m.type_override = motion::kNoOverride;
+  m.has = motion::kHasZ | motion::kHasGrip;
+  m.z_mm = p.z_mm;
+  m.grip_pct = p.grip_pct;
+  if (p.linear) {
+    kin::Joints q;
+    for (uint8_t j = 0; j < 4; ++j) q.rad[j] = p.joint_rad[j];
+    kin::Pose t = kin::forward(kin::default_arm(), q);
+    m.has |= motion::kHasX | motion::kHasY | motion::kHasR;
+    m.x_mm = t.x_mm;
+    m.y_mm = t.y_mm;
+    m.r_deg = motion::rad_to_deg(t.phi_rad);
+  } else {
+    m.has |= motion::kHasJoints;
+    for (uint8_t j = 0; j < 4; ++j) m.joint_deg[j] = motion::rad_to_deg(p.joint_rad[j]);
+  }
+  e = k.planner.plan_move(m, k.type_policy, speed_limits(), k.check_mode, &k.queue);
+  if (e != Err::Ok) return e;
+  ++c.scratch[2];
+  return kAgain;
+}
+
+Err cmd_M2413(Ctx& c) {
+  uint8_t s = seq::kSequences;
+  if (c.w.has('S')) {
+    Err e = sequence_word(c.w, &s);
+    if (e != Err::Ok) return e;
+  }
+  seq::clear(s);
+  return Err::Ok;
+}
+
+}  // namespace app
+}  // namespace redarm

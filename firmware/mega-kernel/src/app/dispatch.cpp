@@ -1,0 +1,240 @@
+// Per-port stages: assemble a line, check its framing (numbering, checksum), look it up in
+// the table, check words and flags, run the handler (again, while it waits), reply once.
+#include "app/dispatch.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "app/commands.h"
+#include "app/kernel.h"
+#include "board/pgm.h"
+#include "board/serial.h"
+#include "protocol/gcode.h"
+#include "protocol/line_assembler.h"
+#include "protocol/out.h"
+
+namespace redarm {
+namespace app {
+
+using namespace proto;
+
+namespace {
+
+struct CmdDef {
+  char letter;
+  uint16_t number;
+  uint8_t flags;
+  uint32_t words;
+  uint32_t type_words;
+  uint32_t int_words;
+  Handler fn;
+};
+
+#define RA_CMD_ROW(l, n, f, w, s, h) \
+  {#l[0], n, (uint8_t)(f), word_mask(w), word_mask_of_type(w, 't'), word_mask_of_type(w, 'i'), &cmd_##l##n},
+const CmdDef kTable[] RA_PROGMEM = {REDARM_COMMANDS(RA_CMD_ROW)};
+#undef RA_CMD_ROW
+constexpr uint8_t kTableSize = sizeof(kTable) / sizeof(kTable[0]);
+
+#define RA_ERR_TEXT(code, name, text, meaning) const char kErrText_##name[] RA_PROGMEM = text;
+REDARM_ERRORS(RA_ERR_TEXT)
+#undef RA_ERR_TEXT
+struct ErrRow {
+  uint8_t code;
+  const char* text;
+};
+#define RA_ERR_ROW(code, name, text, meaning) {code, kErrText_##name},
+const ErrRow kErrRows[] RA_PROGMEM = {REDARM_ERRORS(RA_ERR_ROW)};
+#undef RA_ERR_ROW
+
+constexpr uint8_t kBytesPerPass = 96;
+
+struct PortState {
+  LineAssembler lines;
+  bool pending;
+  bool first_call;
+  bool abort;
+  CmdDef def;
+  ParsedLine parsed;
+  uint32_t scratch[4];
+  uint32_t busy_ms;
+  PortStats stats;
+};
+PortState ports[board::kCommandPorts];
+
+bool find(char letter, uint16_t number, CmdDef* out) {
+  for (uint8_t i = 0; i < kTableSize; ++i) {
+    CmdDef d;
+    ra_memcpy_pgm(&d, &kTable[i], sizeof(d));
+    if (d.letter == letter && d.number == number) {
+      *out = d;
+      return true;
+    }
+  }
+  return false;
+}
+
+uint32_t type_letters_for(char letter, uint16_t number) {
+  CmdDef d;
+  return find(letter, number, &d) ? d.type_words : 0;
+}
+
+bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number || e == Err::no_checksum; }
+
+void reply_error(uint8_t port, PortState& p, Err e) {
+  Out o(port);
+  o.str("error:").u32((uint8_t)e).ch(' ');
+  // Damaged lines of a numbered stream are resent too: they may have been anything.
+  if (needs_resend(e) || (p.stats.numbered && (e == Err::bad_character || e == Err::overflow ||
+                                               e == Err::line_too_long))) {
+    o.str("resend:").u32(p.stats.last_n + 1).ch(' ');
+    ++p.stats.resends;
+  }
+  for (uint8_t i = 0; i < sizeof(kErrRows) / sizeof(kErrRows[0]); ++i) {
+    ErrRow r;
+    ra_memcpy_pgm(&r, &kErrRows[i], sizeof(r));
+    if (r.code == (uint8_t)e) {
+      o.pstr(r.text);
+      break;
+    }
+  }
+  o.end();
+  ++p.stats.errors;
+}
+
+void reply_ok(uint8_t port, PortState& p, bool started) {
+  Out o(port);
+  if (!started) o.str("ok");
+  if (kernel().advanced_ok) {
+    o.str(" N:").u32(p.stats.last_n).str(" Q:").u32(kernel().queue.free_slots());
+  }
+  o.end();
+}
+
+void finish(uint8_t port, PortState& p, Err e, bool ok_started) {
+  p.pending = false;
+  p.abort = false;
+  if (e == Err::Ok) {
+    reply_ok(port, p, ok_started);
+  } else {
+    if (ok_started) Out(port).end();  // never leave a half "ok" line: close it first
+    reply_error(port, p, e);
+  }
+}
+
+void run(uint8_t port, PortState& p) {
+  Kernel& k = kernel();
+  const CmdDef& d = p.def;
+  if (p.abort && !p.first_call) return finish(port, p, Err::aborted, false);
+  p.abort = false;
+  if ((k.stopped || k.faulted) && !(d.flags & kStoppedOk)) {
+    return finish(port, p, k.faulted ? Err::fault : Err::stopped, false);
+  }
+  if (p.first_call) {
+    if ((d.flags & kTorque) && !k.torque_on && !k.check_mode) {
+      return finish(port, p, Err::motors_off, false);
+    }
+    if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
+    if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
+  }
+  Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
+  Err e = d.fn(c);
+  p.first_call = false;
+  if (e == kAgain) return;
+  finish(port, p, e, c.ok_started);
+}
+
+void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t now_ms) {
+  ++p.stats.lines;
+  if (ev != LineAssembler::kLine) {
+    reply_error(port, p,
+                ev == LineAssembler::kTooLong ? Err::line_too_long
+                : ev == LineAssembler::kBadChar ? Err::bad_character : Err::overflow);
+    return;
+  }
+  char text[REDARM_LINE_MAX + 1];
+  memcpy(text, p.lines.text(), p.lines.length() + 1);
+  ParsedLine& L = p.parsed;
+  Err perr = parse_line(text, &L, type_letters_for);
+  // Framing first: a damaged numbered line is resent, whatever else is wrong with it.
+  if (L.numbered && !p.stats.numbered) {
+    p.stats.numbered = true;
+    board::serial_set_strict_realtime((board::Port)port, true);
+  }
+  if (L.has_checksum && !L.checksum_ok) return reply_error(port, p, Err::checksum);
+  if (L.numbered && !L.has_checksum) return reply_error(port, p, Err::no_checksum);
+  if (L.numbered) {
+    bool is_m110 = perr == Err::Ok && L.letter == 'M' && L.number == 110;
+    if (!is_m110 && L.line_number != p.stats.last_n + 1) {
+      return reply_error(port, p, Err::line_number);
+    }
+    p.stats.last_n = L.line_number;
+    if (is_m110 && !L.words.has('N')) {
+      L.words.present |= (uint32_t)1 << ('N' - 'A');
+      L.words.value['N' - 'A'] = (float)L.line_number;
+    }
+  }
+  if (perr != Err::Ok) return reply_error(port, p, perr);
+  if (L.letter == 0) return reply_ok(port, p, false);  // empty line or comment
+  if (!find(L.letter, L.number, &p.def)) return reply_error(port, p, Err::unknown_command);
+  if (L.words.present & ~p.def.words) return reply_error(port, p, Err::bad_word);
+  for (uint8_t i = 0; i < 26; ++i) {
+    if (((p.def.int_words & L.words.present) >> i) & 1) {
+      float v = L.words.value[i];
+      if (v != floorf(v)) return reply_error(port, p, Err::bad_value);
+    }
+  }
+  p.pending = true;
+  p.first_call = true;
+  p.abort = false;
+  memset(p.scratch, 0, sizeof(p.scratch));
+  p.busy_ms = now_ms;
+  run(port, p);
+}
+
+}  // namespace
+
+void dispatch_begin() {
+  for (PortState& p : ports) {
+    p.lines.reset();
+    p.pending = false;
+    memset(&p.stats, 0, sizeof(p.stats));
+  }
+}
+
+bool dispatch_port(uint8_t port, uint32_t now_ms) {
+  PortState& p = ports[port];
+  if (p.pending) {
+    run(port, p);
+    if (p.pending) {
+      uint16_t every = kernel().busy_interval_ms;
+      if (every && now_ms - p.busy_ms >= every) {
+        p.busy_ms = now_ms;
+        Out o(kToBoth);
+        o.str("@busy port:").str(port == board::kPortUsb ? "usb" : "wifi").str(" cmd:");
+        o.ch(p.def.letter).u32(p.def.number).end();
+      }
+      return true;
+    }
+  }
+  for (uint8_t i = 0; i < kBytesPerPass && !p.pending; ++i) {
+    if (board::serial_take_overflow((board::Port)port)) p.lines.mark_overflow();
+    int16_t c = board::serial_read((board::Port)port);
+    if (c < 0) break;
+    LineAssembler::Event ev = p.lines.feed((uint8_t)c);
+    if (ev != LineAssembler::kNone) handle_line(port, p, ev, now_ms);
+  }
+  return p.pending || p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
+}
+
+void dispatch_abort_waiting() {
+  for (PortState& p : ports) {
+    if (p.pending) p.abort = true;
+  }
+}
+
+const PortStats& port_stats(uint8_t port) { return ports[port].stats; }
+void set_line_number(uint8_t port, uint32_t n) { ports[port].stats.last_n = n; }
+
+}  // namespace app
+}  // namespace redarm

@@ -1,0 +1,196 @@
+// The kernel loop: real-time bytes, both command ports, the executor, the servo bus, faults,
+// FT90M pulses, LEDs and periodic reports. Nothing here waits.
+#include "app/kernel.h"
+
+#include <string.h>
+
+#include "app/commands.h"
+#include "app/dispatch.h"
+#include "app/servo_io.h"
+#include "board/clock.h"
+#include "board/leds.h"
+#include "board/pwm.h"
+#include "board/serial.h"
+#include "board/system.h"
+#include "motion/ft90m.h"
+#include "protocol/out.h"
+#include "settings/sequences.h"
+#include "settings/settings.h"
+
+namespace redarm {
+namespace app {
+namespace {
+
+Kernel the_kernel;
+uint32_t heartbeat_ms;
+constexpr uint32_t kWifiTimeoutMs = 15000;
+
+void report_runtime_error(proto::Err e, uint8_t port) {
+  proto::Out o(proto::kToBoth);
+  o.str("@error code:").u32((uint8_t)e).str(" port:").str(port == 0 ? "usb" : "wifi").end();
+  stop_motion("error", false);
+}
+
+void take_faults() {
+  herkulex::Fault f;
+  while (bus().take_fault(&f)) {
+    proto::Out o(proto::kToBoth);
+    o.str("@fault joint:").u32(f.joint + 1).str(" id:").u32(f.id);
+    o.str(" error:").str(herkulex::error_name(f.error));
+    o.str(" status:0x").hex8(f.status_error).str(" detail:0x").hex8(f.status_detail).end();
+    latch_fault(f.joint, herkulex::error_name(f.error));
+  }
+}
+
+void apply_pwm() {
+  Kernel& k = the_kernel;
+  const settings::Settings& s = settings::current();
+  const motion::PlanPose& p = k.exec.now();
+  board::pwm_set_us(board::kPwmZ, k.torque_on ? motion::z_to_us(s, p.z_mm) : 0);
+  board::pwm_set_us(board::kPwmGripper, k.torque_on ? motion::grip_to_us(s, p.grip_pct) : 0);
+}
+
+void update_leds(uint32_t now_ms) {
+  Kernel& k = the_kernel;
+  bool blink = (now_ms / 500) & 1;
+  board::led_set(board::kLedMotors, k.torque_on);
+  board::led_set(board::kLedFault, k.faulted || (k.stopped && blink));
+  bool wifi_fresh = k.wifi_seen_ms && now_ms - k.wifi_seen_ms < kWifiTimeoutMs;
+  board::led_set(board::kLedWifi, wifi_fresh && (k.wifi_state == 2 || (k.wifi_state == 1 && blink)));
+  if (now_ms - heartbeat_ms >= 500) {
+    heartbeat_ms = now_ms;
+    board::led_set(board::kLedHeartbeat, !board::led_get(board::kLedHeartbeat));
+  }
+}
+
+}  // namespace
+
+Kernel& kernel() { return the_kernel; }
+
+const char* state_name(State s) {
+  switch (s) {
+    case State::Idle: return "idle";
+    case State::Moving: return "moving";
+    case State::Holding: return "holding";
+    case State::Stopped: return "stopped";
+    default: return "fault";
+  }
+}
+
+State state() {
+  Kernel& k = the_kernel;
+  if (k.faulted) return State::Fault;
+  if (k.stopped) return State::Stopped;
+  if (k.exec.active() || !k.queue.empty()) return State::Moving;
+  return k.torque_on ? State::Holding : State::Idle;
+}
+
+motion::SpeedLimits speed_limits() {
+  const settings::Settings& s = settings::current();
+  motion::SpeedLimits l;
+  for (uint8_t j = 0; j < 4; ++j) l.joint_deg_s[j] = s.max_speed_deg_s[j];
+  l.z_mm_s = s.z_speed_mm_s;
+  l.grip_pct_s = 200.0f;  // the FT90M's 0.125 s/60 deg: full travel in about half a second
+  return l;
+}
+
+void idle_hook() {
+  uint32_t now = board::micros_now();
+  the_kernel.exec.update(now, &the_kernel.queue);
+  servo_update(now, true, false);
+  board::watchdog_kick();
+}
+
+void stop_motion(const char* reason, bool brake) {
+  Kernel& k = the_kernel;
+  k.exec.stop(&k.queue);
+  k.planner.reset(k.exec.now());
+  k.stopped = true;
+  dispatch_abort_waiting();
+  if (brake) bus().set_torque(herkulex::Torque::Brake, board::micros_now());
+  proto::Out(proto::kToBoth).str("@stop reason:").str(reason).end();
+}
+
+void latch_fault(uint8_t joint, const char* name) {
+  Kernel& k = the_kernel;
+  k.exec.stop(&k.queue);
+  k.planner.reset(k.exec.now());
+  k.faulted = true;
+  k.fault_joint = joint;
+  strncpy(k.fault_name, name, sizeof(k.fault_name) - 1);
+  k.fault_name[sizeof(k.fault_name) - 1] = 0;
+  dispatch_abort_waiting();
+}
+
+void begin() {
+  board::leds_begin();
+  board::pwm_begin();
+  board::serial_begin(board::kPortUsb, 115200);
+  board::serial_begin(board::kPortWifi, 115200);
+  board::serial_begin(board::kPortBus, 115200);
+  Kernel& k = the_kernel;
+  settings::LoadResult lr = settings::load(&settings::current());
+  seq::begin();
+  k.torque_on = k.stopped = k.faulted = k.check_mode = k.relative = k.advanced_ok = false;
+  k.type_policy = motion::kPolicyAny;
+  k.feed_per_min = 3000.0f;
+  k.speed_factor = 1.0f;
+  k.status_interval_ms = 0;
+  k.busy_interval_ms = 2000;
+  k.wifi_state = 0;
+  k.wifi_seen_ms = 0;
+  strcpy(k.fault_name, "none");
+  motion::PlanPose home = {};
+  home.z_mm = motion::z_home_mm();
+  home.grip_pct = motion::grip_home_pct();
+  k.planner.reset(home);
+  k.exec.reset(home);
+  k.exec.set_sink(&joint_sink());
+  k.planner.set_hook(&idle_hook);
+  dispatch_begin();
+  servo_begin(board::micros_now());
+  proto::Out o(proto::kToBoth);
+  o.str("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:");
+  o.u32(REDARM_PROTOCOL_VERSION).str(" reset:").str(board::reset_cause_name(board::reset_cause()));
+  o.str(" settings:").str(settings::load_result_name(lr)).end();
+  if (lr != settings::LoadResult::Ok) {
+    o.str("@warn settings:defaults reason:").str(settings::load_result_name(lr)).end();
+  }
+  board::watchdog_begin();
+}
+
+void step() {
+  Kernel& k = the_kernel;
+  uint32_t t0 = board::micros_now();
+  uint32_t now_ms = board::millis_now();
+  board::watchdog_kick();
+  for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
+    uint8_t rt = board::serial_take_realtime((board::Port)port);
+    if (rt & board::kRtStop) stop_motion("stop", false);
+    if (rt & board::kRtStatus) {
+      proto::Out o(port);
+      print_status(o);
+    }
+  }
+  bool pending = dispatch_port(board::kPortUsb, now_ms);
+  pending = dispatch_port(board::kPortWifi, now_ms) || pending;
+  uint32_t now_us = board::micros_now();
+  k.exec.update(now_us, &k.queue);
+  proto::Err e;
+  uint8_t port;
+  if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
+  servo_update(now_us, k.exec.active(), pending);
+  take_faults();
+  apply_pwm();
+  update_leds(now_ms);
+  if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms) {
+    k.last_status_ms = now_ms;
+    proto::Out o(proto::kToBoth);
+    print_status(o);
+  }
+  uint32_t dt = board::micros_now() - t0;
+  if (dt > k.loop_max_us) k.loop_max_us = dt;
+}
+
+}  // namespace app
+}  // namespace redarm

@@ -1,0 +1,56 @@
+// The kernel as a whole: its state, and the two entry points main.cpp calls.
+#pragma once
+
+#include <stdint.h>
+
+#include "motion/executor.h"
+#include "motion/planner.h"
+#include "motion/queue.h"
+
+namespace redarm {
+namespace app {
+
+#define REDARM_FIRMWARE_VERSION "0.1.0"
+
+enum class State : uint8_t { Idle = 0, Moving, Holding, Stopped, Fault };
+const char* state_name(State s);
+
+struct Kernel {
+  motion::Queue queue;
+  motion::Planner planner;
+  motion::Executor exec;
+  bool torque_on;
+  bool stopped;          // latched by ! / M112 / a runtime error, cleared by M999
+  bool faulted;          // latched servo fault, cleared by M999
+  bool check_mode;       // M2303
+  bool relative;         // G91
+  bool advanced_ok;      // M2304
+  uint8_t type_policy;   // motion::TypePolicy
+  float feed_per_min;    // modal F
+  float speed_factor;    // M220, 0..1
+  uint16_t status_interval_ms;  // M154
+  uint16_t busy_interval_ms;    // M113
+  uint32_t last_status_ms;
+  uint8_t wifi_state;    // M2700 S
+  uint8_t wifi_clients;
+  uint32_t wifi_seen_ms;
+  char fault_name[16];   // the latched fault, "none" when none
+  uint8_t fault_joint;
+  motion::PlanPose check_saved;  // planned pose when check mode was entered
+  uint32_t loop_max_us;  // longest loop pass since the last M122
+};
+
+Kernel& kernel();
+State state();
+motion::SpeedLimits speed_limits();
+
+void begin();  // setup(): board, settings, bus, banner
+void step();   // loop(): one pass
+
+// Actions shared by commands and real-time bytes.
+void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped
+void latch_fault(uint8_t joint, const char* name);
+void idle_hook();  // keeps executor and bus running while a long computation blocks the loop
+
+}  // namespace app
+}  // namespace redarm

@@ -1,0 +1,22 @@
+// The joint servos as the kernel sees them: the HerkuleX bus driver on Serial1, its
+// calibration from settings, and the JointSink the executor sends targets to.
+#pragma once
+
+#include <stdint.h>
+
+#include "herkulex/hx_bus.h"
+#include "motion/executor.h"
+
+namespace redarm {
+namespace app {
+
+void servo_begin(uint32_t now_us);  // calibration from settings, then the init sequence
+void servo_update(uint32_t now_us, bool moving, bool input_pending);
+herkulex::Bus& bus();
+motion::JointSink& joint_sink();
+// Joint angles (deg) last measured by every servo, when all four have answered.
+bool servo_measured(float joint_deg[4]);
+proto::Err hx_to_err(herkulex::HxError e);
+
+}  // namespace app
+}  // namespace redarm

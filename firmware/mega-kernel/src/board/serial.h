@@ -1,0 +1,38 @@
+// Board seam: the three UARTs as byte rings (USB, Wi-Fi, servo bus), with real-time bytes
+// picked out in the receive interrupt of the two command ports.
+#pragma once
+
+#include <stdint.h>
+
+namespace redarm {
+namespace board {
+
+enum Port : uint8_t { kPortUsb = 0, kPortWifi = 1, kPortBus = 2 };
+constexpr uint8_t kCommandPorts = 2;  // USB and Wi-Fi take command lines
+
+// Real-time flags set by the receive interrupt (execution context: ISR) and taken by the loop.
+enum Realtime : uint8_t { kRtStop = 0x01, kRtStatus = 0x02 };
+
+void serial_begin(Port port, uint32_t baud);
+// Numbered-line mode of a command port: a real-time byte then counts only between lines
+// (after '\n' or '\r'); inside a line it is taken for corruption and damages the line (the
+// loop sees kDamageByte), since a flipped bit turns ' ' into '!'.
+void serial_set_strict_realtime(Port port, bool strict);
+constexpr uint8_t kDamageByte = 0x01;
+
+// Next received byte, or -1 when none. Command ports never return '!' or '?': those
+// become real-time flags instead.
+int16_t serial_read(Port port);
+// Blocks only while the transmit ring is full (bounded by wire time: the UART always drains).
+void serial_write(Port port, const uint8_t* bytes, uint16_t n);
+uint16_t serial_tx_free(Port port);
+uint16_t serial_rx_used(Port port);
+// Real-time flags accumulated since the last call (cleared by the call).
+uint8_t serial_take_realtime(Port port);
+// True once after the receive ring overflowed (bytes were dropped).
+bool serial_take_overflow(Port port);
+// Counters for diagnostics (M122).
+uint32_t serial_rx_overruns(Port port);
+
+}  // namespace board
+}  // namespace redarm

@@ -1,0 +1,189 @@
+// Executor stages per block: start (first jog), step (pieces or segments), finish (next block
+// starts at the exact end time of this one, so streamed moves do not drift).
+#include "motion/executor.h"
+
+#include <math.h>
+
+namespace redarm {
+namespace motion {
+
+using proto::Err;
+
+namespace {
+
+float lerp(float a, float b, float f) { return a + (b - a) * f; }
+
+void lerp_joints(const kin::Joints& a, const kin::Joints& b, float f, kin::Joints* out) {
+  for (uint8_t j = 0; j < 4; ++j) out->rad[j] = lerp(a.rad[j], b.rad[j], f);
+}
+
+float wrap(float a) {
+  const float kPi = 3.14159265f;
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+}  // namespace
+
+void Executor::reset(const PlanPose& at) {
+  now_ = from_ = to_ = at;
+  active_ = false;
+}
+
+void Executor::send(const kin::Joints& q, float ms) {
+  if (!sink_) return;
+  float deg[4];
+  for (uint8_t j = 0; j < 4; ++j) deg[j] = rad_to_deg(q.rad[j]);
+  Err e = sink_->move(deg, ms);
+  if (e != Err::Ok && err_ == Err::Ok) {
+    err_ = e;
+    err_port_ = cur_.port;
+  }
+}
+
+void Executor::start(const Block& b, uint32_t at_us) {
+  cur_ = b;
+  active_ = true;
+  start_us_ = at_us;
+  from_ = now_;
+  to_ = now_;
+  if (b.flags & kBlkZ) to_.z_mm = b.z_mm;
+  if (b.flags & kBlkGrip) to_.grip_pct = b.grip_pct;
+  if (b.kind == BlockKind::Joint && (b.flags & kBlkJoints)) {
+    for (uint8_t j = 0; j < 4; ++j) to_.q.rad[j] = b.a[j];
+    pieces_ = (uint16_t)ceilf(b.duration_ms / kMaxPieceMs);
+    if (pieces_ < 1) pieces_ = 1;
+    piece_ms_ = b.duration_ms / pieces_;
+    piece_ = 1;
+    kin::Joints first;
+    lerp_joints(from_.q, to_.q, 1.0f / pieces_, &first);
+    send(first, piece_ms_);
+  } else if (b.kind == BlockKind::Line) {
+    line_from_ = kin::forward(kin::default_arm(), from_.q);
+    segs_ = (uint16_t)(b.duration_ms / kSegmentMs + 0.5f);
+    if (segs_ < 1) segs_ = 1;
+    seg_ = 0;
+    seg_prev_ = seg_next_ = from_.q;
+    seg_count_ = 0;
+    seg_first_us_ = at_us;
+  }
+}
+
+// Joint block: position estimate is linear in time (the servo's own profile is close to it).
+bool Executor::step_joint(uint32_t t_us) {
+  float t_ms = t_us / 1000.0f;
+  float f = cur_.duration_ms > 0 ? t_ms / cur_.duration_ms : 1.0f;
+  if (f > 1.0f) f = 1.0f;
+  if ((cur_.flags & kBlkJoints) && piece_ < pieces_ && t_ms >= piece_ * piece_ms_) {
+    ++piece_;
+    kin::Joints next;
+    lerp_joints(from_.q, to_.q, (float)piece_ / pieces_, &next);
+    send(next, piece_ms_);
+  }
+  lerp_joints(from_.q, to_.q, f, &now_.q);
+  now_.z_mm = lerp(from_.z_mm, to_.z_mm, f);
+  now_.grip_pct = lerp(from_.grip_pct, to_.grip_pct, f);
+  return f >= 1.0f;
+}
+
+// Line block: segment k is sent at (k-1) * dt and reached at k * dt, with IK at its point.
+bool Executor::step_line(uint32_t t_us) {
+  float dt_ms = cur_.duration_ms / segs_;
+  float t_ms = t_us / 1000.0f;
+  while (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
+    ++seg_;
+    float s = (float)seg_ / segs_;
+    bool has_phi = (cur_.flags & kBlkHasPhi) != 0;
+    float phi = has_phi ? line_from_.phi_rad + wrap(cur_.a[2] - line_from_.phi_rad) * s
+                        : line_from_.phi_rad;
+    kin::IkRequest req = {lerp(line_from_.x_mm, cur_.a[0], s),
+                          lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
+                          kin::type_bit((kin::SolutionType)cur_.type)};
+    kin::IkResult r = kin::solve_nearest(kin::default_arm(), req, seg_next_);
+    if (r.status != kin::IkStatus::Ok) {
+      err_ = ik_error(r.status);
+      err_port_ = cur_.port;
+      return true;
+    }
+    if (!has_phi) r.q.rad[3] = wrist_for_phi(line_from_.phi_rad, r.q);
+    seg_prev_ = seg_next_;
+    seg_next_ = r.q;
+    send(seg_next_, dt_ms);
+    ++seg_count_;
+    seg_last_us_ = start_us_ + t_us;
+    if (seg_ == segs_) to_.q = seg_next_;
+  }
+  float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) / dt_ms : 1.0f;
+  if (f_seg > 1.0f) f_seg = 1.0f;
+  if (f_seg < 0.0f) f_seg = 0.0f;
+  lerp_joints(seg_prev_, seg_next_, f_seg, &now_.q);
+  float f = cur_.duration_ms > 0 ? t_ms / cur_.duration_ms : 1.0f;
+  if (f > 1.0f) f = 1.0f;
+  now_.z_mm = lerp(from_.z_mm, to_.z_mm, f);
+  now_.grip_pct = lerp(from_.grip_pct, to_.grip_pct, f);
+  return f >= 1.0f && seg_ == segs_;
+}
+
+void Executor::update(uint32_t now_us, Queue* q) {
+  for (uint8_t guard = 0; guard < 4; ++guard) {
+    if (!active_) {
+      const Block* b = q->front();
+      if (!b) return;
+      start(*b, now_us);
+    }
+    uint32_t t_us = now_us - start_us_;
+    bool done;
+    switch (cur_.kind) {
+      case BlockKind::Line: done = step_line(t_us); break;
+      case BlockKind::Dwell: done = t_us >= (uint32_t)(cur_.duration_ms * 1000.0f); break;
+      default: done = step_joint(t_us); break;
+    }
+    if (err_ != Err::Ok) {
+      fail(err_, q);
+      return;
+    }
+    if (!done) return;
+    now_ = to_;
+    active_ = false;
+    ++blocks_done_;
+    uint32_t end_us = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
+    q->pop();
+    const Block* next = q->front();
+    if (!next) return;
+    // Back to back: the next block starts when this one ended (unless we are late by more
+    // than a segment, then from now).
+    start(*next, (now_us - end_us) < 11200u ? end_us : now_us);
+  }
+}
+
+void Executor::fail(Err e, Queue* q) {
+  if (sink_) sink_->stop();
+  q->clear();
+  active_ = false;
+  to_ = now_;
+  err_ = e;
+}
+
+void Executor::stop(Queue* q) {
+  if (sink_) sink_->stop();
+  q->clear();
+  active_ = false;
+  to_ = from_ = now_;
+}
+
+bool Executor::take_error(Err* e, uint8_t* port) {
+  if (err_ == Err::Ok || active_) return false;
+  *e = err_;
+  *port = err_port_;
+  err_ = Err::Ok;
+  return true;
+}
+
+float Executor::segment_rate_hz() const {
+  if (seg_count_ < 2 || seg_last_us_ == seg_first_us_) return 0;
+  return (seg_count_ - 1) * 1.0e6f / (float)(seg_last_us_ - seg_first_us_);
+}
+
+}  // namespace motion
+}  // namespace redarm

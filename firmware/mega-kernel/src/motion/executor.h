@@ -1,0 +1,68 @@
+// The executor: runs the queue in real time. Joint moves go out as one synchronised S_JOG
+// (split into pieces of at most 2844.8 ms, the servo's longest playtime); lines are cut into
+// 11.2 ms segments with IK at each; Z and gripper are ramped alongside.
+#pragma once
+
+#include <stdint.h>
+
+#include "motion/planner.h"
+#include "motion/queue.h"
+#include "protocol/command_table.h"
+
+namespace redarm {
+namespace motion {
+
+// Where joint targets go (the HerkuleX bus in the firmware, a recorder in tests).
+class JointSink {
+ public:
+  // Joint angles in degrees and the time to reach them; Ok or why nothing was sent.
+  virtual proto::Err move(const float joint_deg[4], float duration_ms) = 0;
+  virtual void stop() = 0;  // hold where they are, at once
+
+ protected:
+  ~JointSink() {}
+};
+
+constexpr float kSegmentMs = 11.2f;       // the DRS-0101 control period
+constexpr float kMaxPieceMs = 2844.8f;    // 254 ticks of 11.2 ms
+
+class Executor {
+ public:
+  Executor() : sink_(nullptr), active_(false), blocks_done_(0), err_(proto::Err::Ok) {}
+  void set_sink(JointSink* sink) { sink_ = sink; }
+  void reset(const PlanPose& at);
+  void update(uint32_t now_us, Queue* q);
+  // Abort: the servos hold, the queue is cleared, the present pose is the estimate.
+  void stop(Queue* q);
+  bool active() const { return active_; }
+  const PlanPose& now() const { return now_; }
+  uint32_t blocks_done() const { return blocks_done_; }
+  // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
+  bool take_error(proto::Err* e, uint8_t* port);
+  float segment_rate_hz() const;  // of the last line, measured
+
+ private:
+  void start(const Block& b, uint32_t at_us);
+  bool step_joint(uint32_t t_us);
+  bool step_line(uint32_t t_us);
+  void fail(proto::Err e, Queue* q);
+  void send(const kin::Joints& q, float ms);
+
+  JointSink* sink_;
+  bool active_;
+  Block cur_;
+  uint32_t start_us_;
+  PlanPose from_, now_, to_;
+  kin::Pose line_from_;
+  kin::Joints seg_prev_, seg_next_;
+  uint16_t pieces_, piece_;   // joint: pieces sent so far
+  uint16_t segs_, seg_;       // line: segments sent so far
+  float piece_ms_;
+  uint32_t blocks_done_;
+  proto::Err err_;
+  uint8_t err_port_;
+  uint32_t seg_count_, seg_first_us_, seg_last_us_;
+};
+
+}  // namespace motion
+}  // namespace redarm

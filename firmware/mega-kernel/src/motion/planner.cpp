@@ -1,0 +1,221 @@
+// Planning stages: resolve the target (IK with the type policy), validate, time, queue.
+#include "motion/planner.h"
+
+#include <math.h>
+
+#include "motion/ft90m.h"
+
+namespace redarm {
+namespace motion {
+
+using proto::Err;
+
+namespace {
+
+constexpr float kPi = 3.14159265f;
+constexpr float kMinMoveMs = 11.2f;     // one servo control period
+constexpr float kLineCheckStepMm = 10.0f;
+constexpr uint8_t kLineChecksMax = 16;
+constexpr float kDefaultFeedMmMin = 3000.0f;
+
+float wrap_pi(float a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const float* lim_deg_s,
+                             float factor) {
+  float t = 0;
+  for (uint8_t j = 0; j < 4; ++j) {
+    float d = fabsf(rad_to_deg(b.rad[j] - a.rad[j]));
+    float v = lim_deg_s[j] * factor;
+    if (v > 0 && d / v * 1000.0f > t) t = d / v * 1000.0f;
+  }
+  return t;
+}
+
+kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
+  if (policy <= kPolicyLL) return kin::type_bit((kin::SolutionType)policy);
+  if (policy == kPolicyAny) return kin::kAllTypes;
+  return kin::type_bit(current);
+}
+
+float clamp_factor(float f) { return (f > 0.01f && f <= 1.0f) ? f : 1.0f; }
+
+}  // namespace
+
+float deg_to_rad(float deg) { return deg * (kPi / 180.0f); }
+float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
+
+float wrist_for_phi(float phi_rad, const kin::Joints& q) {
+  const kin::ArmModel& arm = kin::default_arm();
+  float t4 = wrap_pi(phi_rad - q.rad[0] - q.rad[1] - q.rad[2]);
+  if (t4 < arm.min_rad[3]) t4 = arm.min_rad[3];
+  if (t4 > arm.max_rad[3]) t4 = arm.max_rad[3];
+  return t4;
+}
+
+Err ik_error(kin::IkStatus s) {
+  switch (s) {
+    case kin::IkStatus::Ok: return Err::Ok;
+    case kin::IkStatus::InvalidInput: return Err::bad_value;
+    case kin::IkStatus::Unreachable: return Err::unreachable;
+    case kin::IkStatus::OutOfLimits: return Err::joint_limits;
+    case kin::IkStatus::NoSolutionOfType: return Err::wrong_type;
+    default: return Err::orientation;
+  }
+}
+
+void Planner::reset(const PlanPose& at) { pose_ = at; }
+
+kin::Pose Planner::tool() const { return kin::forward(kin::default_arm(), pose_.q); }
+
+Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, uint8_t policy,
+                          kin::Joints* out) const {
+  const kin::ArmModel& arm = kin::default_arm();
+  kin::SolutionType cur = type();
+  kin::IkRequest req = {x_mm, y_mm, has_phi, wrap_pi(phi_rad), allowed_for(policy, cur)};
+  if (policy == kPolicyAny) req.allowed = kin::type_bit(cur);  // the current type first
+  kin::IkResult r = kin::solve_nearest(arm, req, pose_.q);
+  if (r.status != kin::IkStatus::Ok && policy == kPolicyAny &&
+      r.status != kin::IkStatus::Unreachable && r.status != kin::IkStatus::InvalidInput) {
+    req.allowed = kin::kAllTypes;
+    r = kin::solve_nearest(arm, req, pose_.q);
+  }
+  if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
+  *out = r.q;
+  if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
+  return kin::within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
+}
+
+Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
+                       const kin::Pose& end, bool has_phi, PlanPose* target, float* dur_ms,
+                       uint8_t* line_type) const {
+  const kin::ArmModel& arm = kin::default_arm();
+  kin::Pose start = tool();
+  kin::SolutionType cur = type();
+  if (policy <= kPolicyLL && policy != (uint8_t)cur) return Err::wrong_type;
+  float dx = end.x_mm - start.x_mm, dy = end.y_mm - start.y_mm;
+  float len = sqrtf(dx * dx + dy * dy);
+  uint8_t n = (uint8_t)ceilf(len / kLineCheckStepMm);
+  if (n < 1) n = 1;
+  if (n > kLineChecksMax) n = kLineChecksMax;
+  float dphi = wrap_pi(end.phi_rad - start.phi_rad);
+  float factor = clamp_factor(m.speed_factor);
+  kin::Joints prev = pose_.q;
+  float worst_ms = 0;
+  for (uint8_t k = 1; k <= n; ++k) {
+    float s = (float)k / n;
+    kin::IkRequest req = {start.x_mm + dx * s, start.y_mm + dy * s, has_phi,
+                          wrap_pi(start.phi_rad + dphi * s), kin::type_bit(cur)};
+    kin::IkResult r = kin::solve_nearest(arm, req, prev);
+    if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
+    if (!has_phi) r.q.rad[3] = wrist_for_phi(start.phi_rad, r.q);
+    float t = fabs_max_delta_time_ms(prev, r.q, lim.joint_deg_s, factor);
+    if (t > worst_ms) worst_ms = t;
+    prev = r.q;
+    if (hook_) hook_();  // keep the executor's segments flowing during a long check
+  }
+  float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
+  float tool_ms = len / (feed / 60.0f * factor) * 1000.0f;
+  float joint_ms = worst_ms * n;
+  target->q = prev;
+  *dur_ms = tool_ms > joint_ms ? tool_ms : joint_ms;
+  *line_type = (uint8_t)cur;
+  return Err::Ok;
+}
+
+Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
+                       bool check_only, Queue* q) {
+  if ((m.has & kHasCartesian) && (m.has & kHasJoints)) return Err::mixed_coordinates;
+  if (m.type_override != kNoOverride) policy = m.type_override;
+  const kin::ArmModel& arm = kin::default_arm();
+  float factor = clamp_factor(m.speed_factor);
+  PlanPose target = pose_;
+  Block b = {};
+  b.port = m.port;
+  float dur = 0;
+  if (m.has & kHasCartesian) {
+    kin::Pose cur = tool();
+    kin::Pose end = {(m.has & kHasX) ? m.x_mm : cur.x_mm, (m.has & kHasY) ? m.y_mm : cur.y_mm,
+                     cur.z_mm, (m.has & kHasR) ? deg_to_rad(m.r_deg) : cur.phi_rad};
+    bool has_phi = (m.has & kHasR) != 0;
+    if (m.linear) {
+      Err e = plan_line(m, policy, lim, end, has_phi, &target, &dur, &b.type);
+      if (e != Err::Ok) return e;
+      b.kind = BlockKind::Line;
+      b.a[0] = end.x_mm;
+      b.a[1] = end.y_mm;
+      b.a[2] = end.phi_rad;
+      if (has_phi) b.flags |= kBlkHasPhi;
+    } else {
+      Err e = solve_target(end.x_mm, end.y_mm, has_phi, end.phi_rad, policy, &target.q);
+      if (e != Err::Ok) return e;
+    }
+  } else {
+    for (uint8_t j = 0; j < 4; ++j) {
+      if (m.has & (kHasA << j)) target.q.rad[j] = deg_to_rad(m.joint_deg[j]);
+    }
+    if (!kin::within_limits(arm, target.q)) return Err::joint_limits;
+  }
+  if (m.has & kHasZ) {
+    if (!z_in_range(m.z_mm)) return Err::bad_value;
+    target.z_mm = m.z_mm;
+    b.flags |= kBlkZ;
+  }
+  if (m.has & kHasGrip) {
+    if (!(m.grip_pct >= 0.0f && m.grip_pct <= 100.0f)) return Err::bad_value;
+    target.grip_pct = m.grip_pct;
+    b.flags |= kBlkGrip;
+  }
+  if (b.kind == BlockKind::Joint) {
+    dur = fabs_max_delta_time_ms(pose_.q, target.q, lim.joint_deg_s, factor);
+    if (m.linear && (m.has & kHasJoints)) {
+      float lead_deg = 0;
+      for (uint8_t j = 0; j < 4; ++j) {
+        float d = fabsf(rad_to_deg(target.q.rad[j] - pose_.q.rad[j]));
+        if (d > lead_deg) lead_deg = d;
+      }
+      float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
+      float lead_ms = lead_deg / (feed / 60.0f * factor) * 1000.0f;
+      if (lead_ms > dur) dur = lead_ms;
+    }
+    for (uint8_t j = 0; j < 4; ++j) b.a[j] = target.q.rad[j];
+    if (m.has & (kHasCartesian | kHasJoints)) b.flags |= kBlkJoints;
+  }
+  if (b.flags & kBlkZ) {
+    float t = fabsf(target.z_mm - pose_.z_mm) / (lim.z_mm_s * factor) * 1000.0f;
+    if (t > dur) dur = t;
+  }
+  if (b.flags & kBlkGrip) {
+    float t = fabsf(target.grip_pct - pose_.grip_pct) / (lim.grip_pct_s * factor) * 1000.0f;
+    if (t > dur) dur = t;
+  }
+  if (!(b.flags & (kBlkJoints | kBlkZ | kBlkGrip)) && b.kind == BlockKind::Joint) {
+    return Err::Ok;  // nothing to move (e.g. "G0 F3000"): only modal state changed
+  }
+  b.duration_ms = dur < kMinMoveMs ? kMinMoveMs : dur;
+  b.z_mm = target.z_mm;
+  b.grip_pct = target.grip_pct;
+  if (!check_only) {
+    if (!q->push(b)) return Err::busy;
+  }
+  pose_ = target;
+  return Err::Ok;
+}
+
+Err Planner::plan_dwell(float ms, uint8_t port, bool check_only, Queue* q) {
+  if (!(ms >= 0.0f && ms <= 3600000.0f)) return Err::bad_value;
+  if (check_only) return Err::Ok;
+  Block b = {};
+  b.kind = BlockKind::Dwell;
+  b.port = port;
+  b.duration_ms = ms;
+  b.z_mm = pose_.z_mm;
+  b.grip_pct = pose_.grip_pct;
+  return q->push(b) ? Err::Ok : Err::busy;
+}
+
+}  // namespace motion
+}  // namespace redarm

@@ -1,0 +1,85 @@
+// The planner: validates a move against the arm (limits, IK, solution type policy, speeds),
+// computes its duration and queues it. It keeps the pose at the end of the queue.
+#pragma once
+
+#include <stdint.h>
+
+#include "kinematics/kinematics.h"
+#include "motion/queue.h"
+#include "protocol/command_table.h"
+
+namespace redarm {
+namespace motion {
+
+// Type policy for Cartesian targets (values match proto::TypeWord).
+enum TypePolicy : uint8_t { kPolicyRR = 0, kPolicyRL, kPolicyLR, kPolicyLL, kPolicyAny,
+                            kPolicyKeep };
+constexpr uint8_t kNoOverride = 0xFF;
+
+enum MoveHas : uint16_t {
+  kHasX = 0x001, kHasY = 0x002, kHasR = 0x004, kHasZ = 0x008, kHasGrip = 0x010,
+  kHasA = 0x020, kHasB = 0x040, kHasC = 0x080, kHasD = 0x100,
+};
+constexpr uint16_t kHasCartesian = kHasX | kHasY | kHasR;
+constexpr uint16_t kHasJoints = kHasA | kHasB | kHasC | kHasD;
+
+struct MoveRequest {
+  bool linear;           // G1
+  uint16_t has;          // MoveHas bits; absolute values (relative mode resolved before)
+  float x_mm, y_mm, r_deg, z_mm, grip_pct;
+  float joint_deg[4];
+  float feed_per_min;    // G1: mm/min (Cartesian) or deg/min (joints)
+  float speed_factor;    // 0..1 (M220)
+  uint8_t type_override; // TypePolicy or kNoOverride
+  uint8_t port;
+};
+
+struct PlanPose {
+  kin::Joints q;
+  float z_mm;
+  float grip_pct;
+};
+
+// Joints, Z and gripper durations use these (from settings): deg/s and mm/s.
+struct SpeedLimits {
+  float joint_deg_s[4];
+  float z_mm_s;
+  float grip_pct_s;
+};
+
+class Planner {
+ public:
+  Planner() : hook_(nullptr) {}
+  void reset(const PlanPose& at);  // after a stop, boot, or leaving check mode
+  // Called between the IK checks of a long line, so the executor keeps its segment rate.
+  void set_hook(void (*hook)()) { hook_ = hook; }
+  const PlanPose& pose() const { return pose_; }
+  kin::Pose tool() const;  // FK of the planned joints
+  kin::SolutionType type() const { return kin::classify(pose_.q); }
+
+  // Validates, then queues (or only updates the planned pose when check_only). On an error
+  // nothing is queued and the planned pose is unchanged.
+  proto::Err plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
+                       bool check_only, Queue* q);
+  proto::Err plan_dwell(float ms, uint8_t port, bool check_only, Queue* q);
+
+  // The solution a Cartesian G0 would take from the planned pose (M2301 and G0).
+  proto::Err solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, uint8_t policy,
+                          kin::Joints* out) const;
+
+ private:
+  proto::Err plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
+                       const kin::Pose& end, bool has_phi, PlanPose* target, float* dur_ms,
+                       uint8_t* line_type) const;
+  PlanPose pose_;
+  void (*hook_)();
+};
+
+proto::Err ik_error(kin::IkStatus s);
+float deg_to_rad(float deg);
+float rad_to_deg(float rad);
+// theta4 for orientation phi, given the other three joints, clamped into its limits.
+float wrist_for_phi(float phi_rad, const kin::Joints& q);
+
+}  // namespace motion
+}  // namespace redarm

@@ -1,0 +1,45 @@
+// G-code line parsing: line number and checksum, the command code, and its words.
+#pragma once
+
+#include <stdint.h>
+
+#include "protocol/command_table.h"
+
+namespace redarm {
+namespace proto {
+
+// Values of a word of type "type".
+enum TypeWord : uint8_t { kTypeRR = 0, kTypeRL, kTypeLR, kTypeLL, kTypeAny, kTypeKeep };
+
+struct Words {
+  uint32_t present;  // bit (letter - 'A')
+  float value[26];
+  bool has(char letter) const { return (present >> (letter - 'A')) & 1; }
+  float get(char letter) const { return value[letter - 'A']; }
+  float get_or(char letter, float fallback) const { return has(letter) ? get(letter) : fallback; }
+};
+
+struct ParsedLine {
+  char letter;      // 'G' or 'M'; 0 for an empty line
+  uint16_t number;
+  bool numbered;    // N<n> present
+  bool has_checksum;
+  bool checksum_ok;
+  uint32_t line_number;
+  Words words;
+};
+
+// Stage 1: framing (N and *checksum) and syntax; no knowledge of the table yet. `line` is
+// modified (comment and checksum cut off). Returns Ok or syntax/bad_value/duplicate_word.
+// `type_letters`: letters whose values are type names, asked for once the code is known.
+typedef uint32_t (*TypeLettersFor)(char letter, uint16_t number);
+Err parse_line(char* line, ParsedLine* out, TypeLettersFor type_letters);
+
+// XOR of bytes, as Marlin computes the checksum of "N<n> ...".
+uint8_t xor_checksum(const char* begin, const char* end);
+
+// "RR".."LL", "ANY", "KEEP" (case-insensitive); false on anything else.
+bool parse_type_word(const char* text, uint8_t len, uint8_t* out);
+
+}  // namespace proto
+}  // namespace redarm

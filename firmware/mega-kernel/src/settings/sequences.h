@@ -1,0 +1,38 @@
+// Stored sequences: a log of 8-byte points in the EEPROM after the settings, shared by up
+// to 8 sequences. Appending writes 8 bytes; clearing compacts the log.
+#pragma once
+
+#include <stdint.h>
+
+namespace redarm {
+namespace seq {
+
+constexpr uint8_t kSequences = 8;
+constexpr uint16_t kHeaderAddr = 128;
+constexpr uint16_t kPointsAddr = 136;
+constexpr uint16_t kPointBytes = 8;
+constexpr uint16_t kCapacity = (4096 - kPointsAddr) / kPointBytes;  // 495 points
+
+struct Point {
+  float joint_rad[4];
+  float z_mm;
+  float grip_pct;
+  bool linear;  // replay with a G1 line (else a G0)
+};
+
+// 4 joints x 11 bits over their limits (0.09 deg for +-90: finer than the servo's 0.325),
+// Z 8 bits over its range, gripper 7 bits, sequence 3 bits, G1 flag, deleted flag.
+void encode(const Point& p, uint8_t seq, uint8_t out[kPointBytes]);
+bool decode(const uint8_t in[kPointBytes], uint8_t* seq, Point* p);  // false: deleted
+
+void begin();  // reads the header; a damaged one starts an empty log
+uint16_t used();  // log entries
+uint16_t count(uint8_t seq);
+bool append(uint8_t seq, const Point& p);  // false when the store is full
+// Iterates the points of `seq`: start with *cursor = 0; false at the end.
+bool next(uint8_t seq, uint16_t* cursor, Point* p);
+void clear(uint8_t seq);  // kSequences = all
+bool header_was_valid();
+
+}  // namespace seq
+}  // namespace redarm
