@@ -50,3 +50,6 @@ TEST_STEPS += firmware
 -include $(shell find $(FW_BUILD) -name '*.d' 2>/dev/null)
 # docs/protocol.{md,json} come from the kernel's command table (checked by check-generated).
 GENERATORS += tools/gen_protocol.py
+# The kernel's end-to-end native suite drives the herkulex area's servo models on its bus.
+KERNEL_TEST_MODEL_OBJS := $(patsubst %.cpp,$(NATIVE_OBJ)/%.o,$(sort $(wildcard test/sim/models/herkulex_*.cpp)))
+$(BUILD)/native/test_protocol_kernel: $(KERNEL_TEST_MODEL_OBJS)

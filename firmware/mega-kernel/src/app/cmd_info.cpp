@@ -1,6 +1,7 @@
 // Reports and queries: position, status line, firmware info, diagnostics, IK/FK queries,
 // line numbering, report intervals, and the Wi-Fi link line from the D1 mini.
 #include "app/commands.h"
+#include "board/pgm.h"
 #include "app/dispatch.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"
@@ -18,24 +19,24 @@ namespace {
 
 void print_pose(Out& o, const motion::PlanPose& p) {
   kin::Pose t = kin::forward(kin::default_arm(), p.q);
-  o.str("X:").fixed(t.x_mm, 2).str(" Y:").fixed(t.y_mm, 2).str(" Z:").fixed(p.z_mm, 2);
-  o.str(" R:").fixed(motion::rad_to_deg(t.phi_rad), 2);
+  o.pstr(RA_PSTR("X:")).fixed(t.x_mm, 2).pstr(RA_PSTR(" Y:")).fixed(t.y_mm, 2).pstr(RA_PSTR(" Z:")).fixed(p.z_mm, 2);
+  o.pstr(RA_PSTR(" R:")).fixed(motion::rad_to_deg(t.phi_rad), 2);
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.q.rad[j]), 2);
-  o.str(" G:").fixed(p.grip_pct, 0).str(" type:").str(kin::type_name(kin::classify(p.q)));
+  o.pstr(RA_PSTR(" G:")).fixed(p.grip_pct, 0).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(p.q)));
 }
 
 void print_measured(Out& o) {
   float deg[4];
   if (!servo_measured(deg)) return;
   const char kNames[4] = {'A', 'B', 'C', 'D'};
-  for (uint8_t j = 0; j < 4; ++j) o.str(" M").ch(kNames[j]).ch(':').fixed(deg[j], 2);
+  for (uint8_t j = 0; j < 4; ++j) o.pstr(RA_PSTR(" M")).ch(kNames[j]).ch(':').fixed(deg[j], 2);
 }
 
 Err interval(Ctx& c, uint16_t* ms) {
   if (!c.w.has('S')) {
     c.ok_begin();
-    c.out.str(" S:").fixed(*ms / 1000.0f, 2);
+    c.out.pstr(RA_PSTR(" S:")).fixed(*ms / 1000.0f, 2);
     return Err::Ok;
   }
   float s = c.w.get('S');
@@ -49,11 +50,11 @@ Err interval(Ctx& c, uint16_t* ms) {
 
 void print_status(Out& o) {
   Kernel& k = kernel();
-  o.str("@status state:").str(state_name(state())).ch(' ');
+  o.pstr(RA_PSTR("@status state:")).str(state_name(state())).ch(' ');
   print_pose(o, k.exec.now());
-  o.str(" Q:").u32(k.queue.free_slots()).str(" F:").str(k.fault_name);
-  o.str(" P:").u32(k.exec.blocks_done()).str(" W:").u32(k.wifi_state);
-  if (k.check_mode) o.str(" check:1");
+  o.pstr(RA_PSTR(" Q:")).u32(k.queue.free_slots()).pstr(RA_PSTR(" F:")).str(k.fault_name);
+  o.pstr(RA_PSTR(" P:")).u32(k.exec.blocks_done()).pstr(RA_PSTR(" W:")).u32(k.wifi_state);
+  if (k.check_mode) o.pstr(RA_PSTR(" check:1"));
   print_measured(o);
   o.end();
 }
@@ -71,18 +72,18 @@ Err cmd_M114(Ctx& c) {
 
 Err cmd_M115(Ctx& c) {
   Out& o = c.out;
-  o.str("FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL_VERSION:");
-  o.u32(REDARM_PROTOCOL_VERSION).str(" MACHINE_TYPE:redarm-4R-planar LINE_MAX:");
-  o.u32(REDARM_LINE_MAX).str(" QUEUE:").u32(motion::kQueueSize);
-  o.str(" RAM_STATIC:").u32(board::ram_static()).str(" RAM_FREE:").u32(board::ram_free_now());
-  o.str(" STACK_MARGIN:").u32(board::stack_never_used()).end();
-  o.str("Cap:NUMBERED_LINES:1").end();
-  o.str("Cap:REALTIME_STOP_STATUS:1").end();
-  o.str("Cap:AUTOREPORT_STATUS:1").end();
-  o.str("Cap:ADVANCED_OK:1").end();
-  o.str("Cap:CHECK_MODE:1").end();
-  o.str("Cap:SEQUENCES:8").end();
-  o.str("Cap:EEPROM:1").end();
+  o.pstr(RA_PSTR("FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL_VERSION:"));
+  o.u32(REDARM_PROTOCOL_VERSION).pstr(RA_PSTR(" MACHINE_TYPE:redarm-4R-planar LINE_MAX:"));
+  o.u32(REDARM_LINE_MAX).pstr(RA_PSTR(" QUEUE:")).u32(motion::kQueueSize);
+  o.pstr(RA_PSTR(" RAM_STATIC:")).u32(board::ram_static()).pstr(RA_PSTR(" RAM_FREE:")).u32(board::ram_free_now());
+  o.pstr(RA_PSTR(" STACK_MARGIN:")).u32(board::stack_never_used()).end();
+  o.pstr(RA_PSTR("Cap:NUMBERED_LINES:1")).end();
+  o.pstr(RA_PSTR("Cap:REALTIME_STOP_STATUS:1")).end();
+  o.pstr(RA_PSTR("Cap:AUTOREPORT_STATUS:1")).end();
+  o.pstr(RA_PSTR("Cap:ADVANCED_OK:1")).end();
+  o.pstr(RA_PSTR("Cap:CHECK_MODE:1")).end();
+  o.pstr(RA_PSTR("Cap:SEQUENCES:8")).end();
+  o.pstr(RA_PSTR("Cap:EEPROM:1")).end();
   return Err::Ok;
 }
 
@@ -92,24 +93,24 @@ Err cmd_M122(Ctx& c) {
   herkulex::Bus& b = bus();
   for (uint8_t j = 0; j < b.count(); ++j) {
     const herkulex::ServoState& s = b.servo(j);
-    o.str("servo joint:").u32(j + 1).str(" seen:").u32(s.seen).str(" status:0x").hex8(s.status_error);
-    o.str(" detail:0x").hex8(s.status_detail).str(" torque:0x").hex8(s.torque);
-    o.str(" volt:").fixed(s.voltage_raw * 0.074f, 2).str(" temp_raw:").u32(s.temperature_raw);
-    o.str(" count:").u32(s.count).str(" fault:").str(herkulex::error_name(s.fault)).end();
+    o.pstr(RA_PSTR("servo joint:")).u32(j + 1).pstr(RA_PSTR(" seen:")).u32(s.seen).pstr(RA_PSTR(" status:0x")).hex8(s.status_error);
+    o.pstr(RA_PSTR(" detail:0x")).hex8(s.status_detail).pstr(RA_PSTR(" torque:0x")).hex8(s.torque);
+    o.pstr(RA_PSTR(" volt:")).fixed(s.voltage_raw * 0.074f, 2).pstr(RA_PSTR(" temp_raw:")).u32(s.temperature_raw);
+    o.pstr(RA_PSTR(" count:")).u32(s.count).pstr(RA_PSTR(" fault:")).str(herkulex::error_name(s.fault)).end();
   }
   const herkulex::BusStats& st = b.stats();
-  o.str("bus ready:").u32(b.ready()).str(" requests:").u32(st.requests).str(" replies:").u32(st.replies);
-  o.str(" timeouts:").u32(st.timeouts).str(" retries:").u32(st.retries);
-  o.str(" bad_checksums:").u32(st.bad_checksums).str(" jogs:").u32(st.jogs).end();
+  o.pstr(RA_PSTR("bus ready:")).u32(b.ready()).pstr(RA_PSTR(" requests:")).u32(st.requests).pstr(RA_PSTR(" replies:")).u32(st.replies);
+  o.pstr(RA_PSTR(" timeouts:")).u32(st.timeouts).pstr(RA_PSTR(" retries:")).u32(st.retries);
+  o.pstr(RA_PSTR(" bad_checksums:")).u32(st.bad_checksums).pstr(RA_PSTR(" jogs:")).u32(st.jogs).end();
   for (uint8_t p = 0; p < board::kCommandPorts; ++p) {
     const PortStats& ps = port_stats(p);
-    o.str("port ").str(p == 0 ? "usb" : "wifi").str(" lines:").u32(ps.lines);
-    o.str(" errors:").u32(ps.errors).str(" resends:").u32(ps.resends).str(" last_n:").u32(ps.last_n);
-    o.str(" overruns:").u32(board::serial_rx_overruns((board::Port)p)).end();
+    o.pstr(RA_PSTR("port ")).str(p == 0 ? "usb" : "wifi").pstr(RA_PSTR(" lines:")).u32(ps.lines);
+    o.pstr(RA_PSTR(" errors:")).u32(ps.errors).pstr(RA_PSTR(" resends:")).u32(ps.resends).pstr(RA_PSTR(" last_n:")).u32(ps.last_n);
+    o.pstr(RA_PSTR(" overruns:")).u32(board::serial_rx_overruns((board::Port)p)).end();
   }
-  o.str("memory static:").u32(board::ram_static()).str(" free:").u32(board::ram_free_now());
-  o.str(" stack_margin:").u32(board::stack_never_used()).str(" loop_max_us:").u32(k.loop_max_us);
-  o.str(" segment_hz:").fixed(k.exec.segment_rate_hz(), 1).end();
+  o.pstr(RA_PSTR("memory static:")).u32(board::ram_static()).pstr(RA_PSTR(" free:")).u32(board::ram_free_now());
+  o.pstr(RA_PSTR(" stack_margin:")).u32(board::stack_never_used()).pstr(RA_PSTR(" loop_max_us:")).u32(k.loop_max_us);
+  o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1).end();
   k.loop_max_us = 0;
   return Err::Ok;
 }
@@ -142,7 +143,7 @@ Err cmd_M2301(Ctx& c) {
   kin::Joints q;
   Err e = k.planner.solve_target(x, y, has_phi, phi, policy, &q);
   c.ok_begin();
-  c.out.str(" reach:").u32(e == Err::Ok ? 1 : 0).str(" types:");
+  c.out.pstr(RA_PSTR(" reach:")).u32(e == Err::Ok ? 1 : 0).pstr(RA_PSTR(" types:"));
   bool any = false;
   for (uint8_t ty = 0; ty < 4 && st == kin::IkStatus::Ok; ++ty) {
     if (!iv.count[ty]) continue;
@@ -150,14 +151,14 @@ Err cmd_M2301(Ctx& c) {
     c.out.str(kin::type_name((kin::SolutionType)ty));
     any = true;
   }
-  if (!any) c.out.str("none");
+  if (!any) c.out.pstr(RA_PSTR("none"));
   if (e != Err::Ok) {
-    c.out.str(" error:").u32((uint8_t)e);
+    c.out.pstr(RA_PSTR(" error:")).u32((uint8_t)e);
     return Err::Ok;
   }
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) c.out.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(q.rad[j]), 2);
-  c.out.str(" type:").str(kin::type_name(kin::classify(q)));
+  c.out.pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(q)));
   return Err::Ok;
 }
 
@@ -169,9 +170,9 @@ Err cmd_M2302(Ctx& c) {
   }
   kin::Pose t = kin::forward(kin::default_arm(), q);
   c.ok_begin();
-  c.out.str(" X:").fixed(t.x_mm, 2).str(" Y:").fixed(t.y_mm, 2).str(" R:");
-  c.out.fixed(motion::rad_to_deg(t.phi_rad), 2).str(" type:").str(kin::type_name(kin::classify(q)));
-  c.out.str(" limits:").u32(kin::within_limits(kin::default_arm(), q) ? 1 : 0);
+  c.out.pstr(RA_PSTR(" X:")).fixed(t.x_mm, 2).pstr(RA_PSTR(" Y:")).fixed(t.y_mm, 2).pstr(RA_PSTR(" R:"));
+  c.out.fixed(motion::rad_to_deg(t.phi_rad), 2).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(q)));
+  c.out.pstr(RA_PSTR(" limits:")).u32(kin::within_limits(kin::default_arm(), q) ? 1 : 0);
   return Err::Ok;
 }
 

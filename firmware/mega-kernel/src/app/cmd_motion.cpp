@@ -1,5 +1,6 @@
 // Motion commands: moves, dwell, home, coordinates mode, speed factor, type policy, check mode.
 #include "app/commands.h"
+#include "board/pgm.h"
 #include "app/kernel.h"
 #include "motion/ft90m.h"
 
@@ -79,7 +80,7 @@ Err cmd_G91(Ctx&) {
 Err cmd_M220(Ctx& c) {
   if (!c.w.has('S')) {
     c.ok_begin();
-    c.out.str(" S:").fixed(kernel().speed_factor * 100.0f, 0);
+    c.out.pstr(RA_PSTR(" S:")).fixed(kernel().speed_factor * 100.0f, 0);
     return Err::Ok;
   }
   float s = c.w.get('S');
@@ -93,7 +94,7 @@ Err servo_move(Ctx& c, uint8_t index, bool has_value, float value) {
   if (index > 1) return Err::bad_value;
   if (!has_value) {
     const motion::PlanPose& p = k.planner.pose();
-    c.out.str("P").u32(index).str(" S").fixed(index == 0 ? p.z_mm : p.grip_pct, 1).end();
+    c.out.pstr(RA_PSTR("P")).u32(index).pstr(RA_PSTR(" S")).fixed(index == 0 ? p.z_mm : p.grip_pct, 1).end();
     return Err::Ok;
   }
   if (!k.torque_on && !k.check_mode) return Err::motors_off;
@@ -134,7 +135,7 @@ Err cmd_M2300(Ctx& c) {
   Kernel& k = kernel();
   if (!c.w.has('T')) {
     c.ok_begin();
-    c.out.str(" T:").str(type_text(k.type_policy));
+    c.out.pstr(RA_PSTR(" T:")).str(type_text(k.type_policy));
     return Err::Ok;
   }
   k.type_policy = (uint8_t)c.w.get('T');
@@ -145,7 +146,7 @@ Err cmd_M2303(Ctx& c) {
   Kernel& k = kernel();
   if (!c.w.has('S')) {
     c.ok_begin();
-    c.out.str(" S:").u32(k.check_mode ? 1 : 0);
+    c.out.pstr(RA_PSTR(" S:")).u32(k.check_mode ? 1 : 0);
     return Err::Ok;
   }
   float s = c.w.get('S');

@@ -1,5 +1,6 @@
 // Stored sequences: record the pose (teach-in by hand with the motors off), list, play, clear.
 #include "app/commands.h"
+#include "board/pgm.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"
 #include "settings/sequences.h"
@@ -20,10 +21,10 @@ Err sequence_word(const proto::Words& w, uint8_t* s) {
 }
 
 void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
-  o.str("pt ").u32(i);
+  o.pstr(RA_PSTR("pt ")).u32(i);
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.joint_rad[j]), 2);
-  o.str(" Z:").fixed(p.z_mm, 1).str(" G:").fixed(p.grip_pct, 0).str(p.linear ? " move:G1" : " move:G0").end();
+  o.pstr(RA_PSTR(" Z:")).fixed(p.z_mm, 1).pstr(RA_PSTR(" G:")).fixed(p.grip_pct, 0).str(p.linear ? " move:G1" : " move:G0").end();
 }
 
 }  // namespace
@@ -49,17 +50,17 @@ Err cmd_M2410(Ctx& c) {
   p.linear = c.w.get_or('L', 0) == 1;
   if (!seq::append(s, p)) return Err::storage;
   c.ok_begin();
-  c.out.str(" S:").u32(s).str(" points:").u32(seq::count(s));
-  c.out.str(" free:").u32(seq::kCapacity - seq::used());
+  c.out.pstr(RA_PSTR(" S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s));
+  c.out.pstr(RA_PSTR(" free:")).u32(seq::kCapacity - seq::used());
   return Err::Ok;
 }
 
 Err cmd_M2411(Ctx& c) {
   if (!c.w.has('S')) {
     for (uint8_t s = 0; s < seq::kSequences; ++s) {
-      c.out.str("seq S:").u32(s).str(" points:").u32(seq::count(s)).end();
+      c.out.pstr(RA_PSTR("seq S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s)).end();
     }
-    c.out.str("store used:").u32(seq::used()).str(" free:").u32(seq::kCapacity - seq::used()).end();
+    c.out.pstr(RA_PSTR("store used:")).u32(seq::used()).pstr(RA_PSTR(" free:")).u32(seq::kCapacity - seq::used()).end();
     return Err::Ok;
   }
   uint8_t s;

@@ -1,5 +1,6 @@
 // Settings commands: calibration, servo IDs, speeds, FT90M pulses; save/load/reset/print.
 #include "app/commands.h"
+#include "board/pgm.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"
 #include "board/clock.h"
@@ -36,7 +37,7 @@ Err per_joint(Ctx& c, Ok ok, Apply apply) {
 }
 
 void warn_defaults(settings::LoadResult r) {
-  proto::Out(proto::kToBoth).str("@warn settings:defaults reason:").str(settings::load_result_name(r)).end();
+  proto::Out(proto::kToBoth).pstr(RA_PSTR("@warn settings:defaults reason:")).str(settings::load_result_name(r)).end();
 }
 
 }  // namespace
@@ -127,17 +128,17 @@ Err cmd_M502(Ctx&) {
 Err cmd_M503(Ctx& c) {
   const settings::Settings& s = settings::current();
   proto::Out& o = c.out;
-  o.str("M206");
+  o.pstr(RA_PSTR("M206"));
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kJoint[j]).fixed(s.zero_deg[j], 2);
-  o.end().str("M569");
+  o.end().pstr(RA_PSTR("M569"));
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kJoint[j]).i32(s.direction[j]);
-  o.end().str("M2510");
+  o.end().pstr(RA_PSTR("M2510"));
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kJoint[j]).u32(s.servo_id[j]);
-  o.end().str("M203");
+  o.end().pstr(RA_PSTR("M203"));
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kJoint[j]).fixed(s.max_speed_deg_s[j], 1);
-  o.str(" Z").fixed(s.z_speed_mm_s, 1).end();
-  o.str("M2520 P0 L").u32(s.z_us_at_min).str(" H").u32(s.z_us_at_max).end();
-  o.str("M2520 P1 L").u32(s.grip_us_closed).str(" H").u32(s.grip_us_open).end();
+  o.pstr(RA_PSTR(" Z")).fixed(s.z_speed_mm_s, 1).end();
+  o.pstr(RA_PSTR("M2520 P0 L")).u32(s.z_us_at_min).pstr(RA_PSTR(" H")).u32(s.z_us_at_max).end();
+  o.pstr(RA_PSTR("M2520 P1 L")).u32(s.grip_us_closed).pstr(RA_PSTR(" H")).u32(s.grip_us_open).end();
   return Err::Ok;
 }
 

@@ -83,11 +83,11 @@ bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number ||
 
 void reply_error(uint8_t port, PortState& p, Err e) {
   Out o(port);
-  o.str("error:").u32((uint8_t)e).ch(' ');
+  o.pstr(RA_PSTR("error:")).u32((uint8_t)e).ch(' ');
   // Damaged lines of a numbered stream are resent too: they may have been anything.
   if (needs_resend(e) || (p.stats.numbered && (e == Err::bad_character || e == Err::overflow ||
                                                e == Err::line_too_long))) {
-    o.str("resend:").u32(p.stats.last_n + 1).ch(' ');
+    o.pstr(RA_PSTR("resend:")).u32(p.stats.last_n + 1).ch(' ');
     ++p.stats.resends;
   }
   for (uint8_t i = 0; i < sizeof(kErrRows) / sizeof(kErrRows[0]); ++i) {
@@ -104,9 +104,9 @@ void reply_error(uint8_t port, PortState& p, Err e) {
 
 void reply_ok(uint8_t port, PortState& p, bool started) {
   Out o(port);
-  if (!started) o.str("ok");
+  if (!started) o.pstr(RA_PSTR("ok"));
   if (kernel().advanced_ok) {
-    o.str(" N:").u32(p.stats.last_n).str(" Q:").u32(kernel().queue.free_slots());
+    o.pstr(RA_PSTR(" N:")).u32(p.stats.last_n).pstr(RA_PSTR(" Q:")).u32(kernel().queue.free_slots());
   }
   o.end();
 }
@@ -153,7 +153,7 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
     return;
   }
   char text[REDARM_LINE_MAX + 1];
-  memcpy(text, p.lines.text(), p.lines.length() + 1);
+  strcpy(text, p.lines.text());  // NUL-terminated by the assembler at the line end
   ParsedLine& L = p.parsed;
   Err perr = parse_line(text, &L, type_letters_for);
   // Framing first: a damaged numbered line is resent, whatever else is wrong with it.
@@ -211,7 +211,7 @@ bool dispatch_port(uint8_t port, uint32_t now_ms) {
       if (every && now_ms - p.busy_ms >= every) {
         p.busy_ms = now_ms;
         Out o(kToBoth);
-        o.str("@busy port:").str(port == board::kPortUsb ? "usb" : "wifi").str(" cmd:");
+        o.pstr(RA_PSTR("@busy port:")).str(port == board::kPortUsb ? "usb" : "wifi").pstr(RA_PSTR(" cmd:"));
         o.ch(p.def.letter).u32(p.def.number).end();
       }
       return true;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "app/commands.h"
+#include "board/pgm.h"
 #include "app/dispatch.h"
 #include "app/servo_io.h"
 #include "board/clock.h"
@@ -27,7 +28,7 @@ constexpr uint32_t kWifiTimeoutMs = 15000;
 
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
-  o.str("@error code:").u32((uint8_t)e).str(" port:").str(port == 0 ? "usb" : "wifi").end();
+  o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi").end();
   stop_motion("error", false);
 }
 
@@ -35,9 +36,9 @@ void take_faults() {
   herkulex::Fault f;
   while (bus().take_fault(&f)) {
     proto::Out o(proto::kToBoth);
-    o.str("@fault joint:").u32(f.joint + 1).str(" id:").u32(f.id);
-    o.str(" error:").str(herkulex::error_name(f.error));
-    o.str(" status:0x").hex8(f.status_error).str(" detail:0x").hex8(f.status_detail).end();
+    o.pstr(RA_PSTR("@fault joint:")).u32(f.joint + 1).pstr(RA_PSTR(" id:")).u32(f.id);
+    o.pstr(RA_PSTR(" error:")).str(herkulex::error_name(f.error));
+    o.pstr(RA_PSTR(" status:0x")).hex8(f.status_error).pstr(RA_PSTR(" detail:0x")).hex8(f.status_detail).end();
     latch_fault(f.joint, herkulex::error_name(f.error));
   }
 }
@@ -108,7 +109,7 @@ void stop_motion(const char* reason, bool brake) {
   k.stopped = true;
   dispatch_abort_waiting();
   if (brake) bus().set_torque(herkulex::Torque::Brake, board::micros_now());
-  proto::Out(proto::kToBoth).str("@stop reason:").str(reason).end();
+  proto::Out(proto::kToBoth).pstr(RA_PSTR("@stop reason:")).str(reason).end();
 }
 
 void latch_fault(uint8_t joint, const char* name) {
@@ -140,6 +141,8 @@ void begin() {
   k.wifi_state = 0;
   k.wifi_seen_ms = 0;
   strcpy(k.fault_name, "none");
+  k.queue.clear();
+  k.loop_max_us = 0;
   motion::PlanPose home = {};
   home.z_mm = motion::z_home_mm();
   home.grip_pct = motion::grip_home_pct();
@@ -150,11 +153,11 @@ void begin() {
   dispatch_begin();
   servo_begin(board::micros_now());
   proto::Out o(proto::kToBoth);
-  o.str("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:");
-  o.u32(REDARM_PROTOCOL_VERSION).str(" reset:").str(board::reset_cause_name(board::reset_cause()));
-  o.str(" settings:").str(settings::load_result_name(lr)).end();
+  o.pstr(RA_PSTR("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:"));
+  o.u32(REDARM_PROTOCOL_VERSION).pstr(RA_PSTR(" reset:")).str(board::reset_cause_name(board::reset_cause()));
+  o.pstr(RA_PSTR(" settings:")).str(settings::load_result_name(lr)).end();
   if (lr != settings::LoadResult::Ok) {
-    o.str("@warn settings:defaults reason:").str(settings::load_result_name(lr)).end();
+    o.pstr(RA_PSTR("@warn settings:defaults reason:")).str(settings::load_result_name(lr)).end();
   }
   board::watchdog_begin();
 }

@@ -24,7 +24,7 @@ class LineAssembler {
   void mark_overflow() { damage_ |= kDamOverflow; }
   void reset();
   const char* text() const { return buf_; }
-  uint8_t length() const { return len_; }
+  uint8_t length() const { return len_; }  // of the line being assembled (0 after an end)
 
  private:
   enum : uint8_t { kDamTooLong = 1, kDamBadChar = 2, kDamOverflow = 4 };

@@ -1,0 +1,169 @@
+// Line assembly and G-code parsing: framing, checksums, words, and every malformed form.
+#include <gtest/gtest.h>
+#include <string.h>
+
+#include <string>
+
+#include "protocol/gcode.h"
+#include "protocol/line_assembler.h"
+
+using redarm::proto::Err;
+using redarm::proto::LineAssembler;
+using redarm::proto::ParsedLine;
+
+namespace {
+
+std::string feed_all(LineAssembler& a, const std::string& bytes, LineAssembler::Event* last) {
+  *last = LineAssembler::kNone;
+  for (char c : bytes) {
+    LineAssembler::Event e = a.feed((uint8_t)c);
+    if (e != LineAssembler::kNone) *last = e;
+  }
+  return a.text();
+}
+
+Err parse(const char* text, ParsedLine* out) {
+  static char buf[200];
+  strcpy(buf, text);
+  return redarm::proto::parse_line(buf, out, [](char l, uint16_t n) -> uint32_t {
+    return (l == 'M' && n == 2300) || (l == 'G' && n == 0) ? (1u << ('T' - 'A')) : 0;
+  });
+}
+
+}  // namespace
+
+TEST(LineAssembler, EndsOnNewlineCrOrCrLfOnce) {
+  LineAssembler a;
+  int lines = 0;
+  for (char c : std::string("M115\r\nM114\nM400\r")) {
+    if (a.feed((uint8_t)c) == LineAssembler::kLine) ++lines;
+  }
+  EXPECT_EQ(lines, 3);
+}
+
+TEST(LineAssembler, OverlongLineIsOneErrorAtItsEnd) {
+  LineAssembler a;
+  std::string long_line(300, 'X');
+  int events = 0;
+  LineAssembler::Event last = LineAssembler::kNone;
+  for (char c : long_line + "\n") {
+    LineAssembler::Event e = a.feed((uint8_t)c);
+    if (e != LineAssembler::kNone) {
+      ++events;
+      last = e;
+    }
+  }
+  EXPECT_EQ(events, 1);
+  EXPECT_EQ(last, LineAssembler::kTooLong);
+  LineAssembler::Event e;
+  EXPECT_EQ(feed_all(a, "M115\n", &e), "M115");
+  EXPECT_EQ(e, LineAssembler::kLine);
+}
+
+TEST(LineAssembler, LineOfExactlyLineMaxIsAccepted) {
+  LineAssembler a;
+  LineAssembler::Event e;
+  feed_all(a, std::string(REDARM_LINE_MAX, 'A') + "\n", &e);
+  EXPECT_EQ(e, LineAssembler::kLine);
+  feed_all(a, std::string(REDARM_LINE_MAX + 1, 'A') + "\n", &e);
+  EXPECT_EQ(e, LineAssembler::kTooLong);
+}
+
+TEST(LineAssembler, BinaryNoiseIsBadCharacterOncePerLine) {
+  LineAssembler a;
+  std::string noise;
+  for (int i = 0; i < 50; ++i) noise.push_back((char)(0x80 + i));
+  LineAssembler::Event e;
+  feed_all(a, noise + "M115\n", &e);
+  EXPECT_EQ(e, LineAssembler::kBadChar);
+  feed_all(a, "M115\n", &e);
+  EXPECT_EQ(e, LineAssembler::kLine);
+}
+
+TEST(LineAssembler, OverflowMarksTheLine) {
+  LineAssembler a;
+  a.feed('G');
+  a.mark_overflow();
+  LineAssembler::Event e;
+  feed_all(a, "0 X1\n", &e);
+  EXPECT_EQ(e, LineAssembler::kOverflow);
+}
+
+TEST(Parser, CodeAndWords) {
+  ParsedLine p;
+  ASSERT_EQ(parse("g0 x200.5 Y-10 z3", &p), Err::Ok);
+  EXPECT_EQ(p.letter, 'G');
+  EXPECT_EQ(p.number, 0);
+  EXPECT_FLOAT_EQ(p.words.get('X'), 200.5f);
+  EXPECT_FLOAT_EQ(p.words.get('Y'), -10.0f);
+  EXPECT_TRUE(p.words.has('Z'));
+  EXPECT_FALSE(p.words.has('R'));
+}
+
+TEST(Parser, NoSpacesAndComments) {
+  ParsedLine p;
+  ASSERT_EQ(parse("G1X10Y20F3000 ; a comment", &p), Err::Ok);
+  EXPECT_FLOAT_EQ(p.words.get('F'), 3000.0f);
+  ASSERT_EQ(parse("; only a comment", &p), Err::Ok);
+  EXPECT_EQ(p.letter, 0);
+  ASSERT_EQ(parse("", &p), Err::Ok);
+  EXPECT_EQ(p.letter, 0);
+}
+
+TEST(Parser, NumberedLineChecksum) {
+  // Marlin's checksum: XOR of every byte before '*'.
+  const char* body = "N7 G0 X1";
+  uint8_t cs = redarm::proto::xor_checksum(body, body + strlen(body));
+  std::string good = std::string(body) + "*" + std::to_string(cs);
+  ParsedLine p;
+  ASSERT_EQ(parse(good.c_str(), &p), Err::Ok);
+  EXPECT_TRUE(p.numbered);
+  EXPECT_EQ(p.line_number, 7u);
+  EXPECT_TRUE(p.has_checksum);
+  EXPECT_TRUE(p.checksum_ok);
+  std::string bad = std::string(body) + "*" + std::to_string((cs + 1) & 0xFF);
+  parse(bad.c_str(), &p);
+  EXPECT_TRUE(p.has_checksum);
+  EXPECT_FALSE(p.checksum_ok);
+  parse("N7 G0 X1*zz", &p);  // a damaged checksum is a checksum error, not syntax
+  EXPECT_TRUE(p.has_checksum);
+  EXPECT_FALSE(p.checksum_ok);
+}
+
+TEST(Parser, TypeWords) {
+  ParsedLine p;
+  ASSERT_EQ(parse("M2300 Tll", &p), Err::Ok);
+  EXPECT_EQ((int)p.words.get('T'), redarm::proto::kTypeLL);
+  ASSERT_EQ(parse("G0 X200 Y0 TRL", &p), Err::Ok);
+  EXPECT_EQ((int)p.words.get('T'), redarm::proto::kTypeRL);
+  EXPECT_EQ(parse("M2300 TXY", &p), Err::bad_value);
+  ASSERT_EQ(parse("M2300 TKEEP", &p), Err::Ok);
+  EXPECT_EQ((int)p.words.get('T'), redarm::proto::kTypeKeep);
+}
+
+TEST(Parser, MalformedLines) {
+  ParsedLine p;
+  EXPECT_EQ(parse("X10", &p), Err::unknown_command);
+  EXPECT_EQ(parse("G", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 X", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 X1.2.3", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 Xnan", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 Xinf", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 X1 X2", &p), Err::duplicate_word);
+  // No exponents: "X1e9" is X1 and a word E9, which the command table then refuses.
+  ASSERT_EQ(parse("G0 X1e9", &p), Err::Ok);
+  EXPECT_TRUE(p.words.has('E'));
+  EXPECT_EQ(parse("G0 X99999999999", &p), Err::bad_value);
+  EXPECT_EQ(parse("G1.5", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 (comment)", &p), Err::syntax);
+  EXPECT_EQ(parse("G0 #", &p), Err::syntax);
+}
+
+TEST(Parser, NumbersAreExact) {
+  ParsedLine p;
+  ASSERT_EQ(parse("G0 X0.001 Y-0.5 Z+3 A.25", &p), Err::Ok);
+  EXPECT_FLOAT_EQ(p.words.get('X'), 0.001f);
+  EXPECT_FLOAT_EQ(p.words.get('Y'), -0.5f);
+  EXPECT_FLOAT_EQ(p.words.get('Z'), 3.0f);
+  EXPECT_FLOAT_EQ(p.words.get('A'), 0.25f);
+}
