@@ -29,19 +29,25 @@ class Nearest:
 
 
 def _evaluate(wrist, psi, elbow, ref, phi, allowed, arm):
-    """Cost (N, C) of elbow (N, C) at psi (N, C) and its joints (N, C, 4); inf when not allowed."""
-    q2, possible = ik_at(wrist[:, None, :], psi, arm, None if phi is None else phi[:, None])
-    q = np.take_along_axis(q2, elbow[..., None, None], axis=-2)[..., 0, :]
-    ok = np.take_along_axis(possible, elbow[..., None], axis=-1)[..., 0]
+    """Cost (N, C) of elbow (N, C) at psi (N, C) and its joints (N, C, 4); inf when not allowed.
+
+    elbow None: both elbows, cost (N, C, 2) and joints (N, C, 2, 4).
+    """
+    q, ok = ik_at(wrist[:, None, :], psi, arm, None if phi is None else phi[:, None])
+    r = ref[:, None, None, :]
+    if elbow is not None:
+        q = np.take_along_axis(q, elbow[..., None, None], axis=-2)[..., 0, :]
+        ok = np.take_along_axis(ok, elbow[..., None], axis=-1)[..., 0]
+        r = ref[:, None, :]
     if phi is None:  # theta4 is free: leave it where it is
-        q[..., 3] = np.clip(ref[:, None, 3], arm.min_rad[3], arm.max_rad[3])
+        q[..., 3] = np.clip(r[..., 3], arm.min_rad[3], arm.max_rad[3])
     ok &= within_limits(q, arm) & (((allowed >> classify(q)) & 1) == 1)
-    cost = np.where(ok, np.abs(q - ref[:, None, :]).sum(axis=-1), np.inf)
+    cost = np.where(ok, np.abs(q - r).sum(axis=-1), np.inf)
     return cost, q
 
 
 def nearest(xy, q_ref, types=None, phi_rad=None, arm: ArmModel = None, k_samples: int = 120,
-            refine_steps: int = 40) -> Nearest:
+            refine_steps: int = 32) -> Nearest:
     """The solution nearest to q_ref for each target xy (..., 2).
 
     types: None (any), a name or names ("RR", ["RL", "LL"]); phi_rad: required tool
@@ -66,14 +72,12 @@ def nearest(xy, q_ref, types=None, phi_rad=None, arm: ArmModel = None, k_samples
     bounds = psi_intervals(wrist, arm).bounds
     psi = np.concatenate([np.broadcast_to(sample_psi(k_samples), (n, int(k_samples))),
                           np.nan_to_num(bounds, nan=0.0)], axis=1)
-    psi2 = np.repeat(psi, 2, axis=1)
-    elbow2 = np.tile(np.array([0, 1]), (n, psi.shape[1]))
-    cost, _ = _evaluate(wrist, psi2, elbow2, ref, phi, allowed, arm)
-    best = np.argmin(cost, axis=1)
+    cost, _ = _evaluate(wrist, psi, None, ref, phi, allowed, arm)  # (N, C, 2)
+    best = np.argmin(cost.reshape(n, -1), axis=1)
     rows = np.arange(n)
-    best_psi = psi2[rows, best]
-    best_elbow = elbow2[rows, best]
-    best_cost = cost[rows, best]
+    best_psi = psi[rows, best // 2]
+    best_elbow = best % 2
+    best_cost = cost.reshape(n, -1)[rows, best]
 
     # Golden section in [psi - h, psi + h] for each target at once; infeasible points cost inf,
     # and only strict improvements on the best feasible point are kept.
