@@ -57,8 +57,10 @@ export class Commands {
 
   motors(on) { return on ? (this.has("M17") ? "M17" : null) : (this.has("M18") ? "M18" : null); }
 
+  // G0 is rapid (each joint at its M203 limit); a speed given by the user means G1 at F.
   jointLine(q, feed) {
-    const parts = ["G0"];
+    const slow = feed && this.feed && this.p.word("G1", "A") && this.p.word("G1", "F");
+    const parts = [slow ? "G1" : "G0"];
     q.forEach((v, i) => { if (v !== null && v !== undefined) parts.push(`${this.arm.words[i]}${fmt(v)}`); });
     if (feed && this.feed) parts.push(`F${fmt(feed)}`);
     return parts.join(" ");

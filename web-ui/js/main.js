@@ -39,7 +39,15 @@ link.addEventListener("role", ({ detail: m }) => { renderConn({ state: link.stat
 link.addEventListener("line", ({ detail: { line, seq, ts } }) => {
   replies.onMega(line);
   if (line.startsWith("@status")) onStatus(line, ts, seq);
-  else if (line.startsWith("@")) { health.fault(line); if (/^@(boot|reset)/.test(line)) replies.reset("the Mega restarted"); }
+  else if (line.startsWith("@")) {
+    health.fault(line);
+    if (/^@(boot|reset)/.test(line)) replies.reset("the Mega restarted");
+    if (line.startsWith("@stop")) {
+      renderState("stopped"); // at once, not at the next @status
+      if (metrics.stopClick) { metrics.stop_to_event_ms = performance.now() - metrics.stopClick; metrics.stopClick = 0; }
+    }
+    if (line.startsWith("@fault")) renderState("fault");
+  }
   else if (classify(line) === "data") health.take(parseTokens(line), "reply");
   con.mega(line);
 });
@@ -58,7 +66,7 @@ link.addEventListener("gap", ({ detail: g }) => con.gap(g.missed, link.gaps));
 link.addEventListener("state", ({ detail }) => { if (detail.state === "offline") replies.reset("link lost"); });
 
 $("conn").addEventListener("click", () => link.retryNow());
-$("stop").addEventListener("click", () => { link.stop(); replies.reset("stopped"); seq && seq.halt(); });
+$("stop").addEventListener("click", () => { metrics.stopClick = performance.now(); link.stop(); replies.reset("stopped"); seq && seq.halt(); });
 $("take").addEventListener("click", () => {
   const pin = link.hello && link.hello.pin ? prompt("PIN to take control") : null;
   link.take(pin || undefined);

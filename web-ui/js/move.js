@@ -138,7 +138,7 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
         const on = t.state !== "idle";
         if (on !== motorsOn) { motorsOn = on; renderMotors(); }
       }
-      if ((t.state === "idle" || t.state === "holding") && dragging < 0 && !pendingTarget()) view.setTarget(null);
+      if (["idle", "holding", "stopped", "fault"].includes(t.state) && dragging < 0 && !pendingTarget()) view.setTarget(null);
     },
   };
 }

@@ -74,6 +74,7 @@ export class ArmView {
     off.width = off.height = n;
     off.getContext("2d").putImageData(img, 0, 0);
     this.zoneImg = { off, z };
+    this._bgKey = null;
     this.request();
   }
 
@@ -97,17 +98,29 @@ export class ArmView {
   draw() {
     this._layout();
     const g = this.c.getContext("2d");
-    g.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
     const w = this.c.clientWidth, h = this.c.clientHeight;
-    g.clearRect(0, 0, w, h);
-    this._grid(g, w, h);
-    if (this.zoneImg) {
-      const { off, z } = this.zoneImg;
-      const [sx, sy] = this.toScreen(z.origin - z.step / 2, z.origin + z.step * (z.n - 0.5));
-      g.imageSmoothingEnabled = true;
-      g.imageSmoothingQuality = "high";
-      g.drawImage(off, sx, sy, z.n * z.step * this.s, z.n * z.step * this.s);
+    // grid and zones change only with the size or the zone map: drawn once into a backdrop
+    const key = `${this.c.width}x${this.c.height}:${this.zoneImg ? 1 : 0}`;
+    if (this._bgKey !== key) {
+      this._bgKey = key;
+      this._bg = this._bg || document.createElement("canvas");
+      this._bg.width = this.c.width;
+      this._bg.height = this.c.height;
+      const b = this._bg.getContext("2d");
+      b.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+      this._grid(b, w, h);
+      if (this.zoneImg) {
+        const { off, z } = this.zoneImg;
+        const [sx, sy] = this.toScreen(z.origin - z.step / 2, z.origin + z.step * (z.n - 0.5));
+        b.imageSmoothingEnabled = true;
+        b.imageSmoothingQuality = "high";
+        b.drawImage(off, sx, sy, z.n * z.step * this.s, z.n * z.step * this.s);
+      }
     }
+    g.setTransform(1, 0, 0, 1, 0, 0);
+    g.clearRect(0, 0, this.c.width, this.c.height);
+    g.drawImage(this._bg, 0, 0);
+    g.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
     this._trail(g);
     if (this.target) this._arm(g, this.target, true);
     if (this.pick) this._cross(g, this.pick);

@@ -99,7 +99,10 @@ def test_stop_ends_motion_and_resume(rig, driver):
     t0 = time.monotonic()
     el(driver, "stop").click()
     wait_until(lambda: mega.state == "stopped", 2, "the fake Mega stopped")
-    record_metric("stop_click_to_mega_ms", round((time.monotonic() - t0) * 1000, 1))
+    record_metric("stop_click_to_fake_mega_ms_incl_selenium", round((time.monotonic() - t0) * 1000, 1))
+    wait_until(lambda: driver.execute_script("return window.redarm.metrics.stop_to_event_ms"), 2, "@stop in the page")
+    record_metric("stop_click_to_stop_event_in_page_ms", round(driver.execute_script(
+        "return window.redarm.metrics.stop_to_event_ms"), 1))
     held = mega.joints[1]
     time.sleep(0.3)
     assert mega.joints[1] == held, "motion ended"
