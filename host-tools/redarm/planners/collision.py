@@ -1,0 +1,171 @@
+"""Arm links (segments) against axis-aligned square obstacles: hit tests, clearances, motions.
+
+Kept small on purpose: the kin-py area is writing the shared collision module; once it lands
+on main the hit test here should become a call to theirs. The clearance and the certified
+motion check are what the planners add on top.
+
+Squares are arrays (M, 3) of (cx_mm, cy_mm, side_mm). Configurations are (..., 3|4) radians.
+"""
+import numpy as np
+
+from ..errors import InputError
+from ..arm import default_arm
+from ..kinematics import joint_points
+
+
+def as_squares(squares) -> np.ndarray:
+    """(M, 3) float array of (cx, cy, side); rejects NaN and non-positive sides."""
+    sq = np.asarray(squares if squares is not None else np.zeros((0, 3)), dtype=float)
+    sq = sq.reshape(-1, 3)
+    if not np.all(np.isfinite(sq)):
+        raise InputError("obstacles must be finite numbers (CX,CY,SIDE)")
+    if np.any(sq[:, 2] <= 0):
+        raise InputError("an obstacle's side must be > 0 mm")
+    return sq
+
+
+def _boxes(sq, margin_mm=0.0):
+    half = sq[:, 2] / 2 + margin_mm
+    return sq[:, 0] - half, sq[:, 0] + half, sq[:, 1] - half, sq[:, 1] + half
+
+
+def segments_hit(p0, p1, squares, margin_mm=0.0) -> np.ndarray:
+    """(...,) True where segment p0-p1 (..., 2) touches any square (closed, Liang-Barsky)."""
+    sq = as_squares(squares)
+    p0, p1 = np.broadcast_arrays(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float))
+    hit = np.zeros(p0.shape[:-1], dtype=bool)
+    ends = [(p0[..., a], p1[..., a] - p0[..., a]) for a in (0, 1)]
+    with np.errstate(divide="ignore"):
+        invs = [1.0 / d for _, d in ends]
+    for box in zip(*_boxes(sq, margin_mm)):
+        t_lo, t_hi = 0.0, 1.0
+        ok = True
+        for axis, ((o, d), inv) in enumerate(zip(ends, invs)):
+            lo, hi = box[2 * axis], box[2 * axis + 1]
+            flat = d == 0
+            ok = ok & (~flat | ((o >= lo) & (o <= hi)))
+            with np.errstate(invalid="ignore"):
+                a, b = (lo - o) * inv, (hi - o) * inv
+            a, b = np.where(flat, -np.inf, np.minimum(a, b)), np.where(flat, np.inf, np.maximum(a, b))
+            t_lo, t_hi = np.maximum(t_lo, a), np.minimum(t_hi, b)
+        hit |= ok & (t_lo <= t_hi)
+    return hit
+
+
+def arm_hits(q, squares, arm=None, margin_mm=0.0) -> np.ndarray:
+    """(...,) True where any link of configuration q touches any square (grown by margin)."""
+    pts = joint_points(q, arm)
+    if len(as_squares(squares)) == 0:
+        return np.zeros(pts.shape[:-2], dtype=bool)
+    return segments_hit(pts[..., :-1, :], pts[..., 1:, :], squares, margin_mm).any(axis=-1)
+
+
+def _link_ends(q, arm):
+    """[(x0, y0, x1, y1)] per link of non-zero length, each (...,): flat arrays are what
+    keep the per-configuration cost of a clearance to a few dozen float operations."""
+    arm = arm if arm is not None else default_arm()
+    q = np.asarray(q, dtype=float)
+    ang = np.cumsum(q, axis=-1)
+    x, y = np.zeros(q.shape[:-1]), np.zeros(q.shape[:-1])
+    ends = []
+    for k, length in enumerate(arm.link_mm):
+        a = ang[..., min(k, q.shape[-1] - 1)]  # theta4 = 0 when only three angles are given
+        nx, ny = (x + length * np.cos(a), y + length * np.sin(a)) if length > 0 else (x, y)
+        if length > 0:
+            ends.append((x, y, nx, ny))
+        x, y = nx, ny
+    return ends
+
+
+def _seg_box_dist(x0, y0, x1, y1, lo_x, hi_x, lo_y, hi_y):
+    """Euclidean distance from segments to one box, 0 where they touch it."""
+    dx, dy = x1 - x0, y1 - y0
+    # touching: Liang-Barsky on both slabs (a zero direction keeps the whole [0, 1] if inside)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ax, bx = (lo_x - x0) / dx, (hi_x - x0) / dx
+        ay, by = (lo_y - y0) / dy, (hi_y - y0) / dy
+    in_x, in_y = (x0 >= lo_x) & (x0 <= hi_x), (y0 >= lo_y) & (y0 <= hi_y)
+    fx, fy = dx == 0, dy == 0
+    t_lo = np.maximum(np.maximum(np.where(fx, 0.0, np.minimum(ax, bx)), np.where(fy, 0.0, np.minimum(ay, by))), 0.0)
+    t_hi = np.minimum(np.minimum(np.where(fx, 1.0, np.maximum(ax, bx)), np.where(fy, 1.0, np.maximum(ay, by))), 1.0)
+    touch = (t_lo <= t_hi) & (~fx | in_x) & (~fy | in_y)
+    # apart: the minimum is at a segment end or at a box corner
+    def box_d2(x, y):
+        ex = np.maximum(np.maximum(lo_x - x, x - hi_x), 0.0)
+        ey = np.maximum(np.maximum(lo_y - y, y - hi_y), 0.0)
+        return ex * ex + ey * ey
+    d2 = np.minimum(box_d2(x0, y0), box_d2(x1, y1))
+    inv = 1.0 / np.maximum(dx * dx + dy * dy, 1e-300)
+    for cx, cy in ((lo_x, lo_y), (hi_x, hi_y), (lo_x, hi_y), (hi_x, lo_y)):
+        t = np.clip(((cx - x0) * dx + (cy - y0) * dy) * inv, 0.0, 1.0)
+        ex, ey = x0 + t * dx - cx, y0 + t * dy - cy
+        d2 = np.minimum(d2, ex * ex + ey * ey)
+    return np.where(touch, 0.0, np.sqrt(d2))
+
+
+def clearance_mm(q, squares, arm=None) -> np.ndarray:
+    """(...,) smallest distance from the links of q to any square (0 when touching; inf if none)."""
+    return link_clearance_mm(q, squares, arm).min(axis=-1)
+
+
+def link_clearance_mm(q, squares, arm=None) -> np.ndarray:
+    """(..., L) per link of non-zero length: its distance to the nearest square."""
+    sq = as_squares(squares)
+    cols = []
+    for x0, y0, x1, y1 in _link_ends(q, arm):
+        best = np.full(x0.shape, np.inf)
+        for box in zip(*_boxes(sq)):
+            best = np.minimum(best, _seg_box_dist(x0, y0, x1, y1, *box))
+        cols.append(best)
+    return np.stack(cols, axis=-1)
+
+
+def sweep_bound_mm(dq, arm) -> np.ndarray:
+    """(..., L) upper bound on how far any point of each link travels during a joint-space
+    line by dq: a point's speed is sum_i |dtheta_i| * (its distance from joint i), and that
+    distance is at most the chain length from joint i to the link's far end."""
+    link = arm.link_mm
+    keep = np.flatnonzero(link > 0)
+    dq = np.abs(np.asarray(dq, dtype=float))
+    n = dq.shape[-1]
+    reach = np.zeros((n, len(keep)))  # reach[i, k]: chain length from joint i to the end of link k
+    for col, k in enumerate(keep):
+        for i in range(min(n, k + 1)):
+            reach[i, col] = link[i:k + 1].sum()
+    return dq @ reach
+
+
+def motion_free(qa, qb, squares, arm, clr_a=None, clr_b=None, max_depth=8) -> np.ndarray:
+    """(E,) True where the joint-space line qa -> qb (E, 3) is certified collision-free.
+
+    Certificate: a link is free along a piece of the motion whose end clearances sum to more
+    than the piece's sweep bound for that link. A piece that fails is bisected (one more
+    interpolated configuration) down to 2^-max_depth of the motion; a motion that cannot be
+    certified counts as colliding (conservative). clr_a, clr_b: per-link clearances (E, L).
+    """
+    qa, qb = np.atleast_2d(qa), np.atleast_2d(qb)
+    sq = as_squares(squares)
+    if len(sq) == 0:
+        return np.ones(len(qa), dtype=bool)
+    clr_a = link_clearance_mm(qa, sq, arm) if clr_a is None else clr_a
+    clr_b = link_clearance_mm(qb, sq, arm) if clr_b is None else clr_b
+    bound = sweep_bound_mm(qb - qa, arm)
+    free = (clr_a > 0).all(-1) & (clr_b > 0).all(-1)
+    edge = np.flatnonzero(free & ~(clr_a + clr_b > bound).all(-1))
+    t0, t1 = np.zeros(len(edge)), np.ones(len(edge))
+    c0, c1 = clr_a[edge], clr_b[edge]
+    for _ in range(max_depth):
+        if not len(edge):
+            break
+        tm = (t0 + t1) / 2
+        cm = link_clearance_mm(qa[edge] + tm[:, None] * (qb - qa)[edge], sq, arm)
+        hit = (cm == 0).any(-1)
+        free[edge[hit]] = False
+        half = bound[edge] * ((t1 - t0) / 2)[:, None]
+        left = ~hit & ~(c0 + cm > half).all(-1) & free[edge]
+        right = ~hit & ~(cm + c1 > half).all(-1) & free[edge]
+        edge = np.concatenate([edge[left], edge[right]])
+        t0, t1 = np.concatenate([t0[left], tm[right]]), np.concatenate([tm[left], t1[right]])
+        c0, c1 = np.concatenate([c0[left], cm[right]]), np.concatenate([cm[left], c1[right]])
+    free[edge] = False
+    return free
