@@ -77,3 +77,31 @@ def run(planner: DynamicPlanner, sc: Scenario, progress=None) -> dict:
         "blocked_points": sorted(set(blocked_xy)),
         "update_s": updates,
     }
+
+
+def report(planner: DynamicPlanner, res: dict, sc: Scenario) -> dict:
+    """The JSON document of `redarm plan dynamic`."""
+    times = np.array([r.time_s for r in planner.replans]) if planner.replans else np.zeros(0)
+    found = [r for r in planner.replans if r.path]
+    return {
+        "goal_reached": bool(res["goal_reached"]),
+        "ticks": res["ticks"],
+        "time_s": res["time_s"],
+        "graph": {"vertices": planner.vertices, "edges": planner.edges,
+                  "resolution_mm": planner.res, "threshold_rad": planner.threshold},
+        "obstacle": {"side_mm": sc.side_mm, "from_xy": list(sc.from_xy), "to_xy": list(sc.to_xy),
+                     "start_s": sc.start_s, "move_s": sc.move_s},
+        "margin": {"clearance_mm": planner.clearance, "reaction_time_s": planner.reaction_s},
+        "min_clearance_mm": None if not np.isfinite(res["min_clearance_mm"]) else round(res["min_clearance_mm"], 3),
+        "touched_obstacle": bool(res["min_clearance_mm"] <= 0),
+        "blocked_points": res["blocked_points"],
+        "replans": [{"at_s": round(r.at_s, 3), "from_vertex": r.from_vertex,
+                     "rejoins_point": r.target_point + 1 if r.target_point >= 0 else None,
+                     "path_vertices": len(r.path), "time_ms": round(r.time_s * 1e3, 4)} for r in planner.replans],
+        "replan_ms": {"count": len(times), "found_path": len(found),
+                      "median": round(float(np.median(times)) * 1e3, 4) if len(times) else None,
+                      "max": round(float(times.max()) * 1e3, 4) if len(times) else None},
+        "joints_deg": [[round(float(v), 3) for v in np.degrees(q)] for q in res["q"]],
+        "timing_s": {"build": planner.build_s, "query": float(times.sum()),
+                     "obstacle_updates": float(np.sum(res["update_s"]))},
+    }
