@@ -43,7 +43,7 @@ def register(sub):
     t.add_argument("--samples", type=int, default=100, metavar="K", help="link-3 orientations per point (default 100)")
     t.add_argument("--from-joints", metavar="A,B,C", help="the robot's joints (deg) the greedy plan starts nearest (default 0,0,0)")
     t.add_argument("--stop-s", type=float, default=0.2, help="time lost per stop at a type change (default 0.2 s)")
-    t.add_argument("--approach", choices=("optimal", "greedy", "one_change"), default="optimal",
+    t.add_argument("--approach", choices=("optimal", "fastest", "greedy", "one_change"), default="optimal",
                    help="which plan --gcode/--send execute (default optimal)")
     _common(t, "workspace with the plans and the Fig. 3.18 execution-time comparison")
     t.set_defaults(func=run_trajectory)
@@ -130,7 +130,7 @@ def run_trajectory(args) -> int:
         from ..planners.plots import plot_trajectory
         plot_trajectory(args.plot, out, layers, plans, arm)
     text = [f"{out['points']} points, {out['solutions_total']} IK solutions"]
-    for name in ("optimal", "one_change", "greedy"):
+    for name in ("optimal", "fastest", "one_change", "greedy"):
         s = out[name]
         if s:
             text.append(f"{name:>10}: cost {s['cost_rad']:.3f} rad, time {s['time_s']:.3f} s, "

@@ -1,27 +1,21 @@
-"""Arm links (segments) against axis-aligned square obstacles: hit tests, clearances, motions.
+"""Clearances of the arm's links from square obstacles, and certified collision-free motions.
 
-Kept small on purpose: the kin-py area is writing the shared collision module; once it lands
-on main the hit test here should become a call to theirs. The clearance and the certified
-motion check are what the planners add on top.
+The hit test itself is the shared one, redarm.geometry (kin-py's): `arm_hits` here is a
+thin call to it. What the planners add is a distance (how far each link is from the nearest
+square) and, from it, a certificate that a whole joint-space motion is free.
 
 Squares are arrays (M, 3) of (cx_mm, cy_mm, side_mm). Configurations are (..., 3|4) radians.
 """
 import numpy as np
 
-from ..errors import InputError
+from .. import geometry
 from ..arm import default_arm
-from ..kinematics import joint_points
 
 
 def as_squares(squares) -> np.ndarray:
     """(M, 3) float array of (cx, cy, side); rejects NaN and non-positive sides."""
-    sq = np.asarray(squares if squares is not None else np.zeros((0, 3)), dtype=float)
-    sq = sq.reshape(-1, 3)
-    if not np.all(np.isfinite(sq)):
-        raise InputError("obstacles must be finite numbers (CX,CY,SIDE)")
-    if np.any(sq[:, 2] <= 0):
-        raise InputError("an obstacle's side must be > 0 mm")
-    return sq
+    rows = np.asarray(squares if squares is not None else [], dtype=float).reshape(-1, 3)
+    return geometry.as_squares(rows.tolist())
 
 
 def _boxes(sq, margin_mm=0.0):
@@ -29,35 +23,9 @@ def _boxes(sq, margin_mm=0.0):
     return sq[:, 0] - half, sq[:, 0] + half, sq[:, 1] - half, sq[:, 1] + half
 
 
-def segments_hit(p0, p1, squares, margin_mm=0.0) -> np.ndarray:
-    """(...,) True where segment p0-p1 (..., 2) touches any square (closed, Liang-Barsky)."""
-    sq = as_squares(squares)
-    p0, p1 = np.broadcast_arrays(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float))
-    hit = np.zeros(p0.shape[:-1], dtype=bool)
-    ends = [(p0[..., a], p1[..., a] - p0[..., a]) for a in (0, 1)]
-    with np.errstate(divide="ignore"):
-        invs = [1.0 / d for _, d in ends]
-    for box in zip(*_boxes(sq, margin_mm)):
-        t_lo, t_hi = 0.0, 1.0
-        ok = True
-        for axis, ((o, d), inv) in enumerate(zip(ends, invs)):
-            lo, hi = box[2 * axis], box[2 * axis + 1]
-            flat = d == 0
-            ok = ok & (~flat | ((o >= lo) & (o <= hi)))
-            with np.errstate(invalid="ignore"):
-                a, b = (lo - o) * inv, (hi - o) * inv
-            a, b = np.where(flat, -np.inf, np.minimum(a, b)), np.where(flat, np.inf, np.maximum(a, b))
-            t_lo, t_hi = np.maximum(t_lo, a), np.minimum(t_hi, b)
-        hit |= ok & (t_lo <= t_hi)
-    return hit
-
-
 def arm_hits(q, squares, arm=None, margin_mm=0.0) -> np.ndarray:
     """(...,) True where any link of configuration q touches any square (grown by margin)."""
-    pts = joint_points(q, arm)
-    if len(as_squares(squares)) == 0:
-        return np.zeros(pts.shape[:-2], dtype=bool)
-    return segments_hit(pts[..., :-1, :], pts[..., 1:, :], squares, margin_mm).any(axis=-1)
+    return geometry.config_collides(q, as_squares(squares), arm, margin_mm)
 
 
 def _link_ends(q, arm):

@@ -259,6 +259,9 @@ class DynamicPlanner:
             while path[-1] != self.current:
                 path.append(int(pred[path[-1]]))
             path.reverse()
+            if self.blocked[self.current] and len(path) > 1:  # leaving the margin: the first move must miss the obstacle itself
+                if not motion_free(self.g.q[path[0]], self.g.q[path[1]], self.obstacles, self.arm)[0]:
+                    path, target = [], -1
         self._planned_version = self._version
         r = Replan(self.now_s, self.current, target, path, time.perf_counter() - t0)
         self.replans.append(r)

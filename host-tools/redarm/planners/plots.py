@@ -70,7 +70,8 @@ def plot_trajectory(path, out, layers, plans, arm):
     ax.legend(loc="lower left", fontsize=8)
     ax.set_title(f"Least joint motion along the path ({out['solutions_total']} IK solutions)")
     styles = {"greedy": ("tab:red", "Greedy"), "one_change": ("tab:orange", "One type change"),
-              "optimal": ("tab:green", "Optimal (exact DP)")}
+              "optimal": ("tab:green", "Optimal joint motion (exact DP)"),
+              "fastest": ("tab:blue", "Fastest (exact DP on time)")}
     n = np.arange(1, len(xy) + 1)
     for name, (c, label) in styles.items():
         s = out.get(name)

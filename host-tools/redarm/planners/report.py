@@ -36,7 +36,8 @@ def trajectory(xy, k_samples, arm, from_q=None, stop_s=0.2):
     t1 = time.perf_counter()
     best = tp.optimal(layers)
     t2 = time.perf_counter()
-    plans = {"optimal": best, "greedy": tp.greedy(layers, from_q)}
+    plans = {"optimal": best, "fastest": tp.optimal(layers, tp.time_weights(arm, stop_s), "fastest"),
+             "greedy": tp.greedy(layers, from_q)}
     t3 = time.perf_counter()
     try:
         plans["one_change"] = tp.plan_max_changes(layers, 1, "one_change")
@@ -56,6 +57,7 @@ def trajectory(xy, k_samples, arm, from_q=None, stop_s=0.2):
         "max_speed_deg_s": _r(np.degrees(arm.max_speed_rad_s[:3]), 3), "stop_s": stop_s,
         "greedy_starts_from_deg": _r(np.degrees(np.zeros(3) if from_q is None else from_q[:3]), 3),
         "one_change": "least total joint motion among plans with at most one type change",
+        "fastest": "least estimated execution time (moves at the speed limits, stop_s per type change)",
     }
     out["timing_s"] = {"build": t1 - t0, "query": t2 - t1, "greedy": t3 - t2, "one_change": t4 - t3}
     return out, layers, plans

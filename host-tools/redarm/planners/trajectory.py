@@ -6,6 +6,9 @@ graph with edge weight sum |dtheta_i| over theta1..theta3 (eq. 3.1). Phase 6: th
 minimum by dynamic programming layer to layer (each layer a numpy (n_prev, n_cur) matrix):
 the same optimum Floyd-Warshall gives, in O(sum n_i n_(i+1)) instead of O(V^3).
 
+`optimal(layers, time_weights(arm, stop_s))` minimises the estimated execution time instead
+(moves at the joints' speed limits, a stop at each type change): what Fig. 3.18 compares.
+
 Baselines: `greedy` (the thesis's: keep the starting type until impossible, then stop and
 change) and `plan_max_changes(layers, 1)`, our honest reading of the "one solution change"
 approach of Fig. 3.18: the least joint motion among plans with at most one type change.
@@ -75,16 +78,32 @@ def _plan(name, layers, index) -> Plan:
     return Plan(name, np.asarray(index), q, types, cost, changes)
 
 
-def optimal(layers: Layers) -> Plan:
-    """Exact minimum of total joint motion over the layered graph (every start, every goal)."""
+def time_weights(arm, stop_s):
+    """Edge weight = the synchronised move's duration (slowest joint at its speed limit), plus
+    stop_s when the type changes: the estimate `execution.cumulative_time_s` makes."""
+    speed = arm.max_speed_rad_s[:3]
+
+    def weigh(qa, qb, ta, tb):
+        move = (np.abs(qa[:, None, :] - qb[None, :, :]) / speed).max(axis=-1)
+        return move + stop_s * (ta[:, None] != tb[None, :])
+    return weigh
+
+
+def optimal(layers: Layers, weigh=None, name="optimal") -> Plan:
+    """Exact minimum over the layered graph (every start, every goal) of the summed edge
+    weights: eq. 3.1's joint motion by default, or e.g. time_weights(arm, stop_s)."""
     cost = np.zeros(len(layers.types[0]))
     back = []
     for i in range(1, len(layers.q)):
-        total = cost[:, None] + edge_weights(layers.q[i - 1], layers.q[i])
+        if weigh is None:
+            w = edge_weights(layers.q[i - 1], layers.q[i])
+        else:
+            w = weigh(layers.q[i - 1], layers.q[i], layers.types[i - 1], layers.types[i])
+        total = cost[:, None] + w
         arg = total.argmin(axis=0)
         cost = total[arg, np.arange(total.shape[1])]
         back.append(arg)
-    return _plan("optimal", layers, _backtrack(int(cost.argmin()), back))
+    return _plan(name, layers, _backtrack(int(cost.argmin()), back))
 
 
 def _backtrack(last, back):
