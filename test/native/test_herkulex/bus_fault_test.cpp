@@ -128,6 +128,19 @@ TEST_F(Faults, ASilentServoIsReportedAfterTheRetries) {
   EXPECT_EQ(f.error, HxError::NoReply);
   EXPECT_EQ(bus.stats().timeouts, 3u);
   EXPECT_EQ(bus.move(q, 500, us()), HxError::Faulted);
+  // Left out of the polling until clear(); the others go on being polled.
+  const size_t to4 = count_frames(4, 0x04, ram::kTorqueControl);
+  const size_t to1 = count_frames(1, 0x04, ram::kTorqueControl);
+  run(0.1);
+  EXPECT_EQ(count_frames(4, 0x04, ram::kTorqueControl), to4);
+  EXPECT_GT(count_frames(1, 0x04, ram::kTorqueControl), to1 + 8);  // ~14 in 100 ms
+  inject("silent:4:0");
+  ASSERT_EQ(bus.clear(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+  run(0.05);
+  EXPECT_GT(count_frames(4, 0x04, ram::kTorqueControl), to4);
+  EXPECT_FALSE(bus.faulted());
 }
 
 TEST_F(Faults, CorruptedRepliesAreRetriedThenReported) {
@@ -139,6 +152,17 @@ TEST_F(Faults, CorruptedRepliesAreRetriedThenReported) {
   inject("corrupt:2:1");
   ASSERT_TRUE(run_until([&] { return bus.faulted(); }, 0.1));
   EXPECT_EQ(bus.servo(1).fault, HxError::BadChecksum);
+}
+
+TEST_F(Faults, PositionJunkAndGarbageSizeBytesAreSurvived) {
+  inject("junk:1:0x6000");  // §6 #15a: bits 10..15 of the position word
+  inject("badsize:2:0.1");  // §6 #15b: firmware 0.90's garbage size byte in read ACKs
+  ASSERT_EQ(bus.move(q, 300, us()), HxError::Ok);
+  run(1.0);
+  EXPECT_FALSE(bus.faulted());
+  EXPECT_GT(bus.stats().retries, 0u);
+  EXPECT_NEAR(bus.position_deg(0), q[0], 0.17f);
+  EXPECT_NEAR(bus.position_deg(1), q[1], 0.17f);
 }
 
 TEST_F(Faults, InvalidPacketFlagIsClearedNotReported) {

@@ -30,7 +30,8 @@ void Servo::start_move(uint16_t goal, uint8_t ticks, uint8_t set, double t_s) {
     if (acc > ram_[9] * kTick_s) acc = ram_[9] * kTick_s;
   }
   // The servo cannot beat its maximum speed: stretch the move (the peak is dist / (T - acc)).
-  if (dist > 0 && (total - acc <= 0 || dist / (total - acc) > kMaxSpeedCountsPerS)) total = dist / kMaxSpeedCountsPerS + acc;
+  if (dist > 0 && (total - acc <= 0 || dist / (total - acc) > kMaxSpeedCountsPerS))
+    total = dist / kMaxSpeedCountsPerS + acc;
   if (dist == 0) total = 0;
   t_acc_ = acc;
   t_total_ = total;
@@ -108,7 +109,7 @@ void Servo::end_faults(double t_s) {
   for (Push& p : pushes_)
     if (p.t_off > t_s) p.t_off = p.t_on > t_s ? p.t_on : t_s;
   silent_ = disconnected_ = false;
-  corrupt_p_ = 0;
+  corrupt_p_ = bad_size_p_ = 0;
   junk_ = 0;
 }
 

@@ -118,6 +118,11 @@ HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
 
 HxError Bus::stop(uint32_t now_us) {
   if (!link_ || count_ == 0) return HxError::NotReady;
+  // Hold at the measured position; a servo never heard from is left out rather than sent a
+  // guessed goal (a servo that ignored the stop flag would go there).
+  bool any = false;
+  for (uint8_t i = 0; i < count_; ++i) any = any || servo_[i].seen;
+  if (!any) return HxError::NotReady;
   jog_pending_ = false;
   stop_pending_ = true;
   start_next(now_us);
@@ -126,20 +131,20 @@ HxError Bus::stop(uint32_t now_us) {
 
 void Bus::send_jog(uint32_t now_us) {
   JogTag tags[kMaxServos];
+  uint8_t n = 0;
   for (uint8_t i = 0; i < count_; ++i) {
-    tags[i].id = cal_[i].id;
-    tags[i].playtime_ticks = 0;
-    if (stop_pending_) {
-      tags[i].jog = servo_[i].count;  // ignored by the servo with the stop flag; kept sane
-      tags[i].set = kSetStop;
-    } else {
-      tags[i].jog = jog_count_[i];
-      tags[i].set = kSetLedGreen;
-    }
+    if (stop_pending_ && !servo_[i].seen) continue;
+    JogTag& t = tags[n++];
+    t.id = cal_[i].id;
+    t.playtime_ticks = 0;
+    t.jog = stop_pending_ ? servo_[i].count : jog_count_[i];
+    t.set = stop_pending_ ? (uint8_t)kSetStop : (uint8_t)kSetLedGreen;
   }
   const uint8_t ticks = stop_pending_ ? 0 : jog_ticks_;
-  if (build_s_jog(tx_, sizeof(tx_), kBroadcastId, ticks, tags, count_).error != CodecError::Ok)
-    return;  // cannot happen with validated counts; never send a half-built packet
+  if (build_s_jog(tx_, sizeof(tx_), kBroadcastId, ticks, tags, n).error != CodecError::Ok) {
+    stop_pending_ = jog_pending_ = false;  // cannot happen with validated counts
+    return;
+  }
   send(kUnitNone, 0, 0, now_us);
   ++stats_.jogs;
   stop_pending_ = jog_pending_ = false;
@@ -172,7 +177,16 @@ void Bus::start_next(uint32_t now_us) {
     }
   }
   if (poll_period_us_ && ready_ && reached(now_us, last_poll_us_ + poll_period_us_)) {
-    const uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    // A servo that stopped answering is left alone until clear(): each try costs a timeout
+    // (~5 ms) that the others' polls would wait behind.
+    uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    uint8_t tries = count_;
+    while (tries && (servo_[j].fault == HxError::NoReply ||
+                     servo_[j].fault == HxError::BadChecksum)) {
+      j = (uint8_t)((j + 1) % count_);
+      --tries;
+    }
+    if (!tries) return;
     if (build_ram_read(tx_, sizeof(tx_), cal_[j].id, ram::kTorqueControl, kStatusLen).error !=
         CodecError::Ok)
       return;
@@ -192,7 +206,8 @@ bool Bus::op_request(uint32_t now_us) {
       if (op_step_ == 0) r = build_ack_policy(tx_, sizeof(tx_), id, AckPolicy::ReadsOnly);
       else if (op_step_ == 1) r = build_clear_status(tx_, sizeof(tx_), id);
       else if (op_step_ == 2) r = build_torque(tx_, sizeof(tx_), id, (Torque)op_torque_);
-      else if (op_step_ == 3) r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
+      else if (op_step_ == 3)
+        r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
       else r = build_ram_read(tx_, sizeof(tx_), id, ram::kTorqueControl, kStatusLen);
       reply = op_step_ == 3 ? (uint8_t)(11 + kRangeLen) : op_step_ == 4 ? kStatusAckLen : 0;
       break;
@@ -213,8 +228,9 @@ bool Bus::op_request(uint32_t now_us) {
       break;
     case kOpWrite:
       if (op_step_ == 0)
-        r = op_mem_ == Memory::Ram ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
-                                   : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
+        r = op_mem_ == Memory::Ram
+                ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
+                : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
       else r = build_stat(tx_, sizeof(tx_), id);
       reply = op_step_ == 0 ? 0 : 9;
       break;
@@ -265,7 +281,8 @@ void Bus::op_reply(const Ack& a) {
     op_next_joint(HxError::TorqueRefused);
     return;
   }
-  if (op_ == kOpRead) memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
+  if (op_ == kOpRead)
+    memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
   op_next_joint(op_ == kOpRead || op_ == kOpWrite ? HxError::Ok : f);
 }
 
