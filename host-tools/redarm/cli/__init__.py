@@ -41,3 +41,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"redarm {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `redarm ... | head`: the reader left; no trace, and none at exit
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141

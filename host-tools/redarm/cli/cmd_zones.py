@@ -17,7 +17,8 @@ def register(sub):
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="PNG", help="write the zones map to this PNG")
     p.add_argument("--obstacle", action="append", default=[], metavar="CX,CY,SIDE",
-                   help="square obstacle (centre and side in mm), repeatable; the thesis's is 195,90,80")
+                   help="square obstacle (centre and side in mm), repeatable; the thesis's is 195,90,80 "
+                   "(write --obstacle=-100,50,20 when CX is negative)")
     p.add_argument("--resolution", type=float, metavar="MM",
                    help="grid step in mm (default 2, or 5 with obstacles)")
     p.add_argument("--samples", type=int, default=360, metavar="K",

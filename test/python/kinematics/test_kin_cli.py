@@ -99,3 +99,8 @@ def test_ik_command(capsys):
 def test_ik_errors(capsys, argv, words):
     code, out, err = _run(capsys, *argv)
     assert code == 2 and out == "" and words in err and len(err.strip().splitlines()) == 1
+
+
+def test_negative_obstacle_centre_with_equals(capsys):
+    code, out, _ = _run(capsys, "zones", "--json", "--resolution", "25", "--samples", "24", "--obstacle=-100,50,20")
+    assert code == 0 and json.loads(out)["obstacles"][0]["cx_mm"] == -100.0
