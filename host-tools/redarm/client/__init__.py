@@ -26,11 +26,11 @@ ProtocolViolation, CommandInvalid, TableError. See docs/python-api.md.
 from .errors import (CommandInvalid, NotResponding, PortDisconnected, PortError, ProtocolViolation,
                      ReplyTimeout, RobotError, RobotHalted, TableError)
 from .framing import Data, Event, Reply
-from .reports import Info, Pose, Status
+from .reports import Info, Pose, Reach, Status
 from .robot import Arm, connect
 from .streaming import StreamResult
 from .table import Table
 
-__all__ = ["connect", "Arm", "Pose", "Status", "Info", "Reply", "Event", "Data", "StreamResult",
+__all__ = ["connect", "Arm", "Pose", "Status", "Info", "Reach", "Reply", "Event", "Data", "StreamResult",
            "Table", "PortError", "PortDisconnected", "ReplyTimeout", "NotResponding", "RobotError",
            "ProtocolViolation", "CommandInvalid", "TableError", "RobotHalted"]

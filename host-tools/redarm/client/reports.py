@@ -117,3 +117,21 @@ class Info:
             values.update(_pairs(line))
         name = values.get("FIRMWARE_NAME", "")
         return cls(name=name, values=values, lines=list(lines))
+
+
+@dataclass
+class Reach:
+    """The kernel's answer to a reachability query (M2301): can a G0 get there, and how."""
+    reachable: bool
+    types: list = field(default_factory=list)  # the solution types that reach it
+    joints_deg: tuple = None                   # the solution a G0 would take
+    type: str = None
+    error: str = None                          # why not (the error's name), when unreachable
+
+    @classmethod
+    def parse(cls, tokens) -> "Reach":
+        t = dict(tokens)
+        joints = tuple(_opt(t, k) for k in "ABCD")
+        types = [x for x in (t.get("types") or "").split(",") if x and x != "none"]
+        return cls(reachable=t.get("reach", "1") not in ("0", None), types=types,
+                   joints_deg=None if None in joints else joints, type=t.get("type"))

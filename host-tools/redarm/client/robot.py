@@ -9,7 +9,7 @@ from ..errors import RedarmError
 from .errors import CommandInvalid, NotResponding, RobotError
 from .link import DEFAULT_TIMEOUT_S, DEFAULT_WAIT_TIMEOUT_S, Link
 from .program import Program, check_lines
-from .reports import Info, Pose, Status
+from .reports import Info, Pose, Reach, Status
 from .streaming import Exchange
 from .table import Table
 from .transport import DEFAULT_BAUD, Transport
@@ -204,6 +204,26 @@ class Arm:
     def move_z(self, z, speed=None, wait=False):
         """Move the Z stage to z mm."""
         return self._send_move(self._motion("G0", [("Z", z), ("F", speed)], None), wait)
+
+    def home(self, wait=False):
+        """Every joint to 0, Z and the gripper to their home (G28)."""
+        return self._send_move("G28", wait)
+
+    def reachable(self, x, y, r=None, type=None) -> Reach:
+        """Ask the kernel (M2301, nothing moves) whether a G0 could reach (x, y) [with
+        orientation r, of a type], and with which joints. Unreachable is an answer, not an error."""
+        parts = ["M2301", f"X{_fmt(x, 'x')}", f"Y{_fmt(y, 'y')}"]
+        if r is not None:
+            parts.append(f"R{_fmt(r, 'r')}")
+        if type is not None:
+            parts.append(self._verbs().type_word("M2301", type))
+        try:
+            reply = self.send(" ".join(parts))
+        except RobotError as exc:
+            if exc.name in ("unreachable", "joint_limits", "wrong_type", "orientation"):
+                return Reach(reachable=False, error=exc.name)
+            raise
+        return Reach.parse(reply.tokens)
 
     def wait(self, timeout_s=None):
         """Block until every queued move is done (M400)."""

@@ -21,7 +21,8 @@ class Verbs:
             raise CommandInvalid(f"type must be one of {', '.join(SOLUTION_TYPES)}, not {type_!r}")
         command = self.table.commands.get(code)
         for letter, word in (command.words.items() if command else []):
-            if _mentions(word, "solution type", "ik type", "type (") or str(word.get("unit", "")).lower() == "type":
+            if str(word.get("type", "")).lower() == "type" or _mentions(word, "solution type") \
+                    or str(word.get("unit", "")).lower() == "type":
                 kind = str(word.get("type", "")).lower()
                 if kind in ("int", "uint", "index", "integer", "u8"):
                     return f"{letter}{SOLUTION_TYPES.index(type_)}"

@@ -292,6 +292,11 @@ class FakeRobot:
                 time.sleep(0.002)
                 self._retire()
             return self.ok()
+        if code == "M2301":
+            x = float(words[1][1:])
+            if x > 400:
+                return self.reply("error:12 target unreachable")
+            return self.ok(" reach:1 types:RR,LR A:10.00 B:20.00 C:-30.00 D:0.00 type:RR")
         if code == "M114":
             p = self.pose
             self.reply(" ".join(f"{k}:{p[k]:.2f}" for k in "XYZRABCD") + " type:RR")

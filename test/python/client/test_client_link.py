@@ -236,3 +236,13 @@ def test_protocol_version_mismatch_is_a_warning(table, bot, url):
     with client.connect(url, protocol=table, timeout_s=0.5, on_warning=said.append) as arm:
         arm.send("M114")
     assert len(said) == 1 and "speaks protocol 7" in said[0]
+
+
+def test_reachability_query(arm, bot):
+    r = arm.reachable(200, 50, type="RR")
+    assert r.reachable and r.types == ["RR", "LR"] and r.joints_deg == (10, 20, -30, 0) and r.type == "RR"
+    assert bot.executed[-1] == "M2301 X200 Y50 TRR"
+    no = arm.reachable(900, 0)
+    assert not no.reachable and no.error == "unreachable"
+    arm.home()
+    assert bot.executed[-1] == "G28"
