@@ -117,7 +117,7 @@ def _dynamic_frame(ax, res, planner, sc, upto):
     xy_traj = planner.g.q[planner.g.traj]
     from ..kinematics import fk
     txy = fk(xy_traj, planner.arm)[:, :2]
-    ax.plot(txy[:, 0], txy[:, 1], "-", color="tab:blue", lw=2, label="desired trajectory (eq. 4.3)")
+    ax.plot(txy[:, 0], txy[:, 1], "-", color="tab:blue", lw=5, alpha=0.4, label="desired trajectory (eq. 4.3)")
     blocked = res["blocked_points"]
     if blocked:
         ax.plot(txy[blocked, 0], txy[blocked, 1], "o", color="tab:red", ms=4, label="blocked at some time")
@@ -140,6 +140,8 @@ def plot_dynamic(path, gif, res, planner, sc) -> dict:
         _dynamic_frame(ax, res, planner, sc, len(res["q"]) - 1)
         for k in np.unique(np.linspace(0, len(res["q"]) - 1, 5).round().astype(int)):
             _arm(ax, res["q"][k], planner.arm, "0.5", alpha=0.4, lw=1.5)
+        ax.set_xlim(-60, 400)
+        ax.set_ylim(-260, 300)
         ax.legend(loc="lower left", fontsize=8)
         ax.set_title(f"Dynamic obstacle: goal reached = {res['goal_reached']}")
         t = [r.at_s for r in planner.replans]

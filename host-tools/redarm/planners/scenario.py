@@ -94,7 +94,7 @@ def report(planner: DynamicPlanner, res: dict, sc: Scenario) -> dict:
         "margin": {"clearance_mm": planner.clearance, "reaction_time_s": planner.reaction_s},
         "min_clearance_mm": None if not np.isfinite(res["min_clearance_mm"]) else round(res["min_clearance_mm"], 3),
         "touched_obstacle": bool(res["min_clearance_mm"] <= 0),
-        "blocked_points": res["blocked_points"],
+        "blocked_points": [i + 1 for i in res["blocked_points"]],  # 1-based, like rejoins_point
         "replans": [{"at_s": round(r.at_s, 3), "from_vertex": r.from_vertex,
                      "rejoins_point": r.target_point + 1 if r.target_point >= 0 else None,
                      "path_vertices": len(r.path), "time_ms": round(r.time_s * 1e3, 4)} for r in planner.replans],
