@@ -102,7 +102,8 @@ class DynamicPlanner:
         self._twin = np.empty(len(src), dtype=np.int64)
         self._twin[order] = np.arange(len(src))
         self._bound = sweep_bound_mm(self.g.q[self.g.indices] - self.g.q[src], arm)  # (E, L) per CSR entry
-        self._bound_max_mm = float(self._bound.max()) if len(self._bound) else 0.0
+        self._canon = np.flatnonzero(src < self.g.indices)  # one CSR entry per undirected edge
+        self._bound_edge_mm = self._bound[self._canon].max(1) if len(self._canon) else np.zeros(0)
         self._clr = np.full((len(self.g.q) + 1, self._bound.shape[1]), np.inf)
         self.obstacles, self.grown = np.zeros((0, 3)), np.zeros((0, 3))
         self._last_obstacles, self._last_t = None, None
@@ -188,31 +189,41 @@ class DynamicPlanner:
         self.obstacles, self.grown = sq, grown
         V = len(self.g.q)
         clr = np.full((V + 1, self._bound.shape[1]), np.inf)
+        indices = self.g.indices.copy()
+        dropped = 0
         if len(grown):
-            # a lower bound for every vertex (its links' bounding box to each square), exact
-            # clearances only where an edge's sweep could reach a square
+            # 1. a lower bound for every vertex: its links' bounding box to the nearest square
             b, lo, hi = self.g.box, grown[:, :2] - grown[:, 2:] / 2, grown[:, :2] + grown[:, 2:] / 2
             gap = np.maximum(np.maximum(lo[None] - b[:, None, 2:], b[:, None, :2] - hi[None]), 0.0)
-            lb = np.hypot(gap[..., 0], gap[..., 1]).min(1)
-            clr[:V] = lb[:, None]
-            near = np.flatnonzero(lb <= self._bound_max_mm / 2)
-            clr[near] = link_clearance_mm(self.g.q[near], grown, self.arm)
-        self._clr = clr
-        blocked = (clr == 0).any(1)
-        self.blocked = blocked
-        self._version += 1
-        indices = np.where(blocked[self.g.indices], self.sink, self.g.indices).astype(np.int32)
-        dropped = 0
-        if len(grown):  # motions between free vertices that could sweep into a square
-            src, dst = self._src, self.g.indices
-            cand = np.flatnonzero((src < dst) & (indices != self.sink) & ~blocked[src]
-                                  & ((clr[src] + clr[dst] <= self._bound).any(1)))
-            if len(cand):
-                bad = cand[~motion_free(self.g.q[src[cand]], self.g.q[dst[cand]], grown, self.arm,
-                                        clr[src[cand]], clr[dst[cand]], max_depth=6)]
+            clr[:V] = np.hypot(gap[..., 0], gap[..., 1]).min(1)[:, None]
+            # 2. motions the bounds cannot certify (one entry per edge); exact clearances at their ends
+            a, c = self._src[self._canon], self.g.indices[self._canon]
+            unsure = clr[a, 0] + clr[c, 0] <= self._bound_edge_mm
+            ends = np.unique(np.concatenate([a[unsure], c[unsure], np.flatnonzero(clr[:V, 0] == 0)]))
+            clr[ends] = link_clearance_mm(self.g.q[ends], grown, self.arm)
+            blocked = (clr == 0).any(1)
+            # 3. every pointer to a blocked vertex is the twin of an entry of its own row, which
+            # stays: a blocked vertex's row is only used to escape from it
+            rows = np.flatnonzero(blocked[:V])
+            ptr = self.g.indptr
+            size = ptr[rows + 1] - ptr[rows]
+            ent = np.repeat(ptr[rows] - np.cumsum(size) + size, size) + np.arange(int(size.sum()))
+            indices[self._twin[ent]] = self.sink
+            # 4. the remaining uncertain motions between free vertices: bisected
+            e = self._canon[unsure]
+            a, c = self._src[e], self.g.indices[e]
+            keep = ~blocked[a] & ~blocked[c] & (clr[a] + clr[c] <= self._bound[e]).any(1)
+            e, a, c = e[keep], a[keep], c[keep]
+            if len(e):
+                bad = e[~motion_free(self.g.q[a], self.g.q[c], grown, self.arm, clr[a], clr[c], max_depth=5)]
                 indices[bad] = self.sink
                 indices[self._twin[bad]] = self.sink
                 dropped = len(bad)
+        else:
+            blocked = np.zeros(V + 1, dtype=bool)
+        self._clr = clr
+        self.blocked = blocked
+        self._version += 1
         self._indices = indices
         return {"blocked_vertices": int(blocked.sum()), "blocked_motions": dropped,
                 "time_s": time.perf_counter() - t0}
