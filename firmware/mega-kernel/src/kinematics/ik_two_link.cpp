@@ -7,21 +7,13 @@ namespace detail {
 
 bool two_link(const ArmModel& arm, float px_mm, float py_mm, Elbow elbow, TwoLink* out) {
   const float l1 = arm.link_mm[0], l2 = arm.link_mm[1];
-  const float r2 = px_mm * px_mm + py_mm * py_mm;
-  float c2 = (r2 - l1 * l1 - l2 * l2) / (2.0f * l1 * l2);
-  // A few ulps of slack: a fully stretched or folded arm rounds to |c2| = 1 + 1e-7.
-  if (!(c2 <= 1.000001f && c2 >= -1.000001f)) return false;  // NaN lands here too
-  if (c2 > 1.0f) c2 = 1.0f;
-  if (c2 < -1.0f) c2 = -1.0f;
-  const float s2_abs = sqrt(1.0f - c2 * c2);
-  const float s2 = elbow == Elbow::R ? s2_abs : -s2_abs;
-  // theta1 = atan2(P2) - atan2(l2 s2, l1 + l2 c2), folded into one atan2 (one call fewer on
-  // the AVR) and already within (-pi, pi].
-  const float k1 = l1 + l2 * c2, k2 = l2 * s2;
-  const float cy = py_mm * k1 - px_mm * k2, cx = px_mm * k1 + py_mm * k2;
+  float r2, c2, s2, cx, cy;
+  if (!two_link_c2(l1, l2, px_mm, py_mm, &r2, &c2, &s2)) return false;
+  if (elbow == Elbow::L) s2 = -s2;
+  two_link_dir(l1, l2, px_mm, py_mm, c2, s2, &cx, &cy);
   out->t1_rad = atan2(cy, cx);
   out->t2_rad = atan2(s2, c2);
-  // |(k1, k2)| = |P2|, so (cx, cy) / r2 is the unit vector along link 1: no sin/cos needed.
+  // (cx, cy) / r2 is the unit vector along link 1: no sin/cos needed.
   if (r2 > 0.0f) {
     out->j2x_mm = l1 * cx / r2;
     out->j2y_mm = l1 * cy / r2;

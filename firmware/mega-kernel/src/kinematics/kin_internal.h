@@ -22,6 +22,31 @@ struct TwoLink {
 };
 bool two_link(const ArmModel& arm, float px_mm, float py_mm, Elbow elbow, TwoLink* out);
 
+// The part of two_link without atan2, split so the samplers can reject cheaply and share the
+// elbow-independent half: c2 and |s2| from |P2|^2 (false when out of reach), then per elbow
+// (cx, cy) = |P2|^2 times the direction of link 1, so that theta1 = atan2(cy, cx).
+inline bool two_link_c2(float l1, float l2, float px_mm, float py_mm, float* r2, float* c2_out,
+                        float* s2_abs) {
+  *r2 = px_mm * px_mm + py_mm * py_mm;
+  float c2 = (*r2 - l1 * l1 - l2 * l2) * (0.5f / (l1 * l2));
+  // A few ulps of slack: a fully stretched or folded arm rounds to |c2| = 1 + 1e-7.
+  if (!(c2 <= 1.000001f && c2 >= -1.000001f)) return false;  // NaN lands here too
+  if (c2 > 1.0f) c2 = 1.0f;
+  if (c2 < -1.0f) c2 = -1.0f;
+  *c2_out = c2;
+  *s2_abs = sqrt(1.0f - c2 * c2);
+  return true;
+}
+
+// theta1 = atan2(P2) - atan2(l2 s2, l1 + l2 c2), folded into one atan2 (one call fewer on the
+// AVR) and already within (-pi, pi]. |(k1, k2)| = |P2|.
+inline void two_link_dir(float l1, float l2, float px_mm, float py_mm, float c2, float s2,
+                         float* cx, float* cy) {
+  const float k1 = l1 + l2 * c2, k2 = l2 * s2;
+  *cy = py_mm * k1 - px_mm * k2;
+  *cx = px_mm * k1 + py_mm * k2;
+}
+
 // solve_at_psi with cos/sin of psi already known (the samplers share them).
 bool solve_at_dir(const ArmModel& arm, float x_mm, float y_mm, float psi_rad, float cos_psi,
                   float sin_psi, Elbow elbow, Joints* q);
