@@ -10,3 +10,18 @@ $(BUILD)/bench/kin_native_bench: test/bench/kin_native_bench.cpp $(KIN_NATIVE_OB
 bench-kin-native: $(BUILD)/bench/kin_native_bench
 	@$<
 BENCH_STEPS += bench-kin-native
+
+# The AVR bench: kinematics + test/bench/avr_kin_bench.cpp, no Arduino core, on simavr.
+# simavr shows UART0 lines on stderr in colour, '\n' as '.': stripped here.
+KIN_AVR_BENCH := $(BUILD)/bench/avr_kin_bench.elf
+$(KIN_AVR_BENCH): test/bench/avr_kin_bench.cpp $(KIN_SRCS) $(wildcard firmware/mega-kernel/src/kinematics/*.h)
+	@mkdir -p $(dir $@)
+	$(AVR_CXX) $(AVR_MCU_FLAGS) -Os -flto -std=gnu++14 -fno-exceptions -fno-threadsafe-statics \
+	  -Wall -Wextra -Werror -Wno-unused-parameter -Ifirmware/mega-kernel/src \
+	  test/bench/avr_kin_bench.cpp $(KIN_SRCS) -Wl,--gc-sections -lm -o $@
+
+.PHONY: bench-kin-avr
+bench-kin-avr: $(KIN_AVR_BENCH)
+	@timeout 600 simavr -m atmega2560 -f 16000000 $< 2>&1 >/dev/null | \
+	  sed -e 's/\x1b\[[0-9;]*m//g' -e 's/\.$$//' -e '/^$$/d'
+BENCH_STEPS += bench-kin-avr

@@ -57,9 +57,10 @@ TEST(Select, SmallMovesTakeTheFastPathAndMatchTheGlobalOptimum) {
       continue;
     }
     expect_valid(arm, req, fast);
-    // The fast path is a local method: within a few percent of the least cost (see ik_select).
+    // The fast paths are local, first-order methods: they land within their model tolerance
+    // (3 x 3e-4 rad) or a few percent of the least cost (see ik_select_track, ik_select_local).
     const float cf = joint_distance(fast.q, cur), cs = joint_distance(slow.q, cur);
-    EXPECT_LE(cf, cs * 1.03f + 2e-4f) << i;
+    EXPECT_LE(cf, cs * 1.03f + 1e-3f) << i;
     if (cf - cs > worst_excess) worst_excess = cf - cs;
     ++compared;
   }

@@ -184,6 +184,7 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
   IkResult out;
   detail::SelectCtx ctx;
   if (!prepare(arm, req, current, &ctx, &out)) return out;
+  if (detail::select_track(ctx, &out)) return out;
   if (detail::select_local(ctx, &out)) return out;
   detail::select_global(ctx, &out);
   if (out.status != IkStatus::Ok) out.q = ctx.current;

@@ -28,6 +28,8 @@ void psi_window(const SelectCtx& ctx, float* lo, float* hi);
 
 // The fast local path; true (and *out filled) only when its result is proved the nearest.
 bool select_local(const SelectCtx& ctx, IkResult* out);
+// The trig-free path for a target next to the last result (ik_select_track.cpp); same proof.
+bool select_track(const SelectCtx& ctx, IkResult* out);
 // The global path over the closed-form intervals; always fills out->status.
 void select_global(const SelectCtx& ctx, IkResult* out);
 

@@ -79,12 +79,13 @@ bool model_at(const SelectCtx& ctx, float psi, float c0, float s0, Elbow e, Mode
 // The step in psi that minimises the linearised cost within [lo, hi], the linearised limits
 // and the allowed sign of theta3.
 float l1_step(const SelectCtx& ctx, const Model& m, bool r3_ok, bool l3_ok, float lo, float hi,
-              bool* feasible) {
+              bool* feasible, float* gain) {
   const ArmModel& arm = *ctx.arm;
   for (int i = 0; i < kJointCount; ++i) bound(m.q[i], m.n[i], arm.min_rad[i], arm.max_rad[i], &lo, &hi);
   if (!r3_ok) bound(m.q[2], m.n[2], -kPi, -1e-6f, &lo, &hi);  // theta3 < 0 only
   if (!l3_ok) bound(m.q[2], m.n[2], 0.0f, kPi, &lo, &hi);     // theta3 >= 0 only
   *feasible = lo <= hi;
+  *gain = 0.0f;
   if (!*feasible) return 0.0f;
   // The least of a convex piecewise linear function: at an end or at a breakpoint.
   float d[4], cand[7];
@@ -99,12 +100,14 @@ float l1_step(const SelectCtx& ctx, const Model& m, bool r3_ok, bool l3_ok, floa
       if (b > lo && b < hi) cand[nc++] = b;
     }
   }
-  float delta = 0.0f, g_best = 1e30f;
+  float delta = 0.0f, g_best = 1e30f, g_zero = 0.0f;
+  for (int i = 0; i < kJointCount; ++i) g_zero += fabs(d[i]);
   for (int k = 0; k < nc; ++k) {
     float g = 0.0f;
     for (int i = 0; i < kJointCount; ++i) g += fabs(d[i] + m.n[i] * cand[k]);
     if (g < g_best - 1e-7f) g_best = g, delta = cand[k];
   }
+  *gain = g_zero - g_best;  // negative when psi must move to satisfy a limit
   return delta;
 }
 
@@ -135,9 +138,13 @@ bool select_local(const SelectCtx& ctx, IkResult* out) {
   bool converged = false;
   for (int it = 0; it < 4; ++it) {
     bool feasible;
-    const float delta = l1_step(ctx, m, r3_ok, l3_ok, -kTrustRad - total, kTrustRad - total, &feasible);
+    float gain = 0.0f;
+    const float delta =
+        l1_step(ctx, m, r3_ok, l3_ok, -kTrustRad - total, kTrustRad - total, &feasible, &gain);
     if (!feasible) return false;
-    if (fabs(delta) < 1e-5f) {
+    // Converged: no step, or one that gains nothing measurable (float noise in a breakpoint
+    // whose tangent component is small would otherwise keep it moving).
+    if (fabs(delta) < 1e-5f || (gain >= 0.0f && gain < 2e-6f)) {
       converged = true;
       break;
     }

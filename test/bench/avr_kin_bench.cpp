@@ -1,0 +1,215 @@
+// Cycle counts of the kinematics on the ATmega2560, timed by Timer1 at clk/1 and printed on
+// UART0: run on simavr by `make bench-kin-avr` (the kernel-wide benchmark is the sim area's).
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/sleep.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "kinematics/kinematics.h"
+
+using namespace redarm::kin;
+
+namespace {
+
+volatile uint16_t g_overflows;
+volatile float g_sink;
+
+void uart_init() {
+  UBRR0 = 16;  // 115200 at 16 MHz with U2X
+  UCSR0A = 1 << U2X0;
+  UCSR0B = 1 << TXEN0;
+  UCSR0C = 3 << UCSZ00;
+}
+
+void put(char c) {
+  while (!(UCSR0A & (1 << UDRE0))) {
+  }
+  UDR0 = c;
+}
+
+void print(const char* s) {
+  while (*s) put(*s++);
+}
+
+void print_num(int32_t v) {
+  char buf[12];
+  ltoa(v, buf, 10);
+  print(buf);
+}
+
+uint32_t cycles() {
+  const uint8_t sreg = SREG;
+  cli();
+  const uint16_t lo = TCNT1;
+  uint16_t hi = g_overflows;
+  if ((TIFR1 & (1 << TOV1)) && lo < 0x8000) ++hi;  // overflow pending, not yet counted
+  SREG = sreg;
+  return ((uint32_t)hi << 16) | lo;
+}
+
+uint32_t g_overhead;
+
+struct Stat {
+  uint32_t sum, max, min;
+  uint16_t n, over_budget;
+  void add(uint32_t c) {
+    sum += c;
+    if (c > max) max = c;
+    if (c < min) min = c;
+    ++n;
+    if (c > 16000) ++over_budget;
+  }
+};
+
+Stat stat() {
+  Stat s = {0, 0, 0xFFFFFFFFu, 0, 0};
+  return s;
+}
+
+void report(const char* name, const Stat& s) {
+  print("bench ");
+  print(name);
+  print(": mean ");
+  print_num((int32_t)(s.sum / s.n));
+  print(" min ");
+  print_num((int32_t)s.min);
+  print(" max ");
+  print_num((int32_t)s.max);
+  print(" cycles, n=");
+  print_num(s.n);
+  print(", over 16000: ");
+  print_num(s.over_budget);
+  print("\n");
+}
+
+template <typename F>
+uint32_t timed(F f) {
+  const uint32_t t0 = cycles();
+  f();
+  const uint32_t t1 = cycles();
+  return t1 - t0 - g_overhead;
+}
+
+uint32_t g_lcg = 1;
+float uniform() {
+  g_lcg = g_lcg * 1664525u + 1013904223u;
+  return (float)(g_lcg >> 8) / 16777216.0f;
+}
+
+Joints random_joints(const ArmModel& arm) {
+  Joints q;
+  for (int i = 0; i < 3; ++i) q.rad[i] = arm.min_rad[i] + (arm.max_rad[i] - arm.min_rad[i]) * uniform();
+  q.rad[3] = 0.0f;
+  return q;
+}
+
+}  // namespace
+
+ISR(TIMER1_OVF_vect) { g_overflows = g_overflows + 1; }
+
+int main() {
+  uart_init();
+  TCCR1A = 0;
+  TCCR1B = 1 << CS10;  // clk/1
+  TIMSK1 = 1 << TOIE1;
+  sei();
+  g_overhead = 0;
+  g_overhead = timed([] {});
+  print("avr kinematics bench (ATmega2560, 16 MHz, avr-gcc -Os, avr-libc float)\n");
+  const ArmModel& arm = default_arm();
+  volatile float a = 0.7f, b = 0.3f;
+
+  Stat s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = sin(a + 0.1f * i); }));
+  report("sin", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = atan2(a, b + 0.1f * i); }));
+  report("atan2", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = sqrt(a + i); }));
+  report("sqrt", s);
+
+  s = stat();
+  for (int i = 0; i < 16; ++i) {
+    const Joints q = random_joints(arm);
+    s.add(timed([&] { g_sink = forward(arm, q).x_mm; }));
+  }
+  report("forward", s);
+
+  s = stat();
+  for (int i = 0; i < 16; ++i) {
+    const Joints q = random_joints(arm);
+    const Pose p = forward(arm, q);
+    const float psi = q.rad[0] + q.rad[1] + q.rad[2];
+    Joints out;
+    s.add(timed([&] { g_sink = solve_at_psi(arm, p.x_mm, p.y_mm, psi, Elbow::R, &out); }));
+  }
+  report("solve_at_psi", s);
+
+  s = stat();
+  for (int i = 0; i < 16; ++i) {
+    const Joints q = random_joints(arm);
+    float j[3][kJointCount];
+    s.add(timed([&] {
+      jacobian(arm, q, j);
+      g_sink = j[0][0];
+    }));
+  }
+  report("jacobian", s);
+
+  // The kernel's use: Cartesian lines of 1 mm steps, each solved from the previous result.
+  s = stat();
+  int failed = 0;
+  for (int line = 0; line < 8; ++line) {
+    Joints cur = random_joints(arm);
+    const Pose p = forward(arm, cur);
+    const float dx = uniform() - 0.5f, dy = uniform() - 0.5f;
+    const float norm = sqrt(dx * dx + dy * dy);
+    for (int k = 1; k <= 40; ++k) {
+      const IkRequest req = {p.x_mm + k * dx / norm, p.y_mm + k * dy / norm, false, 0.0f, kAllTypes};
+      IkResult r;
+      s.add(timed([&] { r = solve_nearest(arm, req, cur); }));
+      if (r.status != IkStatus::Ok) {
+        ++failed;
+        break;  // left the workspace: next line
+      }
+      cur = r.q;
+    }
+  }
+  report("solve_nearest 1 mm steps", s);
+  print("  (lines left the workspace: ");
+  print_num(failed);
+  print(")\n");
+
+  s = stat();
+  for (int i = 0; i < 8; ++i) {
+    const Joints cur = random_joints(arm);
+    const Pose p = forward(arm, random_joints(arm));
+    const IkRequest req = {p.x_mm, p.y_mm, false, 0.0f, kAllTypes};
+    s.add(timed([&] { g_sink = solve_nearest(arm, req, cur).q.rad[0]; }));
+  }
+  report("solve_nearest far target", s);
+
+  s = stat();
+  for (int i = 0; i < 8; ++i) {
+    const Pose p = forward(arm, random_joints(arm));
+    PsiIntervals iv;
+    s.add(timed([&] { g_sink = (float)feasible_psi(arm, p.x_mm, p.y_mm, &iv); }));
+  }
+  report("feasible_psi", s);
+
+  s = stat();
+  static Solution sols[80];
+  for (int i = 0; i < 2; ++i) {
+    const Pose p = forward(arm, random_joints(arm));
+    s.add(timed([&] { g_sink = (float)solve_sampled(arm, p.x_mm, p.y_mm, 360, sols, 80); }));
+  }
+  report("solve_sampled K=360", s);
+  print("done\n");
+  while (!(UCSR0A & (1 << TXC0))) {
+  }
+  cli();
+  sleep_cpu();  // simavr ends the run: sleeping with interrupts off
+  return 0;
+}
