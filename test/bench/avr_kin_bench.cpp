@@ -104,6 +104,34 @@ Joints random_joints(const ArmModel& arm) {
   return q;
 }
 
+typedef IkResult (*Solver)(const ArmModel&, const IkRequest&, const Joints&);
+
+void lines(const char* name, const ArmModel& arm, Solver solve) {
+  g_lcg = 7;  // the same lines for every solver
+  Stat s = stat();
+  int left = 0;
+  for (int line = 0; line < 8; ++line) {
+    Joints cur = random_joints(arm);
+    const Pose p = forward(arm, cur);
+    const float dx = uniform() - 0.5f, dy = uniform() - 0.5f;
+    const float norm = sqrt(dx * dx + dy * dy);
+    for (int k = 1; k <= 40; ++k) {
+      const IkRequest req = {p.x_mm + k * dx / norm, p.y_mm + k * dy / norm, false, 0.0f, kAllTypes};
+      IkResult r;
+      s.add(timed([&] { r = solve(arm, req, cur); }));
+      if (r.status != IkStatus::Ok) {
+        ++left;
+        break;  // left the workspace: next line
+      }
+      cur = r.q;
+    }
+  }
+  report(name, s);
+  print("  (lines that left the workspace: ");
+  print_num(left);
+  print(")\n");
+}
+
 }  // namespace
 
 ISR(TIMER1_OVF_vect) { g_overflows = g_overflows + 1; }
@@ -129,6 +157,16 @@ int main() {
   s = stat();
   for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = sqrt(a + i); }));
   report("sqrt", s);
+
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = a * (b + i); }));
+  report("add + mul", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = a / (b + i); }));
+  report("add + div", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = a + i; }));
+  report("add (and int to float)", s);
 
   s = stat();
   for (int i = 0; i < 16; ++i) {
@@ -159,28 +197,8 @@ int main() {
   report("jacobian", s);
 
   // The kernel's use: Cartesian lines of 1 mm steps, each solved from the previous result.
-  s = stat();
-  int failed = 0;
-  for (int line = 0; line < 8; ++line) {
-    Joints cur = random_joints(arm);
-    const Pose p = forward(arm, cur);
-    const float dx = uniform() - 0.5f, dy = uniform() - 0.5f;
-    const float norm = sqrt(dx * dx + dy * dy);
-    for (int k = 1; k <= 40; ++k) {
-      const IkRequest req = {p.x_mm + k * dx / norm, p.y_mm + k * dy / norm, false, 0.0f, kAllTypes};
-      IkResult r;
-      s.add(timed([&] { r = solve_nearest(arm, req, cur); }));
-      if (r.status != IkStatus::Ok) {
-        ++failed;
-        break;  // left the workspace: next line
-      }
-      cur = r.q;
-    }
-  }
-  report("solve_nearest 1 mm steps", s);
-  print("  (lines left the workspace: ");
-  print_num(failed);
-  print(")\n");
+  lines("solve_track 1 mm steps", arm, solve_track);
+  lines("solve_nearest 1 mm steps", arm, solve_nearest);
 
   s = stat();
   for (int i = 0; i < 8; ++i) {

@@ -152,10 +152,10 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
 
 }  // namespace detail
 
-namespace {
+namespace detail {
 
-bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current,
-             detail::SelectCtx* ctx, IkResult* out) {
+bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
+             IkResult* out) {
   out->q = current;
   const float t4 = current.rad[3];
   if (detail::finite_f(t4)) {  // theta4 kept: clamp it, the arm never leaves its limits
@@ -178,12 +178,12 @@ bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current,
   return true;
 }
 
-}  // namespace
+}  // namespace detail
 
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current) {
   IkResult out;
   detail::SelectCtx ctx;
-  if (!prepare(arm, req, current, &ctx, &out)) return out;
+  if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
   if (detail::select_track(ctx, &out)) return out;
   if (detail::select_local(ctx, &out)) return out;
   detail::select_global(ctx, &out);
@@ -194,7 +194,7 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current) {
   IkResult out;
   detail::SelectCtx ctx;
-  if (!prepare(arm, req, current, &ctx, &out)) return out;
+  if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
   detail::select_global(ctx, &out);
   if (out.status != IkStatus::Ok) out.q = ctx.current;
   return out;

@@ -17,6 +17,11 @@ struct SelectCtx {
   float psi_cur_rad;
 };
 
+// Checks the request (InvalidInput in *out when it is bad: q = current, theta4 clamped) and
+// fills ctx; false when invalid.
+bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
+             IkResult* out);
+
 // Solution at psi with one elbow, theta4 set (phi - psi, or kept); its cost, or -1 when it is
 // out of reach, outside a limit, or of a type not in `types`.
 float eval_at(const SelectCtx& ctx, float psi_rad, float cos_psi, float sin_psi, Elbow elbow,

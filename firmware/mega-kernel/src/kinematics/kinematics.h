@@ -111,14 +111,19 @@ struct IkResult {
 
 // The solution nearest (least sum |dtheta|) to `current`, among the allowed types.
 //
-// How (ik_select.cpp): a fast local path first. psi is kept (clamped into the phi window), the
-// current elbow solved once (solve_at_psi), then one first-order L1 step along the self-motion
-// of the arm at the target moves psi to the breakpoint that minimises sum |dtheta|, within the
-// limits and the allowed types. That result is returned only when a bound proves nothing else
-// can be nearer: every solution has sum |dtheta| >= |dpsi| (the angles sum to psi) and one of
-// the other elbow has |dtheta2| >= |theta2|. Otherwise (large moves, the current elbow or type
-// infeasible or not allowed) the global path searches the closed-form feasible_psi intervals of
-// the allowed types. theta4: phi - psi when phi is asked for, else kept at its current value
+// How (ik_select*.cpp), three paths, cheapest first:
+// 1. tracking (ik_select_track.cpp): when `current` is the previous result, the arm is
+//    linearised there without trigonometry; the least of sum |d_i + n_i dpsi| along the
+//    self-motion tangent n is a weighted median of breakpoints; one exact trig-free solve.
+// 2. local (ik_select_local.cpp): psi kept (clamped into the phi window), the current elbow
+//    solved, then re-linearised first-order L1 steps until they stop.
+// A local result is returned only when it matches its model and a bound proves nothing else
+// is nearer: every solution has sum |dtheta| >= |dpsi| (the angles sum to psi) and one of the
+// other elbow has |dtheta2| >= |theta2|. Being first order, they land within about 1e-3 rad
+// (or 3 %) of the least sum (tested against 3. on random moves).
+// 3. global (ik_select.cpp): the closed-form feasible_psi intervals of the allowed types are
+//    searched (grid, then golden section about the best local minima), pruned by the same
+//    bound. Large moves, infeasible or disallowed current elbows or types end here. theta4: phi - psi when phi is asked for, else kept at its current value
 // (clamped into its limits). Without phi, (x, y) is the wrist (joint 4), as in solve_sampled.
 // On failure q is `current` unchanged (theta4 clamped) and status says why.
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
@@ -126,6 +131,14 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 // The same selection with the global path only (no fast local path): for tests and callers
 // that want the exact least sum |dtheta| whatever it costs.
 IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current);
+
+// Tracking, for the kernel's interpolated Cartesian steps: the solution that keeps psi (the
+// orientation of link 3, and so of the tool: theta4 is kept, or phi - psi when phi is asked
+// for) on the current elbow, when it is within the limits and of an allowed type; otherwise
+// the result of solve_nearest. Holding the orientation is what a straight G1 line should do,
+// and it is the cheapest solve: when `current` is the previous result of solve_track or
+// solve_nearest, it needs no sin, cos or atan2 (ik_track_cache.h; not reentrant).
+IkResult solve_track(const ArmModel& arm, const IkRequest& req, const Joints& current);
 
 // Cost used by the selector: sum over theta1..theta4 of |a - b|.
 float joint_distance(const Joints& a, const Joints& b);

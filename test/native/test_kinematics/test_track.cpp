@@ -1,0 +1,100 @@
+// solve_track: psi (the tool's orientation) held along interpolated lines, exact, continuous.
+#include <gtest/gtest.h>
+
+#include "kin_test_util.h"
+
+using namespace kintest;
+
+namespace {
+
+IkRequest at(float x, float y) {
+  IkRequest r = {x, y, false, 0.0f, kAllTypes};
+  return r;
+}
+
+}  // namespace
+
+TEST(Track, LinesOfSmallStepsHoldPsiExactly) {
+  const ArmModel& arm = default_arm();
+  Rng rng(29);
+  int steps = 0, held = 0, keepable = 0;
+  for (int line = 0; line < 300; ++line) {
+    Joints cur = random_joints(arm, &rng, true);
+    const Pose start = forward(arm, cur);
+    const float dir = rng.range(-kPiF, kPiF);
+    for (int k = 1; k <= 60; ++k) {
+      const float x = start.x_mm + k * cosf(dir), y = start.y_mm + k * sinf(dir);
+      const IkResult r = solve_track(arm, at(x, y), cur);
+      if (r.status != IkStatus::Ok) break;  // left the workspace
+      ++steps;
+      ASSERT_TRUE(within_limits(arm, r.q));
+      ASSERT_EQ(r.type, classify(r.q));
+      ASSERT_LT(xy_error_mm(arm, r.q, x, y), 0.05f);
+      const float psi_prev = cur.rad[0] + cur.rad[1] + cur.rad[2];
+      const float psi = r.q.rad[0] + r.q.rad[1] + r.q.rad[2];
+      // Whenever holding psi is possible, that is the answer: the exact keep-psi solve.
+      Joints ref;
+      const bool keep = solve_at_psi(arm, x, y, psi_prev, cur.rad[1] < 0 ? Elbow::L : Elbow::R, &ref);
+      ref.rad[3] = cur.rad[3];
+      if (keep && within_limits(arm, ref)) {
+        ++keepable;
+        bool same = fabsf(wrap_angle(psi - psi_prev)) < 1e-5f && r.q.rad[3] == cur.rad[3];
+        for (int i = 0; i < 3; ++i) same = same && fabsf(r.q.rad[i] - ref.rad[i]) < 2e-4f;
+        held += same;
+      }
+      cur = r.q;
+    }
+  }
+  EXPECT_GT(steps, 5000);
+  // A few keepable steps may take the exact paths instead (a link turning fast near the
+  // reach edge); they are then the nearest solution, still continuous.
+  EXPECT_GE(held, keepable * 99 / 100);
+  printf("solve_track: %d steps, psi could be held in %d, held in %d\n", steps, keepable, held);
+}
+
+TEST(Track, OrientationFollowsPhi) {
+  const ArmModel& arm = default_arm();
+  Joints cur = {{0.2f, 0.9f, -0.5f, 0.1f}};
+  const Pose p = forward(arm, cur);
+  IkRequest req = at(p.x_mm + 1.0f, p.y_mm);
+  req.has_phi = true;
+  req.phi_rad = p.phi_rad;  // hold phi: with psi held, theta4 stays too
+  const IkResult r = solve_track(arm, req, cur);
+  ASSERT_EQ(r.status, IkStatus::Ok);
+  EXPECT_NEAR(r.q.rad[3], 0.1f, 1e-5);
+  EXPECT_NEAR(forward(arm, r.q).phi_rad, p.phi_rad, 1e-5);
+  EXPECT_LT(xy_error_mm(arm, r.q, req.x_mm, req.y_mm), 0.05f);
+}
+
+TEST(Track, BlockedByALimitFallsBackToTheNearest) {
+  const ArmModel& arm = default_arm();
+  // theta1 at its limit: of 16 directions of a 2 mm step, those where holding psi would need
+  // theta1 < -90 deg must give exactly solve_nearest's answer.
+  const Joints cur = {{arm.min_rad[0], 0.8f, 0.3f, 0}};
+  const Pose p = forward(arm, cur);
+  int blocked = 0;
+  for (int k = 0; k < 16; ++k) {
+    const IkRequest req = at(p.x_mm + 2.0f * cosf(k * kPiF / 8), p.y_mm + 2.0f * sinf(k * kPiF / 8));
+    Joints keep;
+    ASSERT_TRUE(solve_at_psi(arm, req.x_mm, req.y_mm, p.phi_rad, Elbow::R, &keep));
+    const IkResult r = solve_track(arm, req, cur);
+    ASSERT_EQ(r.status, IkStatus::Ok);
+    EXPECT_TRUE(within_limits(arm, r.q));
+    if (within_limits(arm, keep)) continue;
+    ++blocked;
+    const IkResult n = solve_nearest(arm, req, cur);
+    EXPECT_NEAR(joint_distance(r.q, cur), joint_distance(n.q, cur), 1e-5f) << k;
+  }
+  EXPECT_GE(blocked, 4);
+}
+
+TEST(Track, BadInputAndUnreachable) {
+  const ArmModel& arm = default_arm();
+  const Joints cur = {{0.1f, 0.2f, 0.3f, 0.4f}};
+  EXPECT_EQ(solve_track(arm, at(NAN, 0), cur).status, IkStatus::InvalidInput);
+  const Joints bad = {{0.1f, INFINITY, 0.3f, 0.4f}};
+  EXPECT_EQ(solve_track(arm, at(200, 0), bad).status, IkStatus::InvalidInput);
+  const IkResult r = solve_track(arm, at(400, 0), cur);
+  EXPECT_EQ(r.status, IkStatus::Unreachable);
+  EXPECT_EQ(joint_distance(r.q, cur), 0.0f);
+}
