@@ -50,10 +50,13 @@ uint32_t cycles() {
 
 uint32_t g_overhead;
 
+uint32_t g_samples[400];  // of the last Stat, for its median
+
 struct Stat {
   uint32_t sum, max, min;
   uint16_t n, over_budget;
   void add(uint32_t c) {
+    if (n < 400) g_samples[n] = c;
     sum += c;
     if (c > max) max = c;
     if (c < min) min = c;
@@ -76,6 +79,16 @@ void report(const char* name, const Stat& s) {
   print_num((int32_t)s.min);
   print(" max ");
   print_num((int32_t)s.max);
+  // Median by counting (n is small): the value with half the samples at or below it.
+  const int m = s.n < 400 ? s.n : 400;
+  uint32_t median = 0;
+  for (int i = 0; i < m; ++i) {
+    int below = 0;
+    for (int j = 0; j < m; ++j) below += g_samples[j] <= g_samples[i];
+    if (2 * below >= m && (median == 0 || g_samples[i] < median)) median = g_samples[i];
+  }
+  print(" median ");
+  print_num((int32_t)median);
   print(" cycles, n=");
   print_num(s.n);
   print(", over 16000: ");

@@ -66,10 +66,10 @@ TEST(Track, OrientationFollowsPhi) {
   EXPECT_LT(xy_error_mm(arm, r.q, req.x_mm, req.y_mm), 0.05f);
 }
 
-TEST(Track, BlockedByALimitFallsBackToTheNearest) {
+TEST(Track, BlockedByALimitSlidesAlongIt) {
   const ArmModel& arm = default_arm();
   // theta1 at its limit: of 16 directions of a 2 mm step, those where holding psi would need
-  // theta1 < -90 deg must give exactly solve_nearest's answer.
+  // theta1 < -90 deg must stop theta1 just inside the limit and turn psi instead.
   const Joints cur = {{arm.min_rad[0], 0.8f, 0.3f, 0}};
   const Pose p = forward(arm, cur);
   int blocked = 0;
@@ -80,10 +80,12 @@ TEST(Track, BlockedByALimitFallsBackToTheNearest) {
     const IkResult r = solve_track(arm, req, cur);
     ASSERT_EQ(r.status, IkStatus::Ok);
     EXPECT_TRUE(within_limits(arm, r.q));
+    EXPECT_LT(xy_error_mm(arm, r.q, req.x_mm, req.y_mm), 0.05f);
     if (within_limits(arm, keep)) continue;
     ++blocked;
-    const IkResult n = solve_nearest(arm, req, cur);
-    EXPECT_NEAR(joint_distance(r.q, cur), joint_distance(n.q, cur), 1e-5f) << k;
+    EXPECT_NEAR(r.q.rad[0], arm.min_rad[0], 1e-3f) << k;
+    const IkResult n = solve_nearest(arm, req, cur);  // sliding is about as short
+    EXPECT_LE(joint_distance(r.q, cur), joint_distance(n.q, cur) * 1.2f + 1e-3f) << k;
   }
   EXPECT_GE(blocked, 4);
 }

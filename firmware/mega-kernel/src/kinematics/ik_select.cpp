@@ -155,7 +155,7 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
 namespace detail {
 
 bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
-             IkResult* out) {
+             IkResult* out, bool check_arm) {
   out->q = current;
   const float t4 = current.rad[3];
   if (detail::finite_f(t4)) {  // theta4 kept: clamp it, the arm never leaves its limits
@@ -163,7 +163,7 @@ bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, S
   }
   out->type = classify(current);
   out->status = IkStatus::InvalidInput;
-  bool ok = detail::arm_valid(arm) && detail::finite_f(req.x_mm) && detail::finite_f(req.y_mm) &&
+  bool ok = (!check_arm || detail::arm_valid(arm)) && detail::finite_f(req.x_mm) && detail::finite_f(req.y_mm) &&
             (!req.has_phi || detail::finite_f(req.phi_rad)) && (req.allowed & kAllTypes) &&
             !(req.allowed & ~kAllTypes);
   for (int i = 0; i < kJointCount; ++i) ok = ok && detail::finite_f(current.rad[i]);

@@ -18,9 +18,10 @@ struct SelectCtx {
 };
 
 // Checks the request (InvalidInput in *out when it is bad: q = current, theta4 clamped) and
-// fills ctx; false when invalid.
+// fills ctx; false when invalid. check_arm = false skips the arm: for solve_track's cached
+// path, whose cache holds only a validated arm (see ik_track_cache.h).
 bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
-             IkResult* out);
+             IkResult* out, bool check_arm = true);
 
 // Solution at psi with one elbow, theta4 set (phi - psi, or kept); its cost, or -1 when it is
 // out of reach, outside a limit, or of a type not in `types`.

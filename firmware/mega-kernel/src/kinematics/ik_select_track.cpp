@@ -30,7 +30,9 @@ bool select_track(const SelectCtx& ctx, IkResult* out) {
   const SolutionType t_l3 = e == Elbow::R ? SolutionType::RL : SolutionType::LL;
   const TypeMask mask = ctx.allowed & (type_bit(t_r3) | type_bit(t_l3));
   if (!mask) return false;
-  const TrackGeometry& g = track_geometry(arm, cur);
+  const TrackGeometry* gp = track_geometry(arm, cur);
+  if (gp == nullptr) return false;
+  const TrackGeometry& g = *gp;
   const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
 
   // Linearise at the current configuration: [P2, P2 - J2] (a, b) = rhs gives the tangent
@@ -106,32 +108,6 @@ bool select_track(const SelectCtx& ctx, IkResult* out) {
 }
 
 }  // namespace detail
-
-IkResult solve_track(const ArmModel& arm, const IkRequest& req, const Joints& current) {
-  IkResult out;
-  detail::SelectCtx ctx;
-  if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
-  const Joints& cur = ctx.current;
-  const Elbow e = cur.rad[1] < 0.0f ? Elbow::L : Elbow::R;
-  const float psi = ctx.psi_cur_rad;
-  float t4 = cur.rad[3];
-  if (ctx.has_phi) t4 = wrap_angle(ctx.phi_rad - psi);
-  if (detail::in_limit(arm, 3, t4)) {
-    const detail::TrackGeometry& g = detail::track_geometry(arm, cur);
-    detail::TrackSolve ts;
-    if (detail::track_solve(arm, g, ctx.wx_mm, ctx.wy_mm, g.u3x, g.u3y, psi, e, &ts)) {
-      ts.q.rad[3] = t4;
-      if (within_limits(arm, ts.q) && (ctx.allowed & type_bit(classify(ts.q)))) {
-        detail::track_store(ts, g.u3x, g.u3y);
-        out.status = IkStatus::Ok;
-        out.q = ts.q;
-        out.type = classify(ts.q);
-        return out;
-      }
-    }
-  }
-  return solve_nearest(arm, req, current);  // blocked: the least motion that gets there
-}
 
 }  // namespace kin
 }  // namespace redarm

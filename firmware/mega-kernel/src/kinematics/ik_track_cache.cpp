@@ -12,6 +12,7 @@ TrackGeometry g_track = {{0, 0, 0}, {0, 0, 0}, 0, 0, 0, 0, 0, 0, 0, 0, false};
 // asin(y) for |y| <= 0.2 to 2e-8: the angle between two unit vectors from their cross product.
 float small_asin(float y) {
   const float y2 = y * y;
+  if (y2 < 2.5e-3f) return y * (1.0f + y2 * (1.0f / 6.0f + y2 * (3.0f / 40.0f)));  // |y| < 0.05
   return y * (1.0f + y2 * (1.0f / 6.0f + y2 * (3.0f / 40.0f + y2 * (5.0f / 112.0f))));
 }
 
@@ -25,11 +26,13 @@ bool small_turn(float ax, float ay, float bx, float by, float* angle) {
 
 }  // namespace
 
-const TrackGeometry& track_geometry(const ArmModel& arm, const Joints& cur) {
+const TrackGeometry* track_geometry(const ArmModel& arm, const Joints& cur) {
   TrackGeometry& g = g_track;
   if (g.valid && g.q[0] == cur.rad[0] && g.q[1] == cur.rad[1] && g.q[2] == cur.rad[2] &&
       g.l[0] == arm.link_mm[0] && g.l[1] == arm.link_mm[1] && g.l[2] == arm.link_mm[2])
-    return g;
+    return &g;
+  g.valid = false;
+  if (!arm_valid(arm)) return nullptr;
   const float a1 = cur.rad[0], a2 = a1 + cur.rad[1], a3 = a2 + cur.rad[2];
   g.u1x = cos(a1), g.u1y = sin(a1);
   g.u2x = cos(a2), g.u2y = sin(a2);
@@ -39,7 +42,7 @@ const TrackGeometry& track_geometry(const ArmModel& arm, const Joints& cur) {
   g.l1sq_l2sq = l1 * l1 + l2 * l2;
   g.inv_2l1l2 = 0.5f / (l1 * l2);
   g.valid = true;
-  return g;
+  return &g;
 }
 
 bool track_solve(const ArmModel& arm, const TrackGeometry& g, float wx, float wy, float ux,
@@ -59,10 +62,10 @@ bool track_solve(const ArmModel& arm, const TrackGeometry& g, float wx, float wy
   float turn1, turn12;
   if (!small_turn(g.u1x, g.u1y, d1x, d1y, &turn1) || !small_turn(g.u2x, g.u2y, d2x, d2y, &turn12))
     return false;
-  out->q.rad[0] = wrap_angle(g.q[0] + turn1);
-  const float a12 = g.q[0] + g.q[1] + turn12;
-  out->q.rad[1] = wrap_angle(a12 - out->q.rad[0]);
-  out->q.rad[2] = wrap_angle(psi - a12);
+  out->q.rad[0] = wrap_once(g.q[0] + turn1);
+  const float a12 = g.q[0] + g.q[1] + turn12;  // within two turns of 0: wrap_once twice
+  out->q.rad[1] = wrap_once(wrap_once(a12 - out->q.rad[0]));
+  out->q.rad[2] = wrap_once(wrap_once(psi - a12));
   out->q.rad[3] = 0.0f;
   out->d1x = d1x, out->d1y = d1y, out->d2x = d2x, out->d2y = d2y;
   out->c2 = c2;

@@ -18,8 +18,10 @@ struct TrackGeometry {
   bool valid;
 };
 
-// The cache for `cur`, rebuilt (six sin/cos) when it holds another configuration or arm.
-const TrackGeometry& track_geometry(const ArmModel& arm, const Joints& cur);
+// The cache for `cur`, rebuilt (six sin/cos) when it holds another configuration or arm;
+// nullptr when the arm is invalid (checked on rebuild only: a hit means the same links, and
+// bad limits fail every limit test of the callers, which then take the checked paths).
+const TrackGeometry* track_geometry(const ArmModel& arm, const Joints& cur);
 
 // Exact two-link solve with link 3 along (ux, uy) (= u(psi)), the elbow of g; the angles come
 // as small increments from g's directions (asin series), so no atan2. theta4 is left to the

@@ -12,7 +12,8 @@ namespace detail {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kTwoPi = 6.28318530717959f;
 
-inline bool finite_f(float v) { return v == v && v - v == 0.0f; }  // false for NaN and +-inf
+// False for NaN and +-inf; two compares, the cheapest test on the AVR's soft float.
+inline bool finite_f(float v) { return v > -3.0e38f && v < 3.0e38f; }
 
 // The two-link l1/l2 problem for the end of link 2 at (px, py), one elbow, no limits:
 // theta1, theta2 and the joint-2 position. False when |P2| is out of the annulus.
@@ -51,6 +52,13 @@ inline void two_link_dir(float l1, float l2, float px_mm, float py_mm, float c2,
 bool solve_at_dir(const ArmModel& arm, float x_mm, float y_mm, float psi_rad, float cos_psi,
                   float sin_psi, Elbow elbow, Joints* q);
 
+// wrap_angle for a value at most one turn off (sums of two wrapped angles): compares only.
+inline float wrap_once(float a) {
+  if (a > kPi) return a - kTwoPi;
+  if (a <= -kPi) return a + kTwoPi;
+  return a;
+}
+
 inline bool in_limit(const ArmModel& arm, int i, float v) {
   return v >= arm.min_rad[i] && v <= arm.max_rad[i];
 }
@@ -66,10 +74,12 @@ inline void wrist_target(const ArmModel& arm, float x_mm, float y_mm, bool has_p
   }
 }
 
+// Links finite and >= 0 (l1, l2 > 0), limits finite and ordered. Written as ranges (NaN fails
+// every compare) because each call of the selector checks it.
 inline bool arm_valid(const ArmModel& arm) {
   for (int i = 0; i < kJointCount; ++i) {
-    if (!finite_f(arm.link_mm[i]) || arm.link_mm[i] < 0.0f) return false;
-    if (!finite_f(arm.min_rad[i]) || !finite_f(arm.max_rad[i]) || arm.min_rad[i] > arm.max_rad[i])
+    if (!(arm.link_mm[i] >= 0.0f && arm.link_mm[i] < 1.0e6f)) return false;
+    if (!(arm.min_rad[i] >= -1.0e3f && arm.max_rad[i] <= 1.0e3f && arm.min_rad[i] <= arm.max_rad[i]))
       return false;
   }
   return arm.link_mm[0] > 0.0f && arm.link_mm[1] > 0.0f;

@@ -134,10 +134,12 @@ IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const J
 
 // Tracking, for the kernel's interpolated Cartesian steps: the solution that keeps psi (the
 // orientation of link 3, and so of the tool: theta4 is kept, or phi - psi when phi is asked
-// for) on the current elbow, when it is within the limits and of an allowed type; otherwise
-// the result of solve_nearest. Holding the orientation is what a straight G1 line should do,
-// and it is the cheapest solve: when `current` is the previous result of solve_track or
-// solve_nearest, it needs no sin, cos or atan2 (ik_track_cache.h; not reentrant).
+// for) on the current elbow, when it is within the limits and of an allowed type. When a
+// joint would cross its limit, psi turns just enough for it to stop 1e-4 rad inside (the arm
+// slides along the limit); when that is not enough either, the result of solve_nearest.
+// Holding the orientation is what a straight G1 line should do, and it is the cheapest
+// solve: when `current` is the previous result of solve_track or solve_nearest it needs no
+// sin, cos or atan2 (ik_track_cache.h; not reentrant).
 IkResult solve_track(const ArmModel& arm, const IkRequest& req, const Joints& current);
 
 // Cost used by the selector: sum over theta1..theta4 of |a - b|.
