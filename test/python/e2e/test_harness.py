@@ -85,6 +85,16 @@ def test_bench_marker_counts_cycles(probe):
     assert 10000 <= mark["cycles"] <= 10002, mark  # __builtin_avr_delay_cycles(10000) + an out
 
 
+def test_parked_timer_wakes_up(probe):
+    """Timer 3 left running with nothing attached is parked; enabling its interrupt restarts it."""
+    usb = Port(probe.usb)
+    usb.send("timer3")
+    reply = usb.read_until(lambda l: l.startswith("t3:"), timeout_s=10)
+    overflows = int(reply[-1][3:])
+    # normal mode at clk/1: one overflow per 65536 cycles, 24.4 in 100 ms
+    assert 24 <= overflows <= 25, overflows
+
+
 def test_stack_watermark(probe):
     usb = Port(probe.usb)
     before = probe.control("stats")["min_sp"]

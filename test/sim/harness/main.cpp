@@ -81,6 +81,7 @@ static void on_reset(avr_t* avr) {
   uart_after_reset(g_sim, g_sim.wifi);
   bus_after_reset(g_sim);
   pins_after_reset();
+  timers_after_reset();
 }
 
 static void on_sleep(avr_t* avr, avr_cycle_count_t how_long) {
@@ -115,6 +116,7 @@ static int usage(const char* why) {
           "  --profile NAME=ADDR,...  time these functions (byte addresses, from avr-nm)\n"
           "  --stop-after T_S      exit after T_S simulated seconds\n"
           "  --halt-stays          after a crash or halt stay halted (default: report, reset)\n"
+          "  --exact-timers        keep simulating Timers 2-5 even when nothing observes them\n"
           "  -v                    more simavr logging\n");
   return 2;
 }
@@ -179,6 +181,7 @@ static int parse_args(int argc, char** argv, Options& o) {
     else if (!strcmp(a, "--profile")) { if (!(o.profile = val())) return usage("--profile wants NAME=ADDR"); }
     else if (!strcmp(a, "--stop-after")) { const char* v = val(); if (!v) return usage("--stop-after wants seconds"); o.stop_after_s = atof(v); }
     else if (!strcmp(a, "--halt-stays")) o.halt_stays = true;
+    else if (!strcmp(a, "--exact-timers")) o.exact_timers = true;
     else if (!strcmp(a, "--inject")) {
       const char* v = val();
       if (!v) return usage("--inject wants 'T_S command'");
@@ -226,6 +229,7 @@ static void host_service(Sim& s, double* ref_wall, double* ref_sim) {
   trace_poll();
   trace_flush();
   pins_tick(s);
+  timers_tick(s);
   if (s.opt.fast) return;
   double ahead = (*ref_wall + (s.t_s() - *ref_sim)) - wall_s();
   if (ahead > 0) {
@@ -245,6 +249,7 @@ static int run(Sim& s) {
   uint64_t next_tick = avr->cycle, next_host = avr->cycle + kHost;
   double ref_wall = wall_s(), ref_sim = s.t_s();
   bool halt_reported = false;
+  uint32_t ticks = 0;
   uint64_t stop_cycle = s.opt.stop_after_s > 0 ? (uint64_t)(s.opt.stop_after_s * kCpuHz) : 0;
   while (!g_quit) {
     if (s.pending_reset_cause) {
@@ -279,7 +284,7 @@ static int run(Sim& s) {
       next_tick = avr->cycle + kTick;
       uart_tick(s, s.usb);
       uart_tick(s, s.wifi);
-      bus_tick(s);
+      if ((++ticks & 3) == 0) bus_tick(s);  // 32 us: well inside a bus frame (85 us)
       uart_tick(s, s.bus);
       control_tick(s);
     }
@@ -359,6 +364,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   pins_setup(s);
+  timers_setup(s, s.opt.exact_timers);
   eeprom_io(s.avr, false);
   make_link(s.opt.link_usb, s.usb.pty_path);
   make_link(s.opt.link_wifi, s.wifi.pty_path);

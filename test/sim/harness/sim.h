@@ -46,7 +46,8 @@ struct Options {
   const char* servo_ids = "1,2,3,4";
   const char* profile = nullptr;  // "NAME=0xADDR,..." functions to time (byte addresses)
   double stop_after_s = 0;        // simulated seconds, 0 = run until killed
-  bool halt_stays = false;        // after a crash or halt: stay halted instead of resetting
+  bool halt_stays = false;
+  bool exact_timers = false;      // keep simulating timers nothing observes        // after a crash or halt: stay halted instead of resetting
   int verbose = 0;
 };
 
@@ -121,6 +122,10 @@ namespace vr {
 void request_reset(const char* cause);
 void request_quit();
 void stats_json(char* out, int len);
+// timers.cpp
+void timers_setup(Sim& s, bool exact);
+void timers_tick(Sim& s);
+void timers_after_reset();
 // pins.cpp
 bool pins_load_arm(const char* path, char* err, int errlen);
 void pins_after_reset();
