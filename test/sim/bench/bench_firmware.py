@@ -126,6 +126,40 @@ def main():
         result["m115"] = info
         if info is None:
             raise SystemExit("bench-firmware: the ELF does not answer M115 as the redarm kernel")
+        # line turnaround: last byte of a line in, first byte of its reply out (parse, dispatch,
+        # reply): the proxy for parsing while parse_line is inlined away
+        turn = {}
+        for label, text in [("G90", "G90"), ("M114", "M114"),
+                            ("numbered_with_comment", "N1 G90 ; a comment that makes the line longer")]:
+            if text.startswith("N1"):
+                usb.send("M110 N0")
+                wait_reply(usb)
+                cs = 0
+                for ch in text.encode():
+                    cs ^= ch
+                text = f"{text}*{cs}"
+            samples = []
+            for _ in range(5):
+                trace.poll()
+                mark = len(trace.events)
+                usb.send(text)
+                wait_reply(usb)
+                if text.startswith("N"):
+                    usb.send("M110 N0")
+                    wait_reply(usb)
+                trace.poll()
+                ev = trace.events[mark:]
+                rx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
+                tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
+                stream = [(e["cyc"] + round(i * FRAME_S * CPU_HZ), b) for e in rx
+                          for i, b in enumerate(bytes.fromhex(e["hex"]))]
+                nl = next(c for c, b in stream if b == 0x0A) + round(FRAME_S * CPU_HZ)
+                first = next((e["cyc"] for e in tx if e["cyc"] >= nl), None)
+                if first:
+                    samples.append((first - nl) / CPU_HZ * 1e6)
+            if samples:
+                turn[label] = {"min_us": min(samples), "max_us": max(samples), "chars": len(text)}
+        result["line_turnaround"] = turn
         # the computations, each a few times
         for _ in range(5):
             usb.send("M2302 A10 B-20 C30 D5")
@@ -211,6 +245,7 @@ def main():
         result["sim_speed_idle"] = measure_speed(sim, usb, busy=False)
         result["sim_speed_busy"] = measure_speed(sim, usb, busy=True)
         stats = sim.control("stats")
+        result["resets_during_bench"] = stats["resets"]
     finally:
         sim.stop()
     trace.poll()
@@ -251,6 +286,9 @@ def print_table(r):
     rows.append(("G1 segment rate", f"{s['rate_hz']:.1f} Hz (median {s['median_period_ms']:.2f} ms, max "
                  f"{s['max_period_ms']:.2f} ms, {s['count']} S_JOG)" if "rate_hz" in s else
                  f"{s.get('count', 0)} S_JOG seen"))
+    for label, t in r.get("line_turnaround", {}).items():
+        rows.append((f"line turnaround {label}", f"{t['min_us']:.0f} us (max {t['max_us']:.0f}), "
+                     f"{t['chars']} chars, last byte in to first reply byte out"))
     a = r.get("stream_acceptance")
     rows.append(("stream acceptance at 115200", f"{100 * a['fraction_of_line_rate']:.1f} % of the line rate"
                  if a else "not measured"))
@@ -261,6 +299,9 @@ def print_table(r):
         v = r[k]
         rows.append((f"simulator speed, kernel {k.split('_')[-1]}",
                      f"{v['sim_per_wall']:.2f}x real time ({v['sim_per_cpu']:.2f}x per CPU second)"))
+    if r.get("resets_during_bench"):
+        rows.append(("WARNING", f"the kernel reset {r['resets_during_bench']} time(s) during the bench "
+                     "(see build/sim/bench-harness.log)"))
     width = max(len(a) for a, _ in rows)
     print("firmware benchmark (cycle-exact on the virtual robot, 16 MHz)")
     for a, b in rows:
