@@ -177,7 +177,16 @@ void Bus::start_next(uint32_t now_us) {
     }
   }
   if (poll_period_us_ && ready_ && reached(now_us, last_poll_us_ + poll_period_us_)) {
-    const uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    // A servo that stopped answering is left alone until clear(): each try costs a timeout
+    // (~5 ms) that the others' polls would wait behind.
+    uint8_t j = poll_joint_ < count_ ? poll_joint_ : 0;
+    uint8_t tries = count_;
+    while (tries && (servo_[j].fault == HxError::NoReply ||
+                     servo_[j].fault == HxError::BadChecksum)) {
+      j = (uint8_t)((j + 1) % count_);
+      --tries;
+    }
+    if (!tries) return;
     if (build_ram_read(tx_, sizeof(tx_), cal_[j].id, ram::kTorqueControl, kStatusLen).error !=
         CodecError::Ok)
       return;
@@ -197,7 +206,8 @@ bool Bus::op_request(uint32_t now_us) {
       if (op_step_ == 0) r = build_ack_policy(tx_, sizeof(tx_), id, AckPolicy::ReadsOnly);
       else if (op_step_ == 1) r = build_clear_status(tx_, sizeof(tx_), id);
       else if (op_step_ == 2) r = build_torque(tx_, sizeof(tx_), id, (Torque)op_torque_);
-      else if (op_step_ == 3) r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
+      else if (op_step_ == 3)
+        r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
       else r = build_ram_read(tx_, sizeof(tx_), id, ram::kTorqueControl, kStatusLen);
       reply = op_step_ == 3 ? (uint8_t)(11 + kRangeLen) : op_step_ == 4 ? kStatusAckLen : 0;
       break;
@@ -218,8 +228,9 @@ bool Bus::op_request(uint32_t now_us) {
       break;
     case kOpWrite:
       if (op_step_ == 0)
-        r = op_mem_ == Memory::Ram ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
-                                   : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
+        r = op_mem_ == Memory::Ram
+                ? build_ram_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_)
+                : build_eep_write(tx_, sizeof(tx_), id, op_addr_, reg_buf_, op_len_);
       else r = build_stat(tx_, sizeof(tx_), id);
       reply = op_step_ == 0 ? 0 : 9;
       break;
@@ -270,7 +281,8 @@ void Bus::op_reply(const Ack& a) {
     op_next_joint(HxError::TorqueRefused);
     return;
   }
-  if (op_ == kOpRead) memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
+  if (op_ == kOpRead)
+    memcpy(reg_buf_, a.bytes, a.len <= sizeof(reg_buf_) ? a.len : sizeof(reg_buf_));
   op_next_joint(op_ == kOpRead || op_ == kOpWrite ? HxError::Ok : f);
 }
 
