@@ -104,7 +104,9 @@ def test_flood_is_rate_limited_then_closed_and_only_whole_lines_arrive(bridge, m
             if isinstance(item, dict) and item["type"] == "error":
                 errors.append(item["code"])
     assert info.value.rcvd.code == 4002
-    assert errors and set(errors) <= {"flood", "queue_full"}
+    # the errors queued before the eviction may be dropped with the queue; the bye says why
+    assert set(errors) <= {"flood", "queue_full"}
+    assert any(m["type"] == "bye" and m["code"] == "flood" for m in c.controls)
     time.sleep(0.3)
     assert 40 <= len(mega.received) < 600
     assert all(line in sent for line in mega.received), "every line the Mega got is one whole line sent"
