@@ -17,6 +17,12 @@ struct SelectCtx {
   float psi_cur_rad;
 };
 
+// Checks the request (InvalidInput in *out when it is bad: q = current, theta4 clamped) and
+// fills ctx; false when invalid. check_arm = false skips the arm: for solve_track's cached
+// path, whose cache holds only a validated arm (see ik_track_cache.h).
+bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
+             IkResult* out, bool check_arm = true);
+
 // Solution at psi with one elbow, theta4 set (phi - psi, or kept); its cost, or -1 when it is
 // out of reach, outside a limit, or of a type not in `types`.
 float eval_at(const SelectCtx& ctx, float psi_rad, float cos_psi, float sin_psi, Elbow elbow,
@@ -28,6 +34,8 @@ void psi_window(const SelectCtx& ctx, float* lo, float* hi);
 
 // The fast local path; true (and *out filled) only when its result is proved the nearest.
 bool select_local(const SelectCtx& ctx, IkResult* out);
+// The trig-free path for a target next to the last result (ik_select_track.cpp); same proof.
+bool select_track(const SelectCtx& ctx, IkResult* out);
 // The global path over the closed-form intervals; always fills out->status.
 void select_global(const SelectCtx& ctx, IkResult* out);
 
