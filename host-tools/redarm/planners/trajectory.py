@@ -57,6 +57,18 @@ def edge_weights(qa, qb) -> np.ndarray:
     return np.abs(qa[:, None, :] - qb[None, :, :]).sum(axis=-1)
 
 
+# Ties are real, not rounding: a path symmetric about the x-axis has a mirror plan of equal
+# cost with its changes mirrored (the thesis's arc: after 5 and 8, or after 7 and 10). Among
+# equal costs we take the earliest changes, by a penalty far below any real difference
+# (1e-3 rad and up) and far above float noise (1e-15).
+TIE_RAD = 1e-9
+
+
+def _tie(layers, i):
+    """(n_prev, n_cur) penalty of a type change on the edge into layer i."""
+    return TIE_RAD * i * (layers.types[i - 1][:, None] != layers.types[i][None, :])
+
+
 @dataclass
 class Plan:
     name: str
@@ -99,7 +111,7 @@ def optimal(layers: Layers, weigh=None, name="optimal") -> Plan:
             w = edge_weights(layers.q[i - 1], layers.q[i])
         else:
             w = weigh(layers.q[i - 1], layers.q[i], layers.types[i - 1], layers.types[i])
-        total = cost[:, None] + w
+        total = cost[:, None] + w + _tie(layers, i)
         arg = total.argmin(axis=0)
         cost = total[arg, np.arange(total.shape[1])]
         back.append(arg)
@@ -120,7 +132,7 @@ def plan_max_changes(layers: Layers, max_changes: int, name=None) -> Plan:
     cost[0] = 0.0
     back = []  # per layer: (m+1, n_cur) of (prev index, prev change count)
     for i in range(1, len(layers.q)):
-        w = edge_weights(layers.q[i - 1], layers.q[i])
+        w = edge_weights(layers.q[i - 1], layers.q[i]) + _tie(layers, i)
         change = layers.types[i - 1][:, None] != layers.types[i][None, :]
         stay = cost[:, :, None] + np.where(change, np.inf, w)  # (m+1, n_prev, n_cur)
         move = np.full_like(stay, np.inf)

@@ -67,6 +67,17 @@ def test_thesis_arc(arm):
     assert tp.optimal(layers).cost_rad < tp.greedy(layers).cost_rad
 
 
+def test_mirror_ties_break_towards_the_earliest_changes(arm):
+    from redarm.planners.paths import arc_points
+    layers = tp.build_layers(arc_points(140, 0, 155, -124, 124, 15), 100, arm)
+    best = tp.optimal(layers)
+    # the arc run backwards is its own mirror image: its optimum (after its points 5 and 8, the
+    # original's 10 and 7) costs exactly as much, so the original has two optima
+    mirrored = tp.build_layers(arc_points(140, 0, 155, 124, -124, 15), 100, arm)
+    assert np.isclose(tp.optimal(mirrored).cost_rad, best.cost_rad, atol=1e-9)
+    assert best.type_changes == [5, 8] and tp.optimal(mirrored).type_changes == [5, 8]
+
+
 def test_cli_json(cli, tmp_path):
     g = tmp_path / "t.gcode"
     code, doc, _, _ = cli("plan", "trajectory", "--arc", "140,0,155,-124,124", "--points", "15",
