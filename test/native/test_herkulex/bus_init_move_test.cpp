@@ -199,6 +199,28 @@ TEST_F(BusFixture, DriverClockWrapDoesNotTimeOut) {
   EXPECT_TRUE(bus.all_in_position());
 }
 
+TEST_F(BusFixture, RegisterReadAndWrite) {
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  ASSERT_EQ(bus.read_register(2, Memory::Eep, eep::kModelNo1, 4, us()), HxError::Ok);
+  wait_idle();
+  ASSERT_EQ(bus.result(), HxError::Ok);
+  EXPECT_EQ(to_hex(bus.read_bytes(), 4), "01 01 00 90");  // DRS-0101, firmware 0.90
+  const uint8_t blue = 0x02;
+  ASSERT_EQ(bus.write_register(1, Memory::Ram, ram::kLedControl, &blue, 1, us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+  EXPECT_EQ(model.servo(2)->ram(ram::kLedControl), 0x02);
+  EXPECT_EQ(bus.read_register(0, Memory::Ram, 70, 8, us()), HxError::BadArgument);  // 70+8 > 74
+  EXPECT_EQ(bus.read_register(0, Memory::Ram, 0, 9, us()), HxError::BadArgument);   // > 8 bytes
+  EXPECT_EQ(bus.read_register(4, Memory::Ram, 0, 1, us()), HxError::BadArgument);   // no joint 4
+  model.servo(1)->set_disconnected(true);
+  ASSERT_EQ(bus.read_register(0, Memory::Ram, ram::kVoltage, 1, us()), HxError::Ok);
+  EXPECT_EQ(bus.read_register(0, Memory::Ram, ram::kVoltage, 1, us()), HxError::Busy);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::NoReply);
+}
+
 TEST(BusStatic, ConversionsAndNames) {
   EXPECT_EQ(Bus::ms_to_ticks(672.0f), 60);
   EXPECT_EQ(Bus::ms_to_ticks(0.0f), 0);
