@@ -273,6 +273,15 @@ TEST_F(Model, EepWritesTakeEffectAfterRebootAndRollbackRestores) {
   EXPECT_EQ(to_hex(std::vector<uint8_t>(r.begin() + 9, r.begin() + 13)), "01 01 00 90");
 }
 
+TEST_F(Model, AckPolicyChangeCanLagBehindStats) {
+  s(1).options().ack_policy_lag_stats = 3;  // §6 #15c, off by default
+  const uint8_t none = 0;
+  tx(build_ram_write(f, sizeof f, 1, ram::kAckPolicy, &none, 1));
+  EXPECT_EQ(tx(build_ram_read(f, sizeof f, 1, ram::kLedControl, 1)).size(), 12u);  // still 1
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(tx(build_stat(f, sizeof f, 1)).size(), 9u);
+  EXPECT_TRUE(tx(build_ram_read(f, sizeof f, 1, ram::kLedControl, 1)).empty());  // now 0
+}
+
 TEST_F(Model, RamRevertsOnRebootAndTickCounts) {
   const uint8_t pol = 2;
   tx(build_ram_write(f, sizeof f, 1, ram::kAckPolicy, &pol, 1));

@@ -36,6 +36,7 @@ struct ServoOptions {
   double boot_time_s = 0.1;          // REBOOT: deaf for this long, then EEP -> RAM
   uint8_t temperature_raw = 0x60;    // room temperature, raw ADC (85 C = 0xDF)
   uint8_t voltage_raw = 100;         // 7.4 V at 0.074 V per count
+  uint8_t ack_policy_lag_stats = 0;  // §6 #15c: a new ACK policy holds after this many STATs
 };
 
 struct TimedByte {
@@ -123,6 +124,8 @@ class Servo {
   double last_t_ = 0;
   double deaf_until_ = -1;
   bool reboot_pending_ = false;
+  uint8_t acting_policy_ = 1;  // the ACK policy in force (lags RAM 1 by ack_policy_lag_stats)
+  uint8_t policy_stats_left_ = 0;
   // Motion (absolute counts; the calibrated count is absolute - CalDiff).
   double pos_ = 512;          // where the trajectory puts the output
   double from_ = 512, goal_ = 512;

@@ -42,6 +42,8 @@ Servo::Servo(uint8_t id, const ServoOptions& opt) : opt_(opt), rng_(1) {
 void Servo::load_ram_from_eep() {
   for (uint8_t a = 0; a < 48; ++a) ram_[a] = eep_[a + kEepMirror];
   for (uint8_t a = 48; a < kRamSize; ++a) ram_[a] = 0;  // status clear, torque free, LED off
+  acting_policy_ = ram_[1];
+  policy_stats_left_ = 0;
   turn_mode_ = false;
   pending_mode_ = 0;
   turn_vel_ = 0;
@@ -110,7 +112,7 @@ double Servo::on_byte(uint8_t b, double t_s, std::vector<uint8_t>* reply) {
   const bool sum_ok = rx_[5] == (x & 0xFE) && rx_[6] == (uint8_t)(~x & 0xFE);
   if (!sum_ok) {
     if (mine || opt_.foreign_bad_checksum_flags) flag(0x08, 0x04);
-    if (!mine || !opt_.reply_on_invalid || pid == 0xFE || ram_[1] == 0) return -1;
+    if (!mine || !opt_.reply_on_invalid || pid == 0xFE || acting_policy_ == 0) return -1;
     const size_t start = reply->size();
     finish_ack(reply, start);
     return reply->size() > start ? t_s + opt_.reply_latency_s : -1;
@@ -124,7 +126,8 @@ double Servo::execute(double t_s, std::vector<uint8_t>* reply) {
   const uint8_t size = rx_[2], pid = rx_[3], cmd = rx_[4];
   const uint8_t* d = rx_ + 7;
   const uint8_t n = (uint8_t)(size - 7);
-  const uint8_t policy = ram_[1];
+  if (acting_policy_ != ram_[1] && policy_stats_left_ == 0) acting_policy_ = ram_[1];
+  const uint8_t policy = acting_policy_;
   const bool is_read = cmd == 0x02 || cmd == 0x04;
   bool answer = cmd == 0x07 || (pid != 0xFE && (policy == 2 || (policy == 1 && is_read)));
   bool valid = true;
@@ -165,6 +168,8 @@ double Servo::execute(double t_s, std::vector<uint8_t>* reply) {
       if (n != 0) {
         valid = false;
         flag(0x08, 0x10);
+      } else if (policy_stats_left_ > 0 && --policy_stats_left_ == 0) {
+        acting_policy_ = ram_[1];
       }
       break;
     case 0x08:
@@ -251,6 +256,11 @@ void Servo::exec_write(bool eep, const uint8_t* d, uint8_t n) {
       continue;
     }
     switch (a) {
+      case 1:
+        ram_[1] = v;
+        policy_stats_left_ = opt_.ack_policy_lag_stats;
+        if (!policy_stats_left_) acting_policy_ = v;
+        break;
       case 48:
         ram_[48] = (uint8_t)(v & 0x7F);
         break;
