@@ -1,6 +1,7 @@
 """One session with the kernel: the line queue from the reader thread, events kept apart from
 replies, numbering state, the connect handshake, real-time bytes and status requests."""
 import queue
+import sys
 import threading
 import time
 
@@ -78,7 +79,11 @@ class Link:
             except (queue.Empty, queue.Full):
                 pass
         for fn in list(self.listeners):
-            fn(item)
+            try:
+                fn(item)
+            except Exception as exc:  # a user's callback must not kill the reader thread
+                print(f"redarm.client: event callback {getattr(fn, '__name__', fn)} raised "
+                      f"{type(exc).__name__}: {exc}", file=sys.stderr)
 
     # -- caller side -------------------------------------------------------------------------
     def write_line(self, text):

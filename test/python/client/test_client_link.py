@@ -246,3 +246,13 @@ def test_reachability_query(arm, bot):
     assert not no.reachable and no.error == "unreachable"
     arm.home()
     assert bot.executed[-1] == "G28"
+
+
+def test_a_failing_callback_does_not_kill_the_link(arm, bot, capfd):
+    def broken(item):
+        raise ValueError("oops")
+    arm.on_event(broken)
+    bot.emit("@note one")
+    time.sleep(0.1)
+    assert arm.pose().x == 200.0
+    assert "event callback broken raised ValueError: oops" in capfd.readouterr().err
