@@ -27,7 +27,8 @@ from .errors import (CommandInvalid, NotResponding, PortDisconnected, PortError,
                      ReplyTimeout, RobotError, RobotHalted, TableError)
 from .framing import Data, Event, Reply
 from .reports import Info, Pose, Reach, Status
-from .robot import Arm, connect
+from .robot import Arm
+from .session import connect
 from .streaming import StreamResult
 from .table import Table
 

@@ -2,7 +2,7 @@
 import sys
 
 from .link import DEFAULT_TIMEOUT_S
-from .robot import connect
+from .session import connect
 from .transport import DEFAULT_BAUD
 
 PORT_HELP = "serial device, pty, or socket://HOST:PORT (e.g. /dev/ttyACM0, or the `usb` pty of `redarm sim`)"
