@@ -67,16 +67,29 @@ class Acks:
     def _end_drain(self):
         self.inflight.clear()
         self.stale = 0
-        first = next((i for i in range(self.send_ptr) if not self.done[i]), self.send_ptr)
-        self.send_ptr = first
+        self._advance_low()
+        self.send_ptr = min(self.send_ptr, self.low)
+
+    def _advance_low(self):
+        """`low`: the first line not yet done (lines before it never need sending again)."""
+        while self.low < len(self.cmds) and self.done[self.low]:
+            self.low += 1
+
+    def _lost_reply(self, i):
+        """The kernel took line i (a later answer says so) but its reply never came."""
+        if not self.done[i]:
+            self.done[i] = True
+            self.n_done += 1
+            self.result.acked += 1
+            self.result.lost_replies += 1
 
     def _accepted_below(self, n):
         """The kernel has every line numbered below n: those whose reply was lost are done."""
-        for i, v in enumerate(self.num):
-            if v is not None and v < n and not self.done[i]:
-                self.done[i] = True
-                self.result.acked += 1
-                self.result.lost_replies += 1
+        if self.num[0] is None:
+            return
+        for i in range(self.low, min(n - self.num[0], self.n_numbered)):
+            self._lost_reply(i)
+        self._advance_low()
 
     def _match_ack(self, tx, reply):
         """`ok N:<last line>` names the line it answers: replies lost on the way back show up
@@ -85,10 +98,7 @@ class Acks:
         if n_ack is None:
             return tx
         while self.num[tx.idx] < n_ack and self.inflight:
-            if not self.done[tx.idx]:
-                self.done[tx.idx] = True  # the kernel took it; its reply was lost
-                self.result.acked += 1
-                self.result.lost_replies += 1
+            self._lost_reply(tx.idx)
             tx = self.inflight.popleft()
         if self.num[tx.idx] != n_ack or self.done[tx.idx]:
             self.inflight.appendleft(tx)
@@ -98,8 +108,11 @@ class Acks:
 
     def _finish(self, idx, reply):
         reply.data, self.data = self.data, []
-        self.done[idx] = True
+        if not self.done[idx]:
+            self.done[idx] = True
+            self.n_done += 1
         self.replies[idx] = reply
+        self._advance_low()
         self.link.acked_since_sync += 1
         if reply.ok:
             self.result.acked += 1
@@ -129,11 +142,13 @@ class Acks:
             raise ProtocolViolation(f"the kernel refused line {n} (`{self.cmds[min(idx, len(self.cmds) - 1)]}`) "
                                     f"{count - 1} times; the link is too noisy or the kernel's numbering is off")
         self._accepted_below(n)
-        for i in range(idx, len(self.cmds)):
+        for i in range(idx, self.n_numbered):
             if self.done[i] and self.replies[i] is None:
                 self.done[i] = False  # assumed lost-reply, but the kernel says it never took it
+                self.n_done -= 1
                 self.result.acked -= 1
                 self.result.lost_replies -= 1
+        self.low = min(self.low, idx)
         if self.credit is not None:  # refused lines took no slot
             self.credit += len(self.inflight) + 1
         self.send_ptr = idx
@@ -152,12 +167,12 @@ class Acks:
 
     def _index_of(self, n):
         first = self.num[0]
-        sent = [v for v in self.num if v is not None]
-        if first is not None and first <= n <= sent[-1]:
+        last = self.num[self.n_numbered - 1] if self.n_numbered else None
+        if first is not None and first <= n <= last:
             return n - first
-        if sent and n == sent[-1] + 1:
-            return len(sent)  # everything sent has arrived; replies were lost
-        if self.link.acked_since_sync == 0 and first is not None and not any(self.done):
+        if last is not None and n == last + 1:
+            return self.n_numbered  # everything sent has arrived; replies were lost
+        if self.link.acked_since_sync == 0 and first is not None and not self.n_done:
             # nothing taken since the handshake (so nothing ran): the kernel counts from
             # elsewhere (its M110 number itself, or an M110 that was lost): follow it
             shift = first - n
@@ -165,7 +180,7 @@ class Acks:
             self.link.next_n -= shift
             return 0
         raise ProtocolViolation(f"the kernel asked to resend line {n}, which this exchange never sent "
-                                f"(lines {first}..{sent[-1] if sent else first})")
+                                f"(lines {first}..{last})")
 
     def _on_timeout(self):
         """No reply in time: maybe slow, maybe lost. Drain what is in flight (quietly), then

@@ -66,6 +66,9 @@ class Exchange(Acks):
         self.done = [False] * n
         self.replies = [None] * n
         self.send_ptr = 0
+        self.low = 0          # the first line not done
+        self.n_done = 0
+        self.n_numbered = 0   # lines numbered so far (always a prefix: numbers go out in order)
         self.inflight = deque()
         self.epoch = 0
         self.stale = 0
@@ -105,8 +108,7 @@ class Exchange(Acks):
         total = len(self.cmds)
         while True:
             self._fill()
-            finished = sum(self.done)
-            if finished == total or (self.stopped and not self.inflight):
+            if self.n_done == total or (self.stopped and not self.inflight):
                 return
             now = time.monotonic()
             poll = False
@@ -190,6 +192,7 @@ class Exchange(Acks):
             if self.num[idx] is None:
                 self.num[idx] = self.link.next_n
                 self.link.next_n += 1
+                self.n_numbered = idx + 1
             text = numbered(self.num[idx], self.cmds[idx]) if self.link.numbered else self.cmds[idx]
             nbytes = len(text) + 1
             if live and sum(t.nbytes for t in self.inflight) + nbytes > self.rx_bytes:
