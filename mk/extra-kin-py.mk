@@ -3,3 +3,5 @@
 bench-kin-py: venv
 	$(VENV)/bin/redarm bench fk_numpy ik_round_trip ik_nearest
 BENCH_STEPS += bench-kin-py
+# tools/gen_vectors.py needs numpy from the venv, also under make -j
+generate check-generated: venv
