@@ -32,8 +32,13 @@ def parse_obstacle(text: str) -> tuple:
 
 def as_squares(obstacles) -> np.ndarray:
     """(M, 3) array of (cx, cy, side) from tuples or 'CX,CY,SIDE' strings; (0, 3) for none."""
-    rows = [parse_obstacle(o) if isinstance(o, str) else tuple(float(v) for v in o) for o in obstacles or ()]
-    sq = np.asarray(rows, dtype=float).reshape(-1, 3)
+    if obstacles is None:
+        obstacles = ()
+    if isinstance(obstacles, np.ndarray):
+        sq = obstacles.astype(float).reshape(-1, 3)
+    else:
+        rows = [parse_obstacle(o) if isinstance(o, str) else tuple(float(v) for v in o) for o in obstacles]
+        sq = np.asarray(rows, dtype=float).reshape(-1, 3)
     if not np.all(np.isfinite(sq)) or np.any(sq[:, 2] <= 0):
         raise InputError("obstacles need finite centres and positive sides")
     return sq

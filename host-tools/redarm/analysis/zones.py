@@ -1,8 +1,10 @@
 """Workspace zones: which sets of solution types reach each point (thesis Fig. 2.6 and 2.8).
 
-Without obstacles each grid point is classified exactly by the closed-form psi intervals;
-with obstacles by the sampled IK (K link-3 orientations, both elbows), keeping only
-configurations whose links do not touch any square.
+Without obstacles each grid point is classified exactly by the closed-form psi intervals.
+With obstacles the collision boundaries join the limit boundaries (obstacle_events) and each
+arc is tested at its midpoint with the links checked against the squares; or, as the thesis
+does, by K sampled link-3 orientations (method "sampled"). Types that exist only at isolated
+configurations (a point exactly on a limit curve) do not count: they have no area.
 """
 import math
 from dataclasses import dataclass, field
@@ -13,6 +15,8 @@ from ..arm import ArmModel
 from ..errors import InputError
 from ..geometry import as_squares, points_collide
 from ..kinematics import TYPE_NAMES, classify, ik_at, joint_points, psi_intervals, sample_psi, within_limits
+from ..kinematics.intervals import boundary_psi, sorted_bounds
+from .obstacle_events import collision_psi_events
 from ..kinematics.core import arm_or_default
 from .regions import count_regions
 
@@ -85,11 +89,15 @@ def grid_axes(resolution_mm: float, reach_mm: float):
 
 
 def zone_map(resolution_mm: float = 2.0, obstacles=(), k_samples: int = 360, arm: ArmModel = None,
-             progress=None) -> ZoneMap:
+             progress=None, method: str = "exact") -> ZoneMap:
     """Classify a square grid of cell centres covering the reach circle.
 
+    method "exact": closed-form boundaries (and collision events with obstacles); "sampled":
+    the thesis's K link-3 orientations per point (only differs with obstacles).
     progress: optional callable(iterable) -> iterable (a tqdm) over the chunks of work.
     """
+    if method not in ("exact", "sampled"):
+        raise InputError(f"unknown zones method {method!r} (exact or sampled)")
     arm = arm_or_default(arm)
     squares = as_squares(obstacles)
     xs, ys = grid_axes(resolution_mm, arm.reach_mm)
@@ -97,17 +105,36 @@ def zone_map(resolution_mm: float = 2.0, obstacles=(), k_samples: int = 360, arm
     pts = np.stack([gx.ravel(), gy.ravel()], axis=-1)
     inside = np.flatnonzero(np.hypot(pts[:, 0], pts[:, 1]) <= arm.reach_mm + 1e-9)
     mask = np.zeros(pts.shape[0], dtype=np.int16)
-    sampled = squares.shape[0] > 0
-    chunk = 1000 if sampled else 20000
+    blocked = squares.shape[0] > 0
+    sampled = blocked and method == "sampled"
+    chunk = 1000 if blocked else 20000
     chunks = [inside[i:i + chunk] for i in range(0, inside.size, chunk)]
     for idx in (progress(chunks) if progress else chunks):
         if sampled:
             mask[idx] = _sampled_mask(pts[idx], squares, int(k_samples), arm)
+        elif blocked:
+            mask[idx] = _event_mask(pts[idx], squares, arm)
         else:
             mask[idx] = psi_intervals(pts[idx], arm).type_mask(include_points=False)
+    name = "sampled" if sampled else ("collision-events" if blocked else "closed-form")
     return ZoneMap(x_mm=xs, y_mm=ys, mask=mask.reshape(gx.shape), resolution_mm=float(resolution_mm),
-                   obstacles=squares, method="sampled" if sampled else "closed-form",
-                   k_samples=int(k_samples) if sampled else 0, arm=arm)
+                   obstacles=squares, method=name, k_samples=int(k_samples) if sampled else 0, arm=arm)
+
+
+def _event_mask(pts, squares, arm) -> np.ndarray:
+    """Types with a collision-free arc: every limit and collision boundary in closed form (or
+    by bisection for link 2, see obstacle_events), then one test at each arc's midpoint."""
+    bounds = sorted_bounds(np.concatenate([boundary_psi(pts, arm), collision_psi_events(pts, squares, arm)], axis=1))
+    mids = 0.5 * (bounds[:, :-1] + bounds[:, 1:])
+    ok_arc = np.isfinite(mids) & (np.diff(bounds, axis=1) > 0)
+    q, possible = ik_at(pts[:, None, :], np.nan_to_num(mids), arm)
+    valid = possible & ok_arc[..., None] & within_limits(q, arm)
+    which = np.nonzero(valid)
+    qv = q[which]
+    free = ~points_collide(joint_points(qv, arm), squares)
+    hits = np.zeros((pts.shape[0], 4), dtype=bool)
+    hits[which[0][free], classify(qv[free])] = True
+    return (hits * (1 << np.arange(4))).sum(axis=1).astype(np.int16)
 
 
 def _sampled_mask(pts, squares, k_samples, arm) -> np.ndarray:

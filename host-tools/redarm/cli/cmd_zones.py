@@ -20,9 +20,10 @@ def register(sub):
                    help="square obstacle (centre and side in mm), repeatable; the thesis's is 195,90,80 "
                    "(write --obstacle=-100,50,20 when CX is negative)")
     p.add_argument("--resolution", type=float, metavar="MM",
-                   help="grid step in mm (default 2, or 5 with obstacles)")
-    p.add_argument("--samples", type=int, default=360, metavar="K",
-                   help="link-3 orientations sampled per point when there are obstacles (default 360)")
+                   help="grid step in mm (default 2, or 4 with obstacles)")
+    p.add_argument("--samples", type=int, metavar="K",
+                   help="with obstacles, sample K link-3 orientations per point as the thesis does, "
+                   "instead of the exact collision boundaries")
     p.set_defaults(func=run)
 
 
@@ -46,10 +47,10 @@ def run(args) -> int:
     from ..analysis.zones import zone_map  # matplotlib and friends only when asked for
 
     obstacles = [parse_obstacle(o) for o in args.obstacle]
-    resolution = args.resolution if args.resolution is not None else (5.0 if obstacles else 2.0)
+    resolution = args.resolution if args.resolution is not None else (4.0 if obstacles else 2.0)
     if not math.isfinite(resolution) or resolution <= 0:
         raise InputError(f"--resolution must be a positive number of mm, got {resolution}")
-    if not 8 <= args.samples <= 3600:
+    if args.samples is not None and not 8 <= args.samples <= 3600:
         raise InputError(f"--samples must be between 8 and 3600, got {args.samples}")
     arm = arm_or_default(None)
     if args.plot:
@@ -59,7 +60,8 @@ def run(args) -> int:
     def bar(chunks):
         return tqdm(chunks, desc="zones", unit="chunk", leave=False, disable=None)
 
-    zmap = zone_map(resolution, obstacles, args.samples, arm, progress=bar)
+    method = "sampled" if args.samples is not None else "exact"
+    zmap = zone_map(resolution, obstacles, args.samples or 360, arm, progress=bar, method=method)
     sets = zmap.type_sets()
     out = {
         "resolution_mm": resolution, "method": zmap.method,

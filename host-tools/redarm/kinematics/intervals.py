@@ -140,6 +140,20 @@ class PsiSets:
         return out
 
 
+def sorted_bounds(cands) -> np.ndarray:
+    """(N, B): candidates (N, M) in [-pi, pi] with -pi and pi added, sorted, near-duplicates
+    dropped, NaN-padded to the widest row."""
+    n = cands.shape[0]
+    cands = np.where(np.isfinite(cands), np.clip(cands, -np.pi, np.pi), np.nan)
+    ends = np.broadcast_to(np.array([-np.pi, np.pi]), (n, 2))
+    bounds = np.sort(np.concatenate([ends, cands], axis=1), axis=1)
+    dup = np.diff(bounds, axis=1) <= ARC_EPS_RAD
+    bounds[:, 1:][dup] = np.nan
+    bounds = np.sort(bounds, axis=1)
+    width = int(np.max(np.sum(np.isfinite(bounds), axis=1))) if n else 2
+    return bounds[:, :width]
+
+
 def psi_intervals(xy, arm: ArmModel = None, phi_rad=None) -> PsiSets:
     """Closed-form feasible psi sets (theta1..theta3 within limits) for targets xy (..., 2)."""
     arm = arm_or_default(arm)
@@ -147,15 +161,7 @@ def psi_intervals(xy, arm: ArmModel = None, phi_rad=None) -> PsiSets:
     shape = xy.shape[:-1]
     wrist = wrist_target(xy, arm, phi_rad).reshape(-1, 2)
     n = wrist.shape[0]
-    cands = boundary_psi(wrist, arm)
-    cands = np.where(np.isfinite(cands), np.clip(cands, -np.pi, np.pi), np.nan)
-    ends = np.broadcast_to(np.array([-np.pi, np.pi]), (n, 2))
-    bounds = np.sort(np.concatenate([ends, cands], axis=1), axis=1)
-    dup = np.diff(bounds, axis=1) <= ARC_EPS_RAD
-    bounds[:, 1:][dup] = np.nan
-    bounds = np.sort(bounds, axis=1)
-    width = int(np.max(np.sum(np.isfinite(bounds), axis=1)))
-    bounds = bounds[:, :width]
+    bounds = sorted_bounds(boundary_psi(wrist, arm))
     w = wrist[:, None, :]
 
     mids = 0.5 * (bounds[:, :-1] + bounds[:, 1:])

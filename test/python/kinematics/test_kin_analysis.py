@@ -35,8 +35,8 @@ def test_zone_map_agrees_with_sampling_at_single_type_points(zones10):
 
 def test_obstacle_removes_configurations():
     free = zone_map(10.0)
-    blocked = zone_map(10.0, [(195, 90, 80)], k_samples=90)
-    assert blocked.method == "sampled"
+    blocked = zone_map(10.0, [(195, 90, 80)])
+    assert blocked.method == "collision-events"
     x, y = np.meshgrid(blocked.x_mm, blocked.y_mm)
     inside = (np.abs(x - 195) < 40) & (np.abs(y - 90) < 40)  # the boundary is a rounding matter
     assert np.all(blocked.mask[inside] == 0)
@@ -115,3 +115,20 @@ def test_zones_4_and_5_are_never_continuous_zone_6_is_both(zones10):
         assert not any(service_angle(*p).continuous for p in cells[::5])
     zone6 = {service_angle(*p).continuous for p in _cells(zones10, TYPE_NAMES)[::9]}
     assert zone6 == {True, False}
+
+
+def test_exact_obstacle_zones_contain_what_dense_sampling_finds():
+    """Every type that K = 720 samples find collision-free, the collision events find too
+    (except where it exists at one isolated configuration, which has no area)."""
+    from redarm.kinematics import psi_intervals
+
+    squares = [(195, 90, 80)]
+    exact = zone_map(12.0, squares)
+    sampled = zone_map(12.0, squares, k_samples=720, method="sampled")
+    x, y = np.meshgrid(exact.x_mm, exact.y_mm)
+    edge = (np.abs(np.abs(x - 195) - 40) < 1e-9) | (np.abs(np.abs(y - 90) - 40) < 1e-9)  # P on the square
+    extra = ((sampled.mask & ~exact.mask) != 0) & ~edge
+    if extra.any():
+        pts = np.stack([x[extra], y[extra]], -1)
+        only_points = psi_intervals(pts).type_mask(include_points=False) & sampled.mask[extra] & ~exact.mask[extra]
+        assert not only_points.any()
