@@ -23,6 +23,7 @@ def _common(p, plot_help):
     p.add_argument("--plot", metavar="PNG", help=plot_help)
     p.add_argument("--gcode", metavar="FILE", help="write the planned motion as G-code (G0 A B C D, degrees)")
     p.add_argument("--send", metavar="PORT", help="stream the planned motion to a robot (validated whole first)")
+    p.add_argument("--motors-on", action="store_true", help="with --send: turn the motors on (M17) first")
     p.add_argument("--arm", metavar="JSON", help="arm description (default: config/arm.json)")
 
 
@@ -93,7 +94,7 @@ def _execute(args, q, arm, stops=(), comment=None):
             write_gcode(args.gcode, lines)
             out["gcode"] = args.gcode
         if args.send:
-            out["sent"] = send_plan(args.send, lines)
+            out["sent"] = send_plan(args.send, lines, args.motors_on)
     return out
 
 

@@ -82,25 +82,30 @@ def strip_comments(lines) -> list:
     return out
 
 
-def send_plan(port: str, lines, timeout_s: float = 30.0) -> dict:
-    """Stream validated G-code to a robot through redarm.client; the plan was validated whole
-    before this is called, so a failure here is the robot's or the link's, reported as one line."""
+def send_plan(port: str, lines, motors_on: bool = False) -> dict:
+    """Stream validated G-code to a robot through redarm.client. The plan was validated whole
+    before this is called (limits, finite numbers); the kernel's check mode (M2303, when it has
+    one) then solves every line before the first moves, so a plan is never half-sent."""
     try:
-        from .. import client  # the client area's package (connect, stream, wait)
+        from .. import client  # the client area's package (connect, check, stream, wait)
     except ImportError:
         client = None
     if client is None or not hasattr(client, "connect"):
-        raise RedarmError("--send needs redarm.client, which has not landed yet: "
-                          "write the plan with --gcode FILE and send it later with `redarm run`")
+        raise RedarmError("--send needs redarm.client, which is not installed: "
+                          "write the plan with --gcode FILE and send it with `redarm run`")
+    from tqdm import tqdm
+
     body = strip_comments(lines)
-    try:
-        with client.connect(port) as robot:
-            robot.stream(body)
-            robot.wait()
-    except RedarmError:
-        raise
-    except OSError as exc:
-        raise RedarmError(f"cannot send to {port}: {exc}") from None
+    with client.connect(port) as robot:
+        try:
+            robot.check(body)
+        except client.CommandInvalid:
+            pass  # a kernel without check mode: the client still checks every line first
+        if motors_on:
+            robot.motors_on()
+        with tqdm(total=len(body), unit="line", desc="sending", leave=False, disable=None) as bar:
+            robot.stream(body, progress=bar)
+        robot.wait()
     return {"port": port, "lines_sent": len(body)}
 
 
