@@ -49,6 +49,36 @@ TEST_F(Fidelity, ReferenceJogsMoveTheServo) {
   EXPECT_TRUE(bus.servo(0xFD)->in_position());
 }
 
+TEST(FidelityBus, ReferenceBroadcastJogsMoveTwoServos) {
+  BusModel bus{{1, 2}};
+  double t = send(bus, hex("FF FF 0A FE 03 A2 5C 34 01 60"), 0.01);  // torque on, broadcast
+  t = send(bus, hex("FF FF 10 FE 06 C0 3E 3C 00 02 04 01 00 01 10 02"), t);  // S_JOG
+  EXPECT_TRUE(collect(bus, t + 1.0).empty());
+  EXPECT_EQ(bus.servo(1)->calibrated_count(), 512);
+  EXPECT_EQ(bus.servo(2)->calibrated_count(), 256);
+  EXPECT_EQ(bus.servo(1)->ram(53), 1);  // green
+  EXPECT_EQ(bus.servo(2)->ram(53), 4);  // red
+  // I_JOG: servo 1 to 512 in 60 ticks, servo 2 to 256 in 90 ticks.
+  t = send(bus, hex("FF FF 0A FE 03 A2 5C 34 01 60"), t + 1.0);
+  bus.servo(1)->set_ram(53, 0);
+  t = send(bus, hex("FF FF 11 FE 05 98 66 00 02 04 01 3C 00 01 10 02 5A"), t);
+  EXPECT_TRUE(collect(bus, t + 0.1).empty());
+  EXPECT_EQ(bus.servo(1)->ram(53), 1);
+  EXPECT_EQ(bus.servo(1)->calibrated_count(), 512);
+}
+
+TEST_F(Fidelity, ReferenceTurnJogsSpin) {
+  // Mode is taken while torque is off (M-p31), then torque on and the turn jogs run.
+  ask("FF FF 0C FD 06 FE 00 3C C0 02 0A FD");  // S_JOG turn 704, blue
+  ask("FF FF 0A FD 03 A0 5E 34 01 60");
+  EXPECT_EQ(bus.servo(0xFD)->ram(56), 1);  // Current Control Mode: turn
+  ask("FF FF 0C FD 06 FE 00 3C C0 02 0A FD", 0.2);
+  EXPECT_TRUE(bus.servo(0xFD)->moving());
+  EXPECT_EQ(bus.servo(0xFD)->ram(53), 2);  // blue
+  ask("FF FF 0C FD 05 7E 80 40 01 0A FD 3C", 0.2);  // I_JOG turn PWM 320
+  EXPECT_TRUE(bus.servo(0xFD)->moving());
+}
+
 TEST_F(Fidelity, ClearStatusAndAckPolicyExamples) {
   bus.servo(0xFD)->set_ram(48, 0x10);
   bus.servo(0xFD)->set_ram(49, 0x04);
