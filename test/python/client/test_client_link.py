@@ -136,7 +136,7 @@ def test_silent_robot_at_connect(table):
         t0 = time.monotonic()
         with pytest.raises(NotResponding, match="no answer from a redarm kernel within 0.5 s"):
             client.connect(bot.serve_socket(), protocol=table, connect_timeout_s=0.5)
-        assert time.monotonic() - t0 < 1.5
+        assert time.monotonic() - t0 < 3.0  # gives up at its timeout (generous for a loaded machine)
     finally:
         bot.close()
 

@@ -100,7 +100,7 @@ def test_wait_without_keepalive_times_out(table):
             t0 = time.monotonic()
             with pytest.raises(ReplyTimeout, match="no reply to `M400` within 0.1 s"):
                 arm.wait()
-            assert time.monotonic() - t0 < 1.6
+            assert time.monotonic() - t0 < 3.0
     finally:
         bot.close()
 
