@@ -43,12 +43,16 @@ class Transport:
                 if not os.path.exists(port):
                     raise PortError(f"{port}: no such port (is the robot plugged in? "
                                     "try `ls /dev/ttyACM* /dev/ttyUSB*`)")
+                # exclusive: a second program on the same port would steal half the replies
                 self._ser = serial.Serial(port, baudrate=baud, timeout=_READ_POLL_S,
-                                          write_timeout=open_timeout_s)
+                                          write_timeout=open_timeout_s, exclusive=True)
         except PortError:
             raise
         except (serial.SerialException, OSError, ValueError) as exc:
-            raise PortError(f"{port}: cannot open: {_reason(exc)}") from None
+            reason = _reason(exc)
+            if "exclusively lock" in str(exc) or "temporarily unavailable" in reason:
+                reason = "busy: another program has it open (redarm serve? screen? another redarm?)"
+            raise PortError(f"{port}: cannot open: {reason}") from None
 
     def start(self, on_line, on_close):
         self._on_line, self._on_close = on_line, on_close

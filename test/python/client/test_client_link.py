@@ -256,3 +256,14 @@ def test_a_failing_callback_does_not_kill_the_link(arm, bot, capfd):
     time.sleep(0.1)
     assert arm.pose().x == 200.0
     assert "event callback broken raised ValueError: oops" in capfd.readouterr().err
+
+
+def test_a_port_in_use_is_named_busy(table):
+    bot = FakeRobot()
+    try:
+        path = bot.serve_pty()
+        with client.connect(path, protocol=table, timeout_s=0.5):
+            with pytest.raises(PortError, match="busy: another program has it open"):
+                client.connect(path, protocol=table, timeout_s=0.5)
+    finally:
+        bot.close()
