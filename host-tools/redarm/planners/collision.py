@@ -88,19 +88,28 @@ def link_clearance_mm(q, squares, arm=None) -> np.ndarray:
     return np.stack(cols, axis=-1)
 
 
+_REACH = {}
+
+
+def _reach(link_mm, n_joints):
+    """(n_joints, L) chain length from joint i to the far end of each non-zero link k (0 if k < i)."""
+    key = (tuple(link_mm), n_joints)
+    if key not in _REACH:
+        keep = np.flatnonzero(link_mm > 0)
+        reach = np.zeros((n_joints, len(keep)))
+        for col, k in enumerate(keep):
+            for i in range(min(n_joints, k + 1)):
+                reach[i, col] = link_mm[i:k + 1].sum()
+        _REACH[key] = reach
+    return _REACH[key]
+
+
 def sweep_bound_mm(dq, arm) -> np.ndarray:
     """(..., L) upper bound on how far any point of each link travels during a joint-space
     line by dq: a point's speed is sum_i |dtheta_i| * (its distance from joint i), and that
     distance is at most the chain length from joint i to the link's far end."""
-    link = arm.link_mm
-    keep = np.flatnonzero(link > 0)
     dq = np.abs(np.asarray(dq, dtype=float))
-    n = dq.shape[-1]
-    reach = np.zeros((n, len(keep)))  # reach[i, k]: chain length from joint i to the end of link k
-    for col, k in enumerate(keep):
-        for i in range(min(n, k + 1)):
-            reach[i, col] = link[i:k + 1].sum()
-    return dq @ reach
+    return dq @ _reach(arm.link_mm, dq.shape[-1])
 
 
 def motion_free(qa, qb, squares, arm, clr_a=None, clr_b=None, max_depth=8) -> np.ndarray:

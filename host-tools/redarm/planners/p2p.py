@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..errors import InputError
@@ -77,11 +77,14 @@ class StaticGraph:
         u, v = self._edges(lattice, kept, ids, steps)
         self.edges = np.stack([u, v], axis=1)
         V = len(self.q)
-        both = (np.concatenate([u, v]), np.concatenate([v, u]))
-        m = coo_matrix((np.ones(2 * len(u)), both), shape=(V, V)).tocsr()
-        m.indices, m.indptr = m.indices.astype(np.int32), m.indptr.astype(np.int32)
+        rows, cols = np.concatenate([u, v]), np.concatenate([v, u])
+        order = np.argsort(rows, kind="stable")  # CSR by hand: rows grouped, no duplicates to sum
+        indptr = np.zeros(V + 1, dtype=np.int32)
+        np.cumsum(np.bincount(rows, minlength=V), out=indptr[1:])
+        m = csr_matrix((np.ones(len(rows)), cols[order].astype(np.int32), indptr), shape=(V, V))
         self.csr = m  # symmetric, float64 / int32: what csgraph takes without converting
-        self.n_components, self.component = connected_components(m, directed=True, connection="weak")
+        # symmetric, so strong components are the components (and need no transpose)
+        self.n_components, self.component = connected_components(m, directed=True, connection="strong")
         self.build_s = time.perf_counter() - t0
         self._trees = {}
 
