@@ -178,7 +178,9 @@ def run_dynamic(args) -> int:
                   to_xy=tuple(paths.parse_floats(args.obstacle_to, 2, "--obstacle-to")))
     planner = DynamicPlanner(thesis_trajectory(sc.points, sc.duration_s), arm, args.resolution, args.samples,
                              args.threshold, args.reaction_time, args.clearance)
-    res = run(planner, sc)
+    from tqdm import tqdm
+    with tqdm(total=sc.points - 1, unit="move", desc="simulating", leave=False, disable=None) as bar:
+        res = run(planner, sc, progress=bar)
     out = report(planner, res, sc)
     if res["goal_reached"]:
         out.update(_execute(args, res["q"], arm, comment="redarm plan dynamic (as executed)"))

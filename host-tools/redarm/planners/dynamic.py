@@ -22,6 +22,10 @@ API (all lengths mm, angles rad, times s)::
     planner.replan()               # force a BFS from the current vertex; returns a Replan
     planner.replans                # every Replan so far (time taken, path, target point)
     planner.at_goal                # True once the last trajectory point is reached
+    planner.current_q              # where the planner believes the arm is (rad)
+
+The planner assumes each Step is executed before the next call (one graph edge per call, at
+most threshold_rad of joint motion); a caller that streams to a robot sends step.q each time.
 """
 import time
 from dataclasses import dataclass, field
@@ -162,6 +166,11 @@ class DynamicPlanner:
     @property
     def edges(self) -> int:
         return len(self.g.indices) // 2
+
+    @property
+    def current_q(self) -> np.ndarray:
+        """The configuration (rad, theta1..theta3) the planner believes the arm is at."""
+        return self.g.q[self.current]
 
     @property
     def at_goal(self) -> bool:

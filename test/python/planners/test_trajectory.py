@@ -92,6 +92,13 @@ def test_cli_json(cli, tmp_path):
     assert code == 0 and len(doc["optimal"]["joints_deg"]) == 5
 
 
+def test_points_file_is_resampled_by_arc_length(cli, tmp_path):
+    f = tmp_path / "path.txt"
+    f.write_text("# a corner\n200,-100\n200,0\n250 0\n")
+    code, doc, _, _ = cli("plan", "trajectory", "--points-file", str(f), "--points", "4", "--samples", "36", "--json")
+    assert code == 0 and np.allclose(doc["path_xy"], [[200, -100], [200, -50], [200, 0], [250, 0]])
+
+
 @pytest.mark.parametrize("argv,needle", [
     (["--arc", "140,0,155,10,10"], "empty"),
     (["--arc", "140,0,nan,0,90"], "finite"),
