@@ -37,7 +37,7 @@ def run(args) -> int:
             else:
                 print(_text(s))
             return 0
-        period = max(0.05, args.watch)
+        period = max(0.1, args.watch)  # GRBL's advice: status at 5-10 Hz at most
         try:
             while True:
                 start = time.monotonic()

@@ -2,6 +2,7 @@
 import os
 import signal
 import sys
+import time
 from pathlib import Path
 
 from ..client.cliargs import add_port_options, open_arm
@@ -68,6 +69,8 @@ def run(args) -> int:
                 console.at_prompt = not console.interactive or readline_missing()
                 line = input(console.prompt if console.interactive else "")
             except EOFError:
+                if not console.interactive:
+                    time.sleep(0.3)  # piped input: let the last events arrive before leaving
                 break
             except KeyboardInterrupt:
                 arm.stop()

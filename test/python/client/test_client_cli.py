@@ -140,3 +140,11 @@ def test_status_watch_until_interrupted(url):
     rows = [json.loads(line) for line in (first + out).splitlines()]
     assert proc.returncode == 0 and len(rows) >= 3 and all(r["state"] == "idle" for r in rows)
     assert "Traceback" not in err
+
+
+def test_term_reads_piped_lines(url, bot):
+    r = _cli("term", url, *P, "--no-color", input="M114\n?\nG77\n")
+    assert r.returncode == 0, r.stderr
+    out = r.stdout
+    assert "X:200.00" in out and "<< @status state:idle" in out and "!! not sent: unknown command G77" in out
+    assert bot.executed == ["M114"]
