@@ -76,7 +76,8 @@ def plot_zones(zmap: ZoneMap, path) -> None:
     ax.plot(pts[:, 0], pts[:, 1], "-o", color="k", lw=2, ms=4, label="arm at home")
     title = f"Zones of IK solution types: {len(sets)} distinct type sets (thesis: 10)"
     if len(zmap.obstacles):
-        title += f"\nwith {len(zmap.obstacles)} obstacle(s), sampled K = {zmap.k_samples}"
+        how = f"sampled K = {zmap.k_samples}" if zmap.k_samples else "exact collision boundaries"
+        title += f"\nwith {len(zmap.obstacles)} obstacle(s), {how}"
     ax.set_title(title)
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=8,
               title="type set (zone numbers as in thesis Fig. 2.6)")
@@ -96,11 +97,11 @@ def plot_zones(zmap: ZoneMap, path) -> None:
     _save(fig, path)
 
 
-def plot_service_angle(sa, path, arm) -> None:
+def plot_service_angle(sa, path, arm, obstacles=()) -> None:
     """The arm at configurations reaching the point, and the psi and tool intervals as bars."""
     fig, (ax, bars) = plt.subplots(1, 2, figsize=(14, 6.5), gridspec_kw={"width_ratios": [1.1, 1]})
     fig.subplots_adjust(left=0.06, right=0.9, top=0.88, bottom=0.1, wspace=0.25)
-    _workspace_axes(ax, arm.reach_mm)
+    _workspace_axes(ax, arm.reach_mm, obstacles)
     wrist = np.array([sa.x_mm, sa.y_mm])
     seen = set()
     for p in sa.pieces:

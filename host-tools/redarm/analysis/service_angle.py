@@ -14,7 +14,9 @@ import numpy as np
 from ..arm import ArmModel
 from ..errors import InputError, UnreachableError
 from ..kinematics import TYPE_NAMES, ik_at, psi_intervals
+from ..geometry import as_squares, config_collides
 from ..kinematics.core import arm_or_default
+from .obstacle_events import collision_psi_events
 
 TWO_PI = 2 * math.pi
 SAME_Q_RAD = 1e-7
@@ -89,9 +91,21 @@ def _config(wrist, psi, elbow, arm):
     return q[elbow]
 
 
-def service_angle(x_mm: float, y_mm: float, arm: ArmModel = None) -> ServiceAngle:
-    """The service angle at (x, y), the point where link 3 ends (the tool when l4 = 0)."""
+def service_angle(x_mm: float, y_mm: float, arm: ArmModel = None, obstacles=()) -> ServiceAngle:
+    """The service angle at (x, y), the point where link 3 ends (the tool when l4 = 0).
+
+    With obstacles, configurations whose links touch a square do not count (the collision
+    boundaries are exact, see obstacle_events).
+    """
     arm = arm_or_default(arm)
+    squares = as_squares(obstacles)
+    extra = reject = None
+    if squares.shape[0]:
+        def extra(w):
+            return collision_psi_events(w, squares, arm)
+
+        def reject(q):
+            return config_collides(q, squares, arm)
     if not (math.isfinite(x_mm) and math.isfinite(y_mm)):
         raise InputError("X and Y must be finite numbers")
     wrist = np.array([float(x_mm), float(y_mm)])
@@ -101,13 +115,14 @@ def service_angle(x_mm: float, y_mm: float, arm: ArmModel = None) -> ServiceAngl
     if r > r_max + 1e-9:
         raise UnreachableError(f"({x_mm:g}, {y_mm:g}) is {r:.1f} mm from the base; the arm reaches {r_max:g} mm")
     raw = []
-    for t, elbow, lo, hi in psi_intervals(wrist, arm).arcs(0):
+    for t, elbow, lo, hi in psi_intervals(wrist, arm, extra_bounds=extra, reject=reject).arcs(0):
         q_mid = _config(wrist, 0.5 * (lo + hi), elbow, arm)
         shift = TWO_PI * round((float(q_mid[:3].sum()) - 0.5 * (lo + hi)) / TWO_PI)
         raw.append(Piece(TYPE_NAMES[t], elbow, lo + shift, hi + shift,
                          _config(wrist, lo, elbow, arm), _config(wrist, hi, elbow, arm)))
     if not raw:
-        raise UnreachableError(f"no configuration within the joint limits reaches ({x_mm:g}, {y_mm:g})")
+        why = " without touching an obstacle" if squares.shape[0] else ""
+        raise UnreachableError(f"no configuration within the joint limits reaches ({x_mm:g}, {y_mm:g}){why}")
     pieces = _merge_same_type(raw)
     return ServiceAngle(float(x_mm), float(y_mm), pieces, _groups(pieces),
                         float(arm.min_rad[3]), float(arm.max_rad[3]))

@@ -2,6 +2,7 @@
 import math
 
 from ..errors import InputError
+from ..geometry import parse_obstacle
 from ..kinematics.core import arm_or_default
 from . import emit_json
 
@@ -15,6 +16,9 @@ def register(sub):
     p.add_argument("y_mm", type=float, metavar="Y", help="y of the point in mm")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="PNG", help="write a plot of the configurations and intervals")
+    p.add_argument("--obstacle", action="append", default=[], metavar="CX,CY,SIDE",
+                   help="square obstacle (centre and side in mm), repeatable: configurations whose "
+                   "links touch it do not count (write --obstacle=-100,50,20 when CX is negative)")
     p.set_defaults(func=run)
 
 
@@ -31,11 +35,13 @@ def run(args) -> int:
     if args.plot:
         from ..analysis.plots import check_plot_path
         check_plot_path(args.plot)
-    sa = service_angle(args.x_mm, args.y_mm, arm)
+    obstacles = [parse_obstacle(o) for o in args.obstacle]
+    sa = service_angle(args.x_mm, args.y_mm, arm, obstacles)
     intervals = [{"type": p.type, "from_deg": _deg(p.from_rad), "to_deg": _deg(p.to_rad),
                   "span_deg": _deg(p.to_rad - p.from_rad)} for p in sa.pieces]
     out = {
         "x_mm": args.x_mm, "y_mm": args.y_mm,
+        "obstacles": [{"cx_mm": cx, "cy_mm": cy, "side_mm": sd} for cx, cy, sd in obstacles],
         "point": "end of link 3" + (" (the tool: l4 = 0)" if arm.link_mm[3] == 0 else
                                     f" (the tool is l4 = {arm.link_mm[3]:g} mm further along phi)"),
         "types": sorted({p.type for p in sa.pieces}),
@@ -49,7 +55,7 @@ def run(args) -> int:
     }
     if args.plot:
         from ..analysis.plots import plot_service_angle
-        plot_service_angle(sa, args.plot, arm)
+        plot_service_angle(sa, args.plot, arm, obstacles)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)

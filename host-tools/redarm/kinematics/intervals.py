@@ -154,25 +154,37 @@ def sorted_bounds(cands) -> np.ndarray:
     return bounds[:, :width]
 
 
-def psi_intervals(xy, arm: ArmModel = None, phi_rad=None) -> PsiSets:
-    """Closed-form feasible psi sets (theta1..theta3 within limits) for targets xy (..., 2)."""
+def psi_intervals(xy, arm: ArmModel = None, phi_rad=None, extra_bounds=None, reject=None) -> PsiSets:
+    """Closed-form feasible psi sets (theta1..theta3 within limits) for targets xy (..., 2).
+
+    extra_bounds(wrist (N, 2)) -> (N, M) more boundaries and reject(q (..., 4)) -> bool (...)
+    more conditions, e.g. collision events and a collision test (redarm.analysis.service_angle
+    uses them for obstacles): every psi where reject can change must be among the bounds.
+    """
     arm = arm_or_default(arm)
     xy = check_xy(xy)
     shape = xy.shape[:-1]
     wrist = wrist_target(xy, arm, phi_rad).reshape(-1, 2)
     n = wrist.shape[0]
-    bounds = sorted_bounds(boundary_psi(wrist, arm))
+    cands = boundary_psi(wrist, arm)
+    if extra_bounds is not None:
+        cands = np.concatenate([cands, np.asarray(extra_bounds(wrist), dtype=float).reshape(n, -1)], axis=1)
+    bounds = sorted_bounds(cands)
     w = wrist[:, None, :]
 
     mids = 0.5 * (bounds[:, :-1] + bounds[:, 1:])
     arc_ok = np.isfinite(mids)
     q, possible = ik_at(w, np.where(arc_ok, mids, 0.0), arm)
     feasible = possible & _limits_ok(q, arm, LIMIT_SLACK_RAD) & arc_ok[..., None]
+    if reject is not None:
+        feasible &= ~reject(q)
     arc_type = np.where(feasible, classify(q), -1).astype(np.int8)
 
     pt_ok = np.isfinite(bounds)
     qb, possible_b = ik_at(w, np.where(pt_ok, bounds, 0.0), arm, reach_slack=POINT_SLACK)
     feas_b = possible_b & _limits_ok(qb, arm, POINT_SLACK) & pt_ok[..., None]
+    if reject is not None:
+        feas_b &= ~reject(qb)
     # Neighbours wrap around: the arc before -pi is the last one, the arc after +pi the first.
     count = np.sum(pt_ok, axis=1)
     last_arc = np.take_along_axis(arc_type, (count - 2)[:, None, None], axis=1)

@@ -132,3 +132,25 @@ def test_exact_obstacle_zones_contain_what_dense_sampling_finds():
         pts = np.stack([x[extra], y[extra]], -1)
         only_points = psi_intervals(pts).type_mask(include_points=False) & sampled.mask[extra] & ~exact.mask[extra]
         assert not only_points.any()
+
+
+def test_service_angle_with_obstacle_matches_dense_collision_sampling():
+    from redarm.geometry import config_collides
+
+    squares = [(195, 90, 80)]
+    k = 3600
+    step = 2 * np.pi / (k - 1)
+    for xy in [(280.0, 0.0), (250.0, 150.0), (300.0, -50.0)]:
+        sa = service_angle(*xy, obstacles=squares)
+        sol = ik_sampled(np.array(xy), k)
+        free = sol.valid & ~config_collides(sol.q, squares)
+        psi = np.broadcast_to(sol.psi_rad[:, None], free.shape)
+        # each free sample lies (mod 2 pi) in a piece of its own type
+        for p_rad, t in zip(psi[free], sol.types[free]):
+            name = TYPE_NAMES[t]
+            assert any(pc.type == name and (p_rad - pc.from_rad + 1e-9) % (2 * np.pi) <= pc.to_rad - pc.from_rad + 2e-9
+                       for pc in sa.pieces), (xy, name, p_rad)
+        measure = len(np.unique(np.round(psi[free], 9))) * step
+        assert abs(measure - sa.total_rad()) < 4 * step * max(1, len(sa.pieces))
+        assert sa.total_rad() <= service_angle(*xy).total_rad()
+    assert service_angle(280.0, 0.0, obstacles=squares).total_rad() < service_angle(280.0, 0.0).total_rad()

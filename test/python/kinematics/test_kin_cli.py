@@ -104,3 +104,14 @@ def test_ik_errors(capsys, argv, words):
 def test_negative_obstacle_centre_with_equals(capsys):
     code, out, _ = _run(capsys, "zones", "--json", "--resolution", "25", "--samples", "24", "--obstacle=-100,50,20")
     assert code == 0 and json.loads(out)["obstacles"][0]["cx_mm"] == -100.0
+
+
+def test_service_angle_with_obstacle(capsys):
+    code, out, _ = _run(capsys, "service-angle", "280", "0", "--json", "--obstacle", "195,90,80")
+    with_obstacle = json.loads(out)
+    code2, out2, _ = _run(capsys, "service-angle", "280", "0", "--json")
+    assert code == code2 == 0
+    assert with_obstacle["total_deg"] < json.loads(out2)["total_deg"]
+    assert with_obstacle["obstacles"] == [{"cx_mm": 195.0, "cy_mm": 90.0, "side_mm": 80.0}]
+    code, out, err = _run(capsys, "service-angle", "195", "90", "--obstacle", "195,90,80")
+    assert code == 2 and "obstacle" in err
