@@ -23,6 +23,7 @@ Failures are `redarm.errors.RedarmError` subclasses from `redarm.client.errors`:
 PortDisconnected, ReplyTimeout, NotResponding, RobotError (code, name, text, line), RobotHalted,
 ProtocolViolation, CommandInvalid, TableError. See docs/python-api.md.
 """
+from ..errors import RedarmError
 from .errors import (CommandInvalid, NotResponding, PortDisconnected, PortError, ProtocolViolation,
                      ReplyTimeout, RobotError, RobotHalted, TableError)
 from .framing import Data, Event, Reply
@@ -32,6 +33,6 @@ from .session import connect
 from .streaming import StreamResult
 from .table import Table
 
-__all__ = ["connect", "Arm", "Pose", "Status", "Info", "Reach", "Reply", "Event", "Data", "StreamResult",
+__all__ = ["RedarmError", "connect", "Arm", "Pose", "Status", "Info", "Reach", "Reply", "Event", "Data", "StreamResult",
            "Table", "PortError", "PortDisconnected", "ReplyTimeout", "NotResponding", "RobotError",
            "ProtocolViolation", "CommandInvalid", "TableError", "RobotHalted"]
