@@ -1,4 +1,6 @@
 """Kinematics benchmarks: numpy FK speed, IK round trip over random reachable targets, intervals."""
+import time
+
 import numpy as np
 
 from ..arm import default_arm
@@ -43,7 +45,6 @@ def ik_round_trip(quick: bool) -> dict:
     worst_mm, outside, type_mismatch, missing, solved = 0.0, 0, 0, 0, 0
     interval_s = 0.0
     for chunk in np.array_split(targets, max(1, n // 10_000)):
-        import time
         t0 = time.perf_counter()
         sets = psi_intervals(chunk, arm)
         interval_s += time.perf_counter() - t0
@@ -73,7 +74,6 @@ def ik_round_trip(quick: bool) -> dict:
 def _sampled_round_trip(targets, arm, k=36) -> dict:
     """Every sampled solution (K = 36) of each target: error, limits, and its psi inside the
     closed-form interval of its own type."""
-    import time
     t0 = time.perf_counter()
     sol = ik_sampled(targets, k, arm)
     elapsed = time.perf_counter() - t0
