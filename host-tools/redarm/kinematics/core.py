@@ -65,30 +65,45 @@ def within_limits(q, arm: ArmModel = None) -> np.ndarray:
     return np.all((q >= arm.min_rad - LIMIT_SLACK_RAD) & (q <= arm.max_rad + LIMIT_SLACK_RAD), axis=-1)
 
 
+FK_CHUNK = 8192  # configurations per block: the block's temporaries stay in the CPU cache
+
+
 def fk(q, arm: ArmModel = None) -> np.ndarray:
     """Tool pose (x_mm, y_mm, z_mm, phi_rad) for joints q (..., 3|4), by thesis eq. 2.3-2.4.
 
     Evaluated through the half-angle tangent t = tan(a/2): cos a = 2/(1+t^2) - 1 and
     sin a = 2t/(1+t^2). numpy's float64 tan is SIMD-vectorised where sin and cos are scalar
-    libm calls, which makes 10^5 poses several times faster at the same double accuracy.
+    libm calls; with cache-sized blocks this makes 10^5 poses several times faster than the
+    plain numpy form, at the same double accuracy.
     """
     arm = arm_or_default(arm)
     q = as_joints(q)
     lead = q.shape[:-1]
     flat = q.reshape(-1, 4)
+    n = flat.shape[0]
     n_links = 4 if arm.link_mm[3] != 0.0 else 3
-    links = arm.link_mm[:n_links]
-    out = np.empty((4, flat.shape[0]))
-    ang = np.empty((n_links, flat.shape[0]))  # cumulative link angles, one contiguous block
-    np.copyto(ang[0], flat[:, 0])
+    links = np.ascontiguousarray(arm.link_mm[:n_links])
+    out = np.empty((4, n))
+    for start in range(0, n, FK_CHUNK):
+        _fk_block(flat[start:start + FK_CHUNK], out[:, start:start + FK_CHUNK], links)
+    out[2] = arm.base_height_mm
+    return out.T.reshape(lead + (4,))
+
+
+def _fk_block(flat, out, links):
+    n_links = links.shape[0]
+    half = np.empty((n_links, flat.shape[0]))  # cumulative half angles, one contiguous block
+    np.multiply(flat[:, 0], 0.5, out=half[0])
     for i in range(1, n_links):
-        np.add(ang[i - 1], flat[:, i], out=ang[i])
+        np.multiply(flat[:, i], 0.5, out=half[i])
+        half[i] += half[i - 1]
     if n_links == 4:
-        np.copyto(out[3], ang[3])
+        np.multiply(half[3], 2.0, out=out[3])
     else:
-        np.add(ang[2], flat[:, 3], out=out[3])
-    np.multiply(ang, 0.5, out=ang)
-    t = np.tan(ang, out=ang)
+        np.multiply(flat[:, 3], 0.5, out=out[3])
+        out[3] += half[2]
+        out[3] *= 2.0
+    t = np.tan(half, out=half)
     w = np.multiply(t, t)
     w += 1.0
     np.divide(2.0, w, out=w)  # 1 + cos a
@@ -96,8 +111,6 @@ def fk(q, arm: ArmModel = None) -> np.ndarray:
     out[0] -= links.sum()
     t *= w  # sin a
     np.dot(links, t, out=out[1])
-    out[2] = arm.base_height_mm
-    return out.T.reshape(lead + (4,))
 
 
 def cos_sin(a):

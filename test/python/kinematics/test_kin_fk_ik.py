@@ -125,3 +125,17 @@ def test_jacobian_and_manipulability():
 def test_bad_sample_counts(k):
     with pytest.raises(InputError):
         ik_sampled([200.0, 100.0], k)
+
+
+def test_fk_with_a_fourth_link_and_many_blocks():
+    from redarm.arm import ArmModel
+
+    arm = ArmModel(link_mm=np.array([150.0, 100.0, 100.0, 20.0]), base_height_mm=150.0,
+                   min_rad=-np.ones(4), max_rad=np.ones(4), max_speed_rad_s=np.ones(4))
+    q = np.random.default_rng(12).uniform(-3, 3, (20_000, 4))  # several FK blocks
+    a = np.cumsum(q, axis=-1)
+    got = fk(q, arm)
+    assert np.max(np.abs(got[:, 0] - np.cos(a) @ arm.link_mm)) < 1e-12
+    assert np.max(np.abs(got[:, 1] - np.sin(a) @ arm.link_mm)) < 1e-12
+    assert np.allclose(got[:, 3], a[:, 3], rtol=0, atol=1e-14)
+    assert np.allclose(joint_points(q, arm)[:, 4], got[:, :2])
