@@ -181,11 +181,11 @@ def jog_targets(trace_events):
     return out
 
 
-def kernel_or_skip():
+def kernel_or_skip(**kwargs):
     """Start the kernel; skip (with the reason) only when the ELF is not the redarm kernel yet."""
     if not KERNEL_ELF.exists():
         pytest.fail(f"{KERNEL_ELF} missing: run `make firmware sim-harness` (make test does)")
-    robot = Robot()
+    robot = Robot(**kwargs)
     # the banner went out before our port opened (pyserial flushes on open): read it in the trace
     deadline = time.monotonic() + 3
     while time.monotonic() < deadline:

@@ -3,7 +3,17 @@ import random
 import threading
 import time
 
-from .robot import ARM, COUNT_DEG, jog_targets
+import pytest
+
+from .robot import ARM, COUNT_DEG, Robot, jog_targets, kernel_or_skip
+
+
+@pytest.fixture(scope="module")
+def robot():
+    """The kernel with the joints sampled at 1 kHz, so the stop bound is measured to 1 ms."""
+    r = kernel_or_skip(extra_args=["--joint-hz", "1000"])
+    yield r
+    r.close()
 
 
 def checksum(text):
@@ -111,22 +121,27 @@ def stop_latency(robot, how):
     rx = robot.trace.wait_for(lambda e: e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
                               and ("21" if how == "!" else "4d313132") in e["hex"], since=before)
     assert rx
-    t_cmd = rx["t_s"] + (0 if how == "!" else 4 * 10 / 117647)  # M112: its last byte
+    # the MCU has a byte one frame after its start bit; for M112, its newline
+    frame = 10 / 117647
+    t_cmd = rx["t_s"] + frame + (0 if how == "!" else 4 * frame)
     time.sleep(0.5)
     robot.sim.control("stats")
     t_stop = last_motion_time(robot, t_cmd)
+    bus = [e for e in robot.trace.events[before:] if e["kind"] == "uart" and e["port"] == "bus"
+           and e["dir"] == "tx" and e["t_s"] >= t_cmd]
+    t_bus = bus[0]["t_s"] if bus else None
     angle = robot.joints()[0]
     robot.ok("M999")
-    return t_stop - t_cmd, angle
+    return t_stop - t_cmd, (t_bus - t_cmd) if t_bus else None, angle
 
 
 def test_stop_byte_and_m112_end_motion_within_bound(robot):
     for how in ("!", "M112"):
-        latency, angle = stop_latency(robot, how)
-        print(f"{how}: motion ended {latency * 1000:.1f} ms after the command, at A={angle:.1f}")
+        latency, bus, angle = stop_latency(robot, how)
+        print(f"{how}: first bus byte {bus * 1000:.2f} ms after the command, last joint motion "
+              f"{latency * 1000:.1f} ms after it (1 kHz samples), stopped at A={angle:.1f}")
         assert -60 < angle < 75, f"the arm stopped at A={angle}: not during the move"
-        # joint samples are 10 ms apart: the bound includes one sample period
-        assert latency < 0.050, f"{how} took {latency * 1000:.1f} ms to stop the servos"
+        assert latency < 0.030, f"{how} took {latency * 1000:.1f} ms to stop the servos"
 
 
 def garbage_line(rng):

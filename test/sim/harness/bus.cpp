@@ -61,7 +61,7 @@ static double g_reported[8];
 static bool g_have_report = false;
 static uint64_t g_next_joint_cycle = 0;
 static uint64_t g_last_joint_emit = 0;
-static constexpr uint64_t kJointPeriod = kCpuHz / 100;  // sampled at 100 Hz, emitted on change
+static uint64_t g_joint_period = kCpuHz / 100;  // sampled at 100 Hz (--joint-hz), emitted on change
 
 bool bus_setup(Sim& s, const char* ids, char* err, int errlen) {
   uint8_t list[8];
@@ -86,6 +86,7 @@ bool bus_setup(Sim& s, const char* ids, char* err, int errlen) {
     return false;
   }
   g_bus = new ModelBus(list, n);
+  if (s.opt.joint_hz > 0) g_joint_period = (uint64_t)(kCpuHz / s.opt.joint_hz);
   if (s.opt.verbose) log_line("servo bus: %d servos (%s)", n, ModelBus::name());
   return true;
 }
@@ -112,7 +113,7 @@ void bus_tick(Sim& s) {
   int n;
   while ((n = g_bus->take_reply(t, out, sizeof(out))) > 0) uart_push_from_model(s.bus, out, n);
   if (s.avr->cycle < g_next_joint_cycle) return;
-  g_next_joint_cycle = s.avr->cycle + kJointPeriod;
+  g_next_joint_cycle = s.avr->cycle + g_joint_period;
   bool changed = !g_have_report;
   for (int i = 0; i < g_bus->count(); i++)
     if (fabs(g_bus->angle_deg(i) - g_reported[i]) > 1e-6) changed = true;

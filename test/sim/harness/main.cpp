@@ -117,6 +117,7 @@ static int usage(const char* why) {
           "  --stop-after T_S      exit after T_S simulated seconds\n"
           "  --halt-stays          after a crash or halt stay halted (default: report, reset)\n"
           "  --exact-timers        keep simulating Timers 2-5 even when nothing observes them\n"
+          "  --joint-hz HZ         joint trace sampling rate (default 100)\n"
           "  -v                    more simavr logging\n");
   return 2;
 }
@@ -182,6 +183,11 @@ static int parse_args(int argc, char** argv, Options& o) {
     else if (!strcmp(a, "--stop-after")) { const char* v = val(); if (!v) return usage("--stop-after wants seconds"); o.stop_after_s = atof(v); }
     else if (!strcmp(a, "--halt-stays")) o.halt_stays = true;
     else if (!strcmp(a, "--exact-timers")) o.exact_timers = true;
+    else if (!strcmp(a, "--joint-hz")) {
+      const char* v = val();
+      if (!v || !(atof(v) >= 1 && atof(v) <= 100000)) return usage("--joint-hz wants 1..100000");
+      o.joint_hz = atof(v);
+    }
     else if (!strcmp(a, "--inject")) {
       const char* v = val();
       if (!v) return usage("--inject wants 'T_S command'");

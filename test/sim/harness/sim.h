@@ -47,7 +47,8 @@ struct Options {
   const char* profile = nullptr;  // "NAME=0xADDR,..." functions to time (byte addresses)
   double stop_after_s = 0;        // simulated seconds, 0 = run until killed
   bool halt_stays = false;
-  bool exact_timers = false;      // keep simulating timers nothing observes        // after a crash or halt: stay halted instead of resetting
+  bool exact_timers = false;
+  double joint_hz = 100;          // joint trace sampling rate      // keep simulating timers nothing observes        // after a crash or halt: stay halted instead of resetting
   int verbose = 0;
 };
 
