@@ -45,8 +45,8 @@ def test_g1_keeps_the_tool_on_its_line(robot):
         worst = max(worst, abs((x - x0) * (y1 - y0) - (y - y0) * (x1 - x0)) / length)
     print(f"G1 worst distance from the line: {worst:.2f} mm over {len(samples)} samples")
     assert worst < 2.0, worst
-    fx, fy, _ = fk(samples[-1][1])
-    assert math.hypot(fx - x1, fy - y1) < 1.5
+    ok, xy = robot.wait_tool(x1, y1)
+    assert ok, xy
 
 
 def test_both_ports_at_once_replies_routed_right(robot):

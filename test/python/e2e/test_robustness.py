@@ -112,18 +112,20 @@ def stop_latency(robot, how):
     robot.ok("G0 A80 B0 C0 D0 F1200")  # 160 degrees at 20 deg/s: 8 s
     start = robot.trace.wait_for(lambda e: e["kind"] == "joints" and e["deg"][0] > -60, timeout_s=30,
                                  since=mark)
-    assert start, "the move did not start"
+    assert start, f"the move did not start (joints {robot.joints()}, status {robot.status()})"
     before = len(robot.trace.events)
     if how == "!":
         robot.usb.write(b"!")
     else:
         robot.usb.send("M112")
+    needle = b"!" if how == "!" else b"M112"
     rx = robot.trace.wait_for(lambda e: e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
-                              and ("21" if how == "!" else "4d313132") in e["hex"], since=before)
-    assert rx
+                              and needle in bytes.fromhex(e["hex"]), timeout_s=30, since=before)
+    assert rx, f"{how} never reached the MCU (no uart rx in the trace)"
     # the MCU has a byte one frame after its start bit; for M112, its newline
     frame = 10 / 117647
-    t_cmd = rx["t_s"] + frame + (0 if how == "!" else 4 * frame)
+    offset = bytes.fromhex(rx["hex"]).index(needle) + len(needle)  # a burst may hold more bytes
+    t_cmd = rx["t_s"] + offset * frame + (0 if how == "!" else frame)
     time.sleep(0.5)
     robot.sim.control("stats")
     t_stop = last_motion_time(robot, t_cmd)
