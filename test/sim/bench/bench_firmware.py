@@ -78,6 +78,44 @@ def sjog_times(events, since_cyc=0):
     return [stream[i][0] for i, cmd in packets(raw) if cmd == 0x06]
 
 
+def stream_run(port, trace, lines, window_bytes):
+    """Stream lines; returns how many were answered ok and the accepted rate vs the line rate."""
+    trace.poll()
+    mark = len(trace.events)
+    replies, pending, sent = [], [], 0
+    deadline = time.monotonic() + 120
+    if window_bytes is None:
+        port.write(b"".join(lines))
+        sent = len(lines)
+    while len(replies) < len(lines) and time.monotonic() < deadline:
+        while window_bytes and sent < len(lines) and sum(pending) + len(lines[sent]) <= window_bytes:
+            port.write(lines[sent])
+            pending.append(len(lines[sent]))
+            sent += 1
+        line = port.readline(3)
+        if line is None:
+            if window_bytes is None:
+                break  # lines merged by an overflow never get a reply
+            continue
+        if line.startswith("ok") or line.startswith("error"):
+            replies.append(line)
+            if pending:
+                pending.pop(0)
+    trace.poll()
+    ev = trace.events[mark:]
+    rx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
+    tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
+    ok = sum(1 for r in replies if r.startswith("ok"))
+    out = {"lines": len(lines), "bytes_per_line": len(lines[0]), "ok": ok,
+           "errors": sum(1 for r in replies if r.startswith("error")),
+           "unanswered": len(lines) - len(replies)}
+    if rx and tx:
+        took = tx[-1]["t_s"] + len(tx[-1]["hex"]) // 2 * FRAME_S - rx[0]["t_s"]
+        ideal = len(lines) * len(lines[0]) * FRAME_S
+        out.update(took_s=took, ideal_s=ideal, accepted_fraction_of_line_rate=ok / len(lines) * ideal / took)
+    return out
+
+
 def measure_speed(sim, port, busy, seconds=3.0):
     a = sim.control("stats")
     t_end = time.monotonic() + seconds
@@ -215,30 +253,13 @@ def main():
                                      "max_period_ms": max(gaps) * 1e3}
         else:
             result["g1_segments"] = {"count": len(jogs)}
-        # acceptance of a stream of short queued lines (check mode: validated, never moved)
+        # acceptance of a stream of short queued lines (check mode: validated, never moved),
+        # sent all at once, then with GRBL-style character counting (at most 64 bytes unanswered)
         usb.send("M2303 S1")
         wait_reply(usb)
-        n_lines = 200
-        payload = b"".join(b"G0 A%d B0 C0 D0\n" % (i % 60) for i in range(n_lines))
-        trace.poll()
-        mark = len(trace.events)
-        usb.write(payload)
-        oks = 0
-        deadline = time.monotonic() + 120
-        while oks < n_lines and time.monotonic() < deadline:
-            line = usb.readline(5)
-            if line and (line.startswith("ok") or line.startswith("error")):
-                oks += 1
-        trace.poll()
-        ev = trace.events[mark:]
-        rx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
-        tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
-        if rx and tx and oks == n_lines:
-            t0 = rx[0]["t_s"]
-            t1 = tx[-1]["t_s"] + len(tx[-1]["hex"]) // 2 * FRAME_S
-            ideal = len(payload) * FRAME_S
-            result["stream_acceptance"] = {"lines": n_lines, "bytes": len(payload), "ideal_s": ideal,
-                                           "took_s": t1 - t0, "fraction_of_line_rate": ideal / (t1 - t0)}
+        lines = [b"G0 A%d B0 C0 D0\n" % (i % 60) for i in range(200)]
+        result["stream_burst"] = stream_run(usb, trace, lines, window_bytes=None)
+        result["stream_window64"] = stream_run(usb, trace, lines, window_bytes=64)
         usb.send("M2303 S0")
         wait_reply(usb)
         # simulator speed
@@ -289,9 +310,15 @@ def print_table(r):
     for label, t in r.get("line_turnaround", {}).items():
         rows.append((f"line turnaround {label}", f"{t['min_us']:.0f} us (max {t['max_us']:.0f}), "
                      f"{t['chars']} chars, last byte in to first reply byte out"))
-    a = r.get("stream_acceptance")
-    rows.append(("stream acceptance at 115200", f"{100 * a['fraction_of_line_rate']:.1f} % of the line rate"
-                 if a else "not measured"))
+    for key, label in (("stream_burst", "all at once"), ("stream_window64", "64-byte window")):
+        a = r.get(key)
+        if a and "accepted_fraction_of_line_rate" in a:
+            rows.append((f"stream acceptance, {label}",
+                         f"{100 * a['accepted_fraction_of_line_rate']:.1f} % of the line rate ({a['ok']} of "
+                         f"{a['lines']} lines of {a['bytes_per_line']} bytes ok, {a['errors']} errors, "
+                         f"{a['unanswered']} unanswered)"))
+        else:
+            rows.append((f"stream acceptance, {label}", f"not measured ({a})"))
     rows.append(("static RAM", f"{r['static_ram_bytes']} of 8192 bytes"))
     rows.append(("stack low-water (min SP)", f"0x{r['min_sp']:04x}"))
     rows.append(("stack margin", f"{r['stack_margin_bytes']} bytes" if r["stack_margin_bytes"] is not None else "?"))
