@@ -236,3 +236,23 @@ def test_protocol_version_mismatch_is_a_warning(table, bot, url):
     with client.connect(url, protocol=table, timeout_s=0.5, on_warning=said.append) as arm:
         arm.send("M114")
     assert len(said) == 1 and "speaks protocol 7" in said[0]
+
+
+def test_reachability_query(arm, bot):
+    r = arm.reachable(200, 50, type="RR")
+    assert r.reachable and r.types == ["RR", "LR"] and r.joints_deg == (10, 20, -30, 0) and r.type == "RR"
+    assert bot.executed[-1] == "M2301 X200 Y50 TRR"
+    no = arm.reachable(900, 0)
+    assert not no.reachable and no.error == "unreachable"
+    arm.home()
+    assert bot.executed[-1] == "G28"
+
+
+def test_a_failing_callback_does_not_kill_the_link(arm, bot, capfd):
+    def broken(item):
+        raise ValueError("oops")
+    arm.on_event(broken)
+    bot.emit("@note one")
+    time.sleep(0.1)
+    assert arm.pose().x == 200.0
+    assert "event callback broken raised ValueError: oops" in capfd.readouterr().err

@@ -67,6 +67,17 @@ def test_thesis_arc(arm):
     assert tp.optimal(layers).cost_rad < tp.greedy(layers).cost_rad
 
 
+def test_mirror_ties_break_towards_the_earliest_changes(arm):
+    from redarm.planners.paths import arc_points
+    layers = tp.build_layers(arc_points(140, 0, 155, -124, 124, 15), 100, arm)
+    best = tp.optimal(layers)
+    # the arc run backwards is its own mirror image: its optimum (after its points 5 and 8, the
+    # original's 10 and 7) costs exactly as much, so the original has two optima
+    mirrored = tp.build_layers(arc_points(140, 0, 155, 124, -124, 15), 100, arm)
+    assert np.isclose(tp.optimal(mirrored).cost_rad, best.cost_rad, atol=1e-9)
+    assert best.type_changes == [5, 8] and tp.optimal(mirrored).type_changes == [5, 8]
+
+
 def test_cli_json(cli, tmp_path):
     g = tmp_path / "t.gcode"
     code, doc, _, _ = cli("plan", "trajectory", "--arc", "140,0,155,-124,124", "--points", "15",
@@ -79,6 +90,13 @@ def test_cli_json(cli, tmp_path):
     assert sum(ln.startswith("G0 A") for ln in lines) == 15 and sum(ln.startswith("M400") for ln in lines) == 2
     code, doc, _, _ = cli("plan", "trajectory", "--line", "200,-100,200,100", "--points", "5", "--samples", "36", "--json")
     assert code == 0 and len(doc["optimal"]["joints_deg"]) == 5
+
+
+def test_points_file_is_resampled_by_arc_length(cli, tmp_path):
+    f = tmp_path / "path.txt"
+    f.write_text("# a corner\n200,-100\n200,0\n250 0\n")
+    code, doc, _, _ = cli("plan", "trajectory", "--points-file", str(f), "--points", "4", "--samples", "36", "--json")
+    assert code == 0 and np.allclose(doc["path_xy"], [[200, -100], [200, -50], [200, 0], [250, 0]])
 
 
 @pytest.mark.parametrize("argv,needle", [
