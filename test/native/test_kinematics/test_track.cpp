@@ -90,6 +90,28 @@ TEST(Track, BlockedByALimitSlidesAlongIt) {
   EXPECT_GE(blocked, 4);
 }
 
+TEST(Track, OutwardToTheEdgeOfReach) {
+  // Straight out along +x to 349.9 mm: holding psi runs out of reach long before; psi must
+  // turn towards the edge (every step stays solvable: the stretched arm is within limits).
+  const ArmModel& arm = default_arm();
+  for (float y0 : {0.0f, 40.0f, -80.0f}) {
+    Joints cur = {{0.2f, 0.6f, -0.9f, 0.0f}};
+    const Pose p = forward(arm, cur);
+    const float x_end = sqrtf(349.9f * 349.9f - y0 * y0);
+    const int n = 200;
+    for (int k = 1; k <= n; ++k) {
+      const float s = (float)k / n;
+      const float x = p.x_mm + (x_end - p.x_mm) * s, y = p.y_mm + (y0 - p.y_mm) * s;
+      const IkResult r = solve_track(arm, at(x, y), cur);
+      ASSERT_EQ(r.status, IkStatus::Ok) << y0 << " step " << k;
+      ASSERT_TRUE(within_limits(arm, r.q));
+      ASSERT_LT(xy_error_mm(arm, r.q, x, y), 0.05f);
+      ASSERT_LT(joint_distance(r.q, cur), 0.5f) << k;  // continuous: no jump to another branch
+      cur = r.q;
+    }
+  }
+}
+
 TEST(Track, BadInputAndUnreachable) {
   const ArmModel& arm = default_arm();
   const Joints cur = {{0.1f, 0.2f, 0.3f, 0.4f}};

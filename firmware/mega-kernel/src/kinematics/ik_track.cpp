@@ -32,6 +32,43 @@ bool inside(const Bounds& b, const Joints& q) {
   return true;
 }
 
+void rotate(float ux, float uy, float delta, float* rx, float* ry) {  // |delta| <= kMaxSlideRad
+  const float x2 = delta * delta;
+  const float cd = 1.0f - x2 * (0.5f - x2 * (1.0f / 24.0f - x2 * (1.0f / 720.0f)));
+  const float sd = delta * (1.0f - x2 * (1.0f / 6.0f - x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f))));
+  *rx = ux * cd - uy * sd;
+  *ry = uy * cd + ux * sd;
+}
+
+// Out of reach with psi held: the least turn of psi that brings |P2| back inside the annulus
+// (1e-4 of its edge), by Newton on f = |P2|^2 - R^2, f' = -2 l3 cross(u, W). Trig-free.
+bool reach_slide(const ArmModel& arm, float wx, float wy, float ux, float uy, float* delta) {
+  const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
+  const float px = wx - l3 * ux, py = wy - l3 * uy;
+  const float r2 = px * px + py * py;
+  const float outer = (l1 + l2) * (1.0f - 1e-4f), inner = fabs(l1 - l2) * (1.0f + 1e-4f);
+  float goal2;
+  if (r2 > outer * outer) goal2 = outer * outer;
+  else if (r2 < inner * inner) goal2 = inner * inner;
+  else return false;
+  float d = 0.0f;
+  for (int it = 0; it < 4; ++it) {
+    float vx, vy;
+    rotate(ux, uy, d, &vx, &vy);
+    const float qx = wx - l3 * vx, qy = wy - l3 * vy;
+    const float f = qx * qx + qy * qy - goal2;
+    const float fp = -2.0f * l3 * (vx * wy - vy * wx);
+    if (fabs(f) < 1e-4f * goal2) {
+      *delta = d;
+      return true;
+    }
+    if (!(fabs(fp) > 1e-6f * goal2)) return false;  // tangent to the edge: no turn helps
+    d -= f / fp;
+    if (!(fabs(d) <= kMaxSlideRad)) return false;
+  }
+  return false;
+}
+
 IkResult done(const detail::TrackSolve& ts, float ux, float uy) {
   detail::track_store(ts, ux, uy);
   IkResult out;
@@ -55,8 +92,19 @@ IkResult solve_track(const ArmModel& arm, const IkRequest& req, const Joints& cu
   const detail::TrackGeometry& g = *gp;
   const float psi = ctx.psi_cur_rad;
   detail::TrackSolve ts;
-  if (!detail::track_solve(arm, g, ctx.wx_mm, ctx.wy_mm, g.u3x, g.u3y, psi, e, &ts))
+  if (!detail::track_solve(arm, g, ctx.wx_mm, ctx.wy_mm, g.u3x, g.u3y, psi, e, &ts)) {
+    // Out of reach with psi held (a line towards the workspace's edge): turn psi to the edge.
+    float d, ux, uy;
+    if (!reach_slide(arm, ctx.wx_mm, ctx.wy_mm, g.u3x, g.u3y, &d))
+      return solve_nearest(arm, req, current);
+    rotate(g.u3x, g.u3y, d, &ux, &uy);
+    const float psi2 = wrap_angle(psi + d);
+    if (!detail::track_solve(arm, g, ctx.wx_mm, ctx.wy_mm, ux, uy, psi2, e, &ts))
+      return solve_nearest(arm, req, current);
+    ts.q.rad[3] = ctx.has_phi ? wrap_angle(ctx.phi_rad - psi2) : cur.rad[3];
+    if (inside(b, ts.q)) return done(ts, ux, uy);
     return solve_nearest(arm, req, current);
+  }
   ts.q.rad[3] = ctx.has_phi ? wrap_angle(ctx.phi_rad - psi) : cur.rad[3];
   if (inside(b, ts.q)) return done(ts, g.u3x, g.u3y);
 
@@ -87,10 +135,8 @@ IkResult solve_track(const ArmModel& arm, const IkRequest& req, const Joints& cu
   float v_prev = ts.q.rad[k], d_prev = 0.0f;
   for (int it = 0; it < 3; ++it) {
     if (!(fabs(delta) <= kMaxSlideRad)) break;
-    const float x2 = delta * delta;
-    const float cd = 1.0f - x2 * (0.5f - x2 * (1.0f / 24.0f - x2 * (1.0f / 720.0f)));
-    const float sd = delta * (1.0f - x2 * (1.0f / 6.0f - x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f))));
-    const float ux = g.u3x * cd - g.u3y * sd, uy = g.u3y * cd + g.u3x * sd;
+    float ux, uy;
+    rotate(g.u3x, g.u3y, delta, &ux, &uy);
     const float psi2 = wrap_angle(psi + delta);
     if (!detail::track_solve(arm, g, ctx.wx_mm, ctx.wy_mm, ux, uy, psi2, e, &ts)) break;
     ts.q.rad[3] = ctx.has_phi ? wrap_angle(ctx.phi_rad - psi2) : cur.rad[3];
