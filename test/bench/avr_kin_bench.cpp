@@ -79,16 +79,19 @@ void report(const char* name, const Stat& s) {
   print_num((int32_t)s.min);
   print(" max ");
   print_num((int32_t)s.max);
-  // Median by counting (n is small): the value with half the samples at or below it.
+  // Median and 90th percentile by counting (n is small).
   const int m = s.n < 400 ? s.n : 400;
-  uint32_t median = 0;
+  uint32_t median = 0xFFFFFFFFu, p90 = 0xFFFFFFFFu;
   for (int i = 0; i < m; ++i) {
     int below = 0;
     for (int j = 0; j < m; ++j) below += g_samples[j] <= g_samples[i];
-    if (2 * below >= m && (median == 0 || g_samples[i] < median)) median = g_samples[i];
+    if (2 * below >= m && g_samples[i] < median) median = g_samples[i];
+    if (10 * below >= 9 * m && g_samples[i] < p90) p90 = g_samples[i];
   }
   print(" median ");
   print_num((int32_t)median);
+  print(" p90 ");
+  print_num((int32_t)p90);
   print(" cycles, n=");
   print_num(s.n);
   print(", over 16000: ");

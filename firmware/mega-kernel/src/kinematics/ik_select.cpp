@@ -34,7 +34,12 @@ struct Best {
   Joints q;
 };
 
-float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* best) {
+// Every solution costs at least |dpsi| (the angles sum to psi): a psi that far from the
+// current one cannot beat the best so far and is skipped before any trigonometry.
+// Golden section must not prune (a pruned point would mislead its comparisons).
+float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* best,
+               bool prune = true) {
+  if (prune && circle_distance(psi, ctx.psi_cur_rad) >= best->cost) return 1e30f;
   Joints q;
   const float c = eval_at(ctx, psi, cos(psi), sin(psi), e, types, &q);
   if (c >= 0.0f && c < best->cost) {
@@ -47,18 +52,21 @@ float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* b
 constexpr int kGrid = 64;
 
 void golden(const SelectCtx& ctx, float a, float b, Elbow e, TypeMask types, Best* best) {
+  const float da = circle_distance(a, ctx.psi_cur_rad), db = circle_distance(b, ctx.psi_cur_rad);
+  const bool inside = circle_distance(wrap_angle(0.5f * (a + b)), ctx.psi_cur_rad) < 0.5f * (b - a);
+  if (!inside && (da < db ? da : db) >= best->cost) return;  // the bracket cannot do better
   const float g = 0.381966f;
   float x1 = a + g * (b - a), x2 = b - g * (b - a);
-  float f1 = eval_psi(ctx, x1, e, types, best), f2 = eval_psi(ctx, x2, e, types, best);
-  for (int it = 0; it < 26 && b - a > 2e-6f; ++it) {
+  float f1 = eval_psi(ctx, x1, e, types, best, false), f2 = eval_psi(ctx, x2, e, types, best, false);
+  for (int it = 0; it < 24 && b - a > 2e-6f; ++it) {
     if (f1 < f2) {
       b = x2, x2 = x1, f2 = f1;
       x1 = a + g * (b - a);
-      f1 = eval_psi(ctx, x1, e, types, best);
+      f1 = eval_psi(ctx, x1, e, types, best, false);
     } else {
       a = x1, x1 = x2, f1 = f2;
       x2 = b - g * (b - a);
-      f2 = eval_psi(ctx, x2, e, types, best);
+      f2 = eval_psi(ctx, x2, e, types, best, false);
     }
   }
 }
@@ -86,10 +94,13 @@ void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best
   bool taken[kGrid];
   for (int i = 0; i < n; ++i) taken[i] = false;
   for (int i = 0; i < n; ++i) f[i] = eval_psi(ctx, lo + step * (float)i, e, types, best);
-  // The current psi, when inside, is where a small move usually lands.
+  // The current psi, when inside, is where a small move usually lands: refine about it too.
   for (int k = -1; k <= 1; ++k) {
     const float p = ctx.psi_cur_rad + (float)k * kTwoPi;
-    if (p > lo && p < hi) eval_psi(ctx, p, e, types, best);
+    if (p > lo && p < hi) {
+      eval_psi(ctx, p, e, types, best);
+      golden(ctx, p - step < lo ? lo : p - step, p + step > hi ? hi : p + step, e, types, best);
+    }
   }
   // Golden section about each of the grid's best local minima (the cost is not convex).
   for (int round = 0; round < 3; ++round) {
@@ -119,6 +130,20 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
   psi_window(ctx, &wlo, &whi);
   Best best;
   best.cost = 1e30f;
+  // Seed: psi held on both elbows, often nearly the answer; its cost prunes the search.
+  float seed = ctx.psi_cur_rad;
+  if (ctx.has_phi && whi - wlo < kTwoPi) {
+    const float d = wrap_angle(seed - wlo) < 0.0f ? wrap_angle(seed - wlo) + kTwoPi : wrap_angle(seed - wlo);
+    if (d > whi - wlo) seed = (d - (whi - wlo)) < (kTwoPi - d) ? wrap_angle(whi) : wrap_angle(wlo);
+  }
+  for (int e = 0; e < 2; ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
+  // The pieces (type x interval x window), searched in order of their lower bound.
+  struct Piece {
+    float lo, hi, bound;
+    uint8_t type;
+  };
+  Piece pieces[24];
+  int np = 0;
   bool any_type = false, any_phi = false;
   for (int t = 0; t < 4; ++t) {
     if (!(ctx.allowed & (1u << t))) continue;
@@ -129,15 +154,24 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
         const float lo = wlo + (float)k * kTwoPi, hi = whi + (float)k * kTwoPi;
         const float a = it.from_rad > lo ? it.from_rad : lo;
         const float b = it.to_rad < hi ? it.to_rad : hi;
-        if (b > a) {
-          any_phi = true;
-          search_piece(ctx, a, b, (SolutionType)t, &best);
-        } else if (b == a) {  // one isolated configuration, e.g. the arm stretched to full reach
-          any_phi = true;
-          eval_psi(ctx, a, ((uint8_t)t & 2) ? Elbow::L : Elbow::R, type_bit((SolutionType)t), &best);
-        }
+        if (!(b >= a)) continue;
+        any_phi = true;
+        if (np == 24) continue;  // cannot happen: 4 types x 4 intervals, one window cut each
+        const float da = circle_distance(a, ctx.psi_cur_rad), db = circle_distance(b, ctx.psi_cur_rad);
+        const bool inside = circle_distance(wrap_angle(0.5f * (a + b)), ctx.psi_cur_rad) < 0.5f * (b - a);
+        Piece pc = {a, b, inside ? 0.0f : (da < db ? da : db), (uint8_t)t};
+        int j = np++;
+        for (; j > 0 && pieces[j - 1].bound > pc.bound; --j) pieces[j] = pieces[j - 1];
+        pieces[j] = pc;
       }
     }
+  }
+  for (int i = 0; i < np; ++i) {
+    const Piece& pc = pieces[i];
+    if (pc.bound >= best.cost) break;  // sorted: no later piece can do better either
+    const Elbow e = (pc.type & 2) ? Elbow::L : Elbow::R;
+    if (pc.hi > pc.lo) search_piece(ctx, pc.lo, pc.hi, (SolutionType)pc.type, &best);
+    else eval_psi(ctx, pc.lo, e, type_bit((SolutionType)pc.type), &best);  // isolated point
   }
   if (best.cost < 1e30f) {
     out->status = IkStatus::Ok;
