@@ -46,6 +46,10 @@ def run(args) -> int:
                 continue
             try:
                 reply = arm.send(text)
+            except KeyboardInterrupt:
+                arm.stop()  # Ctrl-C while a line waits (M400, a held move): the arm stops too
+                print("redarm send: interrupted; the arm was told to stop (`!`)", file=sys.stderr)
+                return 130
             except RobotError as exc:
                 results.append(reply_dict(text, error=exc))
                 if args.json:

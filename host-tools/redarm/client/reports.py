@@ -47,6 +47,12 @@ class Pose:
     def joints_deg(self):
         return (self.a, self.b, self.c, self.d)
 
+    @property
+    def measured_deg(self):
+        """The angles the servos last reported (MA: .. MD:), or None when the kernel has none."""
+        values = tuple(_opt(self.extra, k) for k in ("MA", "MB", "MC", "MD"))
+        return None if None in values else values
+
     @classmethod
     def parse(cls, lines, tokens=None) -> "Pose":
         values = {k: v for k, v in (tokens or {}).items() if k not in ("Q", "N") and v is not None}

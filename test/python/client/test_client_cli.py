@@ -148,3 +148,16 @@ def test_term_reads_piped_lines(url, bot):
     out = r.stdout
     assert "X:200.00" in out and "<< @status state:idle" in out and "!! not sent: unknown command G77" in out
     assert bot.executed == ["M114"]
+
+
+def test_ctrl_c_during_a_wait_stops_the_arm(bot, url):
+    bot.move_s = 5.0
+    proc = subprocess.Popen([sys.executable, "-m", "redarm", "send", url, "G0 X1 Y1", "M400", *P,
+                             "--timeout", "10"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 10
+    while "M400" not in bot.executed and time.monotonic() < end:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 130 and "the arm was told to stop" in err and "Traceback" not in err
+    assert bot.state == "stopped"
