@@ -299,7 +299,8 @@ class FakeRobot:
             return self.ok(" reach:1 types:RR,LR A:10.00 B:20.00 C:-30.00 D:0.00 type:RR")
         if code == "M114":
             p = self.pose
-            self.reply(" ".join(f"{k}:{p[k]:.2f}" for k in "XYZRABCD") + " type:RR")
+            self.reply(" ".join(f"{k}:{p[k]:.2f}" for k in "XYZRABCD") + " G:50 type:RR "
+                       + " ".join(f"M{k}:{p[k] + 0.1:.2f}" for k in "ABCD"))
             return self.ok()
         if code == "M115":
             self.reply(self.reply_m115)

@@ -15,6 +15,7 @@ def test_basic_commands_over_a_socket(arm, bot):
     assert arm.info().name == "redarm"
     pose = arm.pose()
     assert (pose.x, pose.y, pose.z) == (200.0, 0.0, 30.0) and pose.type == "RR" and "Q" not in pose.extra
+    assert pose.g == 50 and pose.measured_deg == (0.1, 0.1, 0.1, 0.1)
     st = arm.status()
     assert st.state == "idle" and st.free_slots == 4 and st.g == 50 and st.extra == {"extra": "1"}
     arm.motors_on()

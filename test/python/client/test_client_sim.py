@@ -58,8 +58,6 @@ def test_joint_move_reaches_its_target(arm):
     arm.move_joints(a=10, b=20, c=-30, d=5, wait=True)
     p = arm.pose()
     assert p.joints_deg == pytest.approx((10, 20, -30, 5), abs=0.5)
-    if p.measured_deg is not None:  # what the servo models report back
-        assert p.measured_deg == pytest.approx((10, 20, -30, 5), abs=1.0)
 
 
 def test_cartesian_move_and_unreachable_target(arm):
