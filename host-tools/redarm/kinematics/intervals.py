@@ -165,6 +165,25 @@ def psi_intervals(xy, arm: ArmModel = None, phi_rad=None, extra_bounds=None, rej
     xy = check_xy(xy)
     shape = xy.shape[:-1]
     wrist = wrist_target(xy, arm, phi_rad).reshape(-1, 2)
+    blocks = [_psi_block(wrist[i:i + BLOCK], arm, extra_bounds, reject) for i in range(0, len(wrist), BLOCK)]
+    if not blocks:
+        return PsiSets(shape, np.full((0, 2), np.nan), np.full((0, 1, 2), -1, np.int8), np.full((0, 2, 2), -1, np.int8))
+    width = max(b[0].shape[1] for b in blocks)
+
+    def pad(a, fill, target):
+        extra = target - a.shape[1]
+        return a if extra == 0 else np.concatenate([a, np.full((a.shape[0], extra) + a.shape[2:], fill, a.dtype)], 1)
+
+    bounds = np.concatenate([pad(b[0], np.nan, width) for b in blocks])
+    arc_type = np.concatenate([pad(b[1], -1, width - 1) for b in blocks])
+    point_type = np.concatenate([pad(b[2], -1, width) for b in blocks])
+    return PsiSets(shape=shape, bounds=bounds, arc_type=arc_type, point_type=point_type)
+
+
+BLOCK = 2048  # targets per block: keeps the (targets, arcs, elbows, joints) temporaries small
+
+
+def _psi_block(wrist, arm, extra_bounds, reject):
     n = wrist.shape[0]
     cands = boundary_psi(wrist, arm)
     if extra_bounds is not None:
@@ -194,4 +213,4 @@ def psi_intervals(xy, arm: ArmModel = None, phi_rad=None, extra_bounds=None, rej
     right[np.arange(n), count - 1] = arc_type[:, 0]
     isolated = feas_b & (left < 0) & (right < 0)
     point_type = np.where(isolated, classify(qb), -1).astype(np.int8)
-    return PsiSets(shape=shape, bounds=bounds, arc_type=arc_type, point_type=point_type)
+    return bounds, arc_type, point_type
