@@ -6,6 +6,8 @@ import sys
 import pytest
 
 from redarm.paths import REPO_ROOT as ROOT
+
+ARTIFACTS = ROOT / "test-artifacts" / "kinematics"  # the plots are kept for a person to look at
 from redarm.cli import main
 
 
@@ -15,8 +17,10 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-def test_zones_json_and_plot(capsys, tmp_path):
-    png = tmp_path / "zones.png"
+def test_zones_json_and_plot(capsys):
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    png = ARTIFACTS / "zones.png"
+    png.unlink(missing_ok=True)
     code, out, _ = _run(capsys, "zones", "--json", "--resolution", "10", "--plot", str(png))
     assert code == 0
     data = json.loads(out)
@@ -32,8 +36,10 @@ def test_zones_with_obstacle(capsys):
     assert data["method"] == "sampled" and data["obstacles"] == [{"cx_mm": 195.0, "cy_mm": 90.0, "side_mm": 80.0}]
 
 
-def test_service_angle_json_and_plot(capsys, tmp_path):
-    png = tmp_path / "sa.png"
+def test_service_angle_json_and_plot(capsys):
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    png = ARTIFACTS / "service-angle-200-100.png"
+    png.unlink(missing_ok=True)
     code, out, _ = _run(capsys, "service-angle", "200", "100", "--json", "--plot", str(png))
     assert code == 0
     data = json.loads(out)
