@@ -110,7 +110,8 @@ Err cmd_M122(Ctx& c) {
   }
   o.pstr(RA_PSTR("memory static:")).u32(board::ram_static()).pstr(RA_PSTR(" free:")).u32(board::ram_free_now());
   o.pstr(RA_PSTR(" stack_margin:")).u32(board::stack_never_used()).pstr(RA_PSTR(" loop_max_us:")).u32(k.loop_max_us);
-  o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1).end();
+  o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1);
+  o.pstr(RA_PSTR(" segment_ik_max_us:")).u32(k.exec.take_ik_max_us()).end();
   k.loop_max_us = 0;
   return Err::Ok;
 }
@@ -141,7 +142,9 @@ Err cmd_M2301(Ctx& c) {
   kin::PsiIntervals iv;
   kin::IkStatus st = kin::feasible_psi(kin::default_arm(), x, y, &iv);
   kin::Joints q;
+  uint32_t t0 = board::micros_now();
   Err e = k.planner.solve_target(x, y, has_phi, phi, policy, &q);
+  uint32_t ik_us = board::micros_now() - t0;
   c.ok_begin();
   c.out.pstr(RA_PSTR(" reach:")).u32(e == Err::Ok ? 1 : 0).pstr(RA_PSTR(" types:"));
   bool any = false;
@@ -159,6 +162,7 @@ Err cmd_M2301(Ctx& c) {
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) c.out.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(q.rad[j]), 2);
   c.out.pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(q)));
+  c.out.pstr(RA_PSTR(" us:")).u32(ik_us);
   return Err::Ok;
 }
 

@@ -95,13 +95,6 @@ motion::SpeedLimits speed_limits() {
   return l;
 }
 
-void idle_hook() {
-  uint32_t now = board::micros_now();
-  the_kernel.exec.update(now, &the_kernel.queue);
-  servo_update(now, true, false);
-  board::watchdog_kick();
-}
-
 void stop_motion(const char* reason, bool brake) {
   Kernel& k = the_kernel;
   k.exec.stop(&k.queue);
@@ -149,7 +142,6 @@ void begin() {
   k.planner.reset(home);
   k.exec.reset(home);
   k.exec.set_sink(&joint_sink());
-  k.planner.set_hook(&idle_hook);
   dispatch_begin();
   servo_begin(board::micros_now());
   proto::Out o(proto::kToBoth);

@@ -50,7 +50,6 @@ void step();   // loop(): one pass
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped
 void latch_fault(uint8_t joint, const char* name);
-void idle_hook();  // keeps executor and bus running while a long computation blocks the loop
 
 }  // namespace app
 }  // namespace redarm

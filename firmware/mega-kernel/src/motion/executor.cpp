@@ -4,6 +4,9 @@
 
 #include <math.h>
 
+#include "board/clock.h"
+#include "motion/line_ik.h"
+
 namespace redarm {
 namespace motion {
 
@@ -91,24 +94,29 @@ bool Executor::step_joint(uint32_t t_us) {
 bool Executor::step_line(uint32_t t_us) {
   float dt_ms = cur_.duration_ms / segs_;
   float t_ms = t_us / 1000.0f;
-  while (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
-    ++seg_;
+  // One segment per pass at most: when late (a slow IK, a long reply), jump to the segment
+  // due now rather than sending every missed one, which would only make us later still.
+  if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
+    uint16_t due = (uint16_t)(t_ms / dt_ms) + 1;
+    seg_ = due > segs_ ? segs_ : due;
     float s = (float)seg_ / segs_;
     bool has_phi = (cur_.flags & kBlkHasPhi) != 0;
     float phi = has_phi ? line_from_.phi_rad + wrap(cur_.a[2] - line_from_.phi_rad) * s
                         : line_from_.phi_rad;
-    kin::IkRequest req = {lerp(line_from_.x_mm, cur_.a[0], s),
-                          lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
-                          kin::type_bit((kin::SolutionType)cur_.type)};
-    kin::IkResult r = kin::solve_nearest(kin::default_arm(), req, seg_next_);
-    if (r.status != kin::IkStatus::Ok) {
-      err_ = ik_error(r.status);
+    uint32_t t_ik = board::micros_now();
+    kin::Joints q;
+    kin::IkStatus st = line_step(lerp(line_from_.x_mm, cur_.a[0], s),
+                                 lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
+                                 (kin::SolutionType)cur_.type, seg_next_, &q);
+    t_ik = board::micros_now() - t_ik;
+    if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
+    if (st != kin::IkStatus::Ok) {
+      err_ = ik_error(st);
       err_port_ = cur_.port;
       return true;
     }
-    if (!has_phi) r.q.rad[3] = wrist_for_phi(line_from_.phi_rad, r.q);
     seg_prev_ = seg_next_;
-    seg_next_ = r.q;
+    seg_next_ = q;
     send(seg_next_, dt_ms);
     ++seg_count_;
     seg_last_us_ = start_us_ + t_us;

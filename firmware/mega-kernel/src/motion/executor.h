@@ -40,6 +40,12 @@ class Executor {
   // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
   bool take_error(proto::Err* e, uint8_t* port);
   float segment_rate_hz() const;  // of the last line, measured
+  // Longest IK of a segment since the last call (microseconds, board clock).
+  uint32_t take_ik_max_us() {
+    uint32_t v = ik_max_us_;
+    ik_max_us_ = 0;
+    return v;
+  }
 
  private:
   void start(const Block& b, uint32_t at_us);
@@ -62,6 +68,7 @@ class Executor {
   proto::Err err_;
   uint8_t err_port_;
   uint32_t seg_count_, seg_first_us_, seg_last_us_;
+  uint32_t ik_max_us_ = 0;
 };
 
 }  // namespace motion

@@ -3,7 +3,9 @@
 
 #include <math.h>
 
+#include "board/system.h"
 #include "motion/ft90m.h"
+#include "motion/line_ik.h"
 
 namespace redarm {
 namespace motion {
@@ -14,8 +16,11 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 constexpr float kMinMoveMs = 11.2f;     // one servo control period
-constexpr float kLineCheckStepMm = 10.0f;
-constexpr uint8_t kLineChecksMax = 16;
+// The check before a line is queued: IK every 20 mm, at most 4 points (one IK is ~1 ms on
+// the AVR, and the loop is blocked meanwhile: the executor's next segment waits). Between
+// them the executor's own IK at every segment is the check; a failure there stops motion.
+constexpr float kLineCheckStepMm = 20.0f;
+constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
 
 float wrap_pi(float a) {
@@ -92,7 +97,6 @@ Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, u
 Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
                        const kin::Pose& end, bool has_phi, PlanPose* target, float* dur_ms,
                        uint8_t* line_type) const {
-  const kin::ArmModel& arm = kin::default_arm();
   kin::Pose start = tool();
   kin::SolutionType cur = type();
   if (policy <= kPolicyLL && policy != (uint8_t)cur) return Err::wrong_type;
@@ -107,15 +111,16 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   float worst_ms = 0;
   for (uint8_t k = 1; k <= n; ++k) {
     float s = (float)k / n;
-    kin::IkRequest req = {start.x_mm + dx * s, start.y_mm + dy * s, has_phi,
-                          wrap_pi(start.phi_rad + dphi * s), kin::type_bit(cur)};
-    kin::IkResult r = kin::solve_nearest(arm, req, prev);
-    if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
-    if (!has_phi) r.q.rad[3] = wrist_for_phi(start.phi_rad, r.q);
-    float t = fabs_max_delta_time_ms(prev, r.q, lim.joint_deg_s, factor);
+    // The same steps as the executor's (held psi, else the nearest of the type), coarser.
+    kin::Joints q;
+    kin::IkStatus st = line_step(start.x_mm + dx * s, start.y_mm + dy * s, has_phi,
+                                 has_phi ? wrap_pi(start.phi_rad + dphi * s) : start.phi_rad,
+                                 cur, prev, &q);
+    if (st != kin::IkStatus::Ok) return ik_error(st);
+    float t = fabs_max_delta_time_ms(prev, q, lim.joint_deg_s, factor);
     if (t > worst_ms) worst_ms = t;
-    prev = r.q;
-    if (hook_) hook_();  // keep the executor's segments flowing during a long check
+    prev = q;
+    board::watchdog_kick();  // each IK is bounded; several in a row may not be
   }
   float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
   float tool_ms = len / (feed / 60.0f * factor) * 1000.0f;

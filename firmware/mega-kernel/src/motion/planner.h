@@ -49,10 +49,7 @@ struct SpeedLimits {
 
 class Planner {
  public:
-  Planner() : hook_(nullptr) {}
   void reset(const PlanPose& at);  // after a stop, boot, or leaving check mode
-  // Called between the IK checks of a long line, so the executor keeps its segment rate.
-  void set_hook(void (*hook)()) { hook_ = hook; }
   const PlanPose& pose() const { return pose_; }
   kin::Pose tool() const;  // FK of the planned joints
   kin::SolutionType type() const { return kin::classify(pose_.q); }
@@ -72,7 +69,6 @@ class Planner {
                        const kin::Pose& end, bool has_phi, PlanPose* target, float* dur_ms,
                        uint8_t* line_type) const;
   PlanPose pose_;
-  void (*hook_)();
 };
 
 proto::Err ik_error(kin::IkStatus s);

@@ -11,6 +11,8 @@ namespace seq {
 namespace {
 
 constexpr uint16_t kMagic = 0x5153;  // "SQ"
+// 2046 steps (not 2047) so the middle of a symmetric range, joint angle 0, is exact.
+constexpr uint32_t kJointSteps = 2046;
 struct Header {
   uint16_t magic;
   uint16_t count;
@@ -40,7 +42,7 @@ void encode(const Point& p, uint8_t s, uint8_t out[kPointBytes]) {
   const kin::ArmModel& arm = kin::default_arm();
   uint64_t bits = 0;
   for (uint8_t j = 0; j < 4; ++j) {
-    bits |= (uint64_t)quantise(p.joint_rad[j], arm.min_rad[j], arm.max_rad[j], 2047) << (11 * j);
+    bits |= (uint64_t)quantise(p.joint_rad[j], arm.min_rad[j], arm.max_rad[j], kJointSteps) << (11 * j);
   }
   bits |= (uint64_t)quantise(p.z_mm, motion::z_min_mm(), motion::z_max_mm(), 255) << 44;
   bits |= (uint64_t)quantise(p.grip_pct, 0.0f, 100.0f, 127) << 52;
@@ -54,7 +56,7 @@ bool decode(const uint8_t in[kPointBytes], uint8_t* s, Point* p) {
   uint64_t bits = 0;
   for (uint8_t i = 0; i < kPointBytes; ++i) bits |= (uint64_t)in[i] << (8 * i);
   for (uint8_t j = 0; j < 4; ++j) {
-    p->joint_rad[j] = expand((uint32_t)(bits >> (11 * j)) & 2047, arm.min_rad[j], arm.max_rad[j], 2047);
+    p->joint_rad[j] = expand((uint32_t)(bits >> (11 * j)) & 2047, arm.min_rad[j], arm.max_rad[j], kJointSteps);
   }
   p->z_mm = expand((uint32_t)(bits >> 44) & 255, motion::z_min_mm(), motion::z_max_mm(), 255);
   p->grip_pct = expand((uint32_t)(bits >> 52) & 127, 0.0f, 100.0f, 127);
