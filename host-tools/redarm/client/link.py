@@ -133,16 +133,20 @@ class Link:
                     base += float(word[1:])
         return base
 
-    def handshake(self, connect_timeout_s=5.0, attempt_s=0.6):
-        """`M110 N0` until the kernel answers: proves it is there and sets the line numbers."""
+    def handshake(self, connect_timeout_s=5.0, attempt_s=0.6, boot_wait_s=0.0):
+        """`M110 N0` until the kernel answers: proves it is there and sets the line numbers.
+        `boot_wait_s`: first give a board that resets on open (a Mega on USB) that long to say
+        `@boot`, so the first lines do not land in its bootloader."""
         deadline = time.monotonic() + connect_timeout_s
         noise = 0
         with self._lock:
             self._drain()
             self._busy = True
             try:
+                if boot_wait_s > 0:
+                    self._await_boot(min(boot_wait_s, connect_timeout_s))
+                refusals = 0
                 while True:
-                    boots = self.boot_seen
                     self.write_line("M110 N0" if self.numbered else "M115")
                     reply, junk = self._await_reply(min(attempt_s, max(0.05, deadline - time.monotonic())))
                     noise += junk
@@ -151,8 +155,10 @@ class Link:
                             self.next_n, self.origin_n, self.acked_since_sync = 1, 0, 0
                             self.need_sync = False
                             return reply
-                        if self.boot_seen == boots:
-                            return reply  # an error to M110: the caller decides
+                        # a half line left by an earlier session glued to ours: try again, twice
+                        refusals += 1
+                        if refusals >= 3:
+                            return reply  # the caller raises it
                     if time.monotonic() >= deadline:
                         hint = (f"; got {noise} lines that are not protocol replies (wrong baud rate?)"
                                 if noise else "")
@@ -161,6 +167,19 @@ class Link:
                                             timeout_s=connect_timeout_s)
             finally:
                 self._busy = False
+
+    def _await_boot(self, timeout_s):
+        end = time.monotonic() + timeout_s
+        while (left := end - time.monotonic()) > 0:
+            try:
+                item = self._inbox.get(timeout=left)
+            except queue.Empty:
+                return
+            if isinstance(item, Closed):
+                self._inbox.put(item)
+                return
+            if isinstance(item, Event) and item.kind == "boot":
+                return
 
     def _await_reply(self, timeout_s):
         """The next final reply within timeout_s (None if none) and how many other lines came."""

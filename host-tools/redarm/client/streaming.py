@@ -5,22 +5,19 @@ from dataclasses import dataclass, field
 import queue
 import time
 
-from .errors import PortDisconnected, ProtocolViolation, ReplyTimeout, RobotError, RobotHalted
-from .framing import Data, Event, Reply, numbered
+from .acks import Acks
+from .errors import PortDisconnected, ReplyTimeout, RobotHalted
+from .framing import Data, Event, numbered
 from .link import KEEPALIVE_KINDS
 from .transport import Closed
 
 FALLBACK_WINDOW = 2      # lines in flight when the kernel reports no free slots
 MAX_WINDOW = 16
-DEFAULT_RX_BYTES = 64    # the Arduino core's receive ring, unless the table says otherwise
+DEFAULT_RX_BYTES = 128   # half the kernel's 256-byte receive ring, unless the table says otherwise
 QUIET_S = 0.25           # after a resend request: how long silence means the rest was lost
 POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often, backing off to this
-MAX_PROBES = 3           # timeouts on one line before giving up (each re-sends it)
-MAX_RESENDS_PER_LINE = 10
 BARRIER_FLAGS = {"waits", "sync"}  # the reply comes when the action ends: alone in flight
 HALT_EVENTS = {"fault", "error", "stop", "boot"}  # the kernel stopped motion (or reset) on its own
-# errors that only a damaged line can cause (the client checked it before sending): send it again
-TRANSPORT_ERRORS = {"overflow", "bad_character", "line_too_long"}
 
 
 @dataclass
@@ -42,7 +39,7 @@ class _Tx:
         self.idx, self.epoch, self.nbytes = idx, epoch, nbytes
 
 
-class Exchange:
+class Exchange(Acks):
     """One run of lines through a link. `on_ack(index, reply)` is called per acknowledged line;
     `sources[i]` (file line numbers) make errors point at the user's file."""
 
@@ -129,12 +126,11 @@ class Exchange:
             except queue.Empty:
                 now = time.monotonic()
                 if self.stale:
-                    for _ in range(self.stale):  # merged or swallowed lines: no reply will come
-                        self.inflight.popleft()
-                    self.stale = 0
+                    self._end_drain()  # lines lost or glued together: no reply will come
                 elif self.inflight:
                     self._on_timeout()
                     last_progress = time.monotonic()
+                    quiet_until = last_progress + self.quiet_s
                 elif poll and now - last_progress >= self.link.timeout_s:
                     raise ReplyTimeout(f"the kernel reports a full queue and no @status came for "
                                        f"{self.link.timeout_s:g} s", line="?", timeout_s=self.link.timeout_s)
@@ -186,6 +182,9 @@ class Exchange:
             if live >= self.max_window:
                 return
             idx = self.send_ptr
+            if self.done[idx]:  # acknowledged while its neighbours were being sent again
+                self.send_ptr += 1
+                continue
             if live and (self.barrier[idx] or self.barrier[self.inflight[-1].idx]):
                 return
             if self.num[idx] is None:
@@ -200,129 +199,6 @@ class Exchange:
             self.send_ptr += 1
             if self.credit is not None:
                 self.credit -= 1
-
-    # -- replies -----------------------------------------------------------------------------
-    def _on_reply(self, reply: Reply):
-        if not self.inflight:
-            self.link._publish(reply)  # a late reply to an earlier exchange: shown, not used
-            return
-        tx = self.inflight.popleft()
-        if self.stale:
-            self.stale -= 1
-            if not reply.ok and reply.resend is None and not self.done[tx.idx]:
-                self._finish(tx.idx, reply)  # it ran and failed: the re-send will be refused
-            self.data = []
-            return
-        if reply.resend is not None and self.link.numbered:
-            self.data = []
-            self._rewind(reply.resend, drain=True)
-            return
-        if self.link.numbered and not reply.ok and \
-                self.link.table.error_name(reply.code) in TRANSPORT_ERRORS:
-            self.data = []
-            self._rewind(self.num[tx.idx], drain=True)
-            return
-        if reply.ok and self.link.numbered and reply.tokens.get("N"):
-            tx = self._match_ack(tx, reply)
-            if tx is None:
-                return
-        self._finish(tx.idx, reply)
-
-    def _match_ack(self, tx, reply):
-        """`ok N:<last line>` names the line it answers: replies lost on the way back show up
-        as a number beyond the front line, a late reply as one before it."""
-        try:
-            n_ack = int(reply.tokens["N"])
-        except ValueError:
-            return tx
-        while self.num[tx.idx] < n_ack and self.inflight:
-            self.done[tx.idx] = True  # the kernel took it; its reply was lost
-            self.result.acked += 1
-            self.result.lost_replies += 1
-            tx = self.inflight.popleft()
-        if self.num[tx.idx] > n_ack:
-            self.inflight.appendleft(tx)
-            self.link._publish(reply)  # a late reply to a line already settled
-            return None
-        return tx
-
-    def _finish(self, idx, reply):
-        reply.data, self.data = self.data, []
-        self.done[idx] = True
-        self.replies[idx] = reply
-        self.link.acked_since_sync += 1
-        if reply.ok:
-            self.result.acked += 1
-            if reply.free_slots is not None:
-                self.credit = reply.free_slots - self._live()
-            if self.on_ack:
-                self.on_ack(idx, reply)
-            return
-        table = self.link.table
-        text = reply.text or table.error_text(reply.code)
-        lineno = self.sources[idx] if self.sources else None
-        err = RobotError(reply.code, table.error_name(reply.code), text, line=self.cmds[idx],
-                         lineno=lineno, source=self.source_name)
-        if self.result.error is None:
-            self.result.error = err
-            self.stopped = True
-            if self.halt_on_error:
-                self.link.realtime("!")
-
-    def _rewind(self, n, drain):
-        idx = self._index_of(n)
-        count = self.resends_at.get(n, 0) + 1
-        self.resends_at[n] = count
-        if count > MAX_RESENDS_PER_LINE:
-            raise ProtocolViolation(f"the kernel refused line {n} (`{self.cmds[idx]}`) {count - 1} times; "
-                                    "the link is too noisy or the kernel's numbering is off")
-        for i in range(len(self.cmds)):
-            if i < idx and self.num[i] is not None and not self.done[i]:
-                self.done[i] = True  # the kernel has it: its reply was lost on the way back
-                self.result.acked += 1
-                self.result.lost_replies += 1
-            elif i >= idx and self.done[i] and self.replies[i] is None:
-                self.done[i] = False
-        if self.credit is not None:  # refused lines took no slot
-            self.credit += len(self.inflight) + (1 if drain else 0)
-        self.send_ptr = idx
-        self.epoch += 1
-        self.result.resends += 1
-        if drain:
-            self.stale = len(self.inflight)
-        else:
-            self.inflight.clear()
-            self.stale = 0
-
-    def _index_of(self, n):
-        first = self.num[0]
-        sent = [v for v in self.num if v is not None]
-        if first is not None and first <= n <= sent[-1]:
-            return n - first
-        if sent and n == sent[-1] + 1:
-            return len(sent)  # everything sent has arrived; replies were lost
-        if n == self.link.origin_n and self.link.acked_since_sync == 0 and first is not None:
-            # the kernel counts from the M110 number itself: follow it
-            shift = first - n
-            self.num = [None if v is None else v - shift for v in self.num]
-            self.link.next_n -= shift
-            return 0
-        raise ProtocolViolation(f"the kernel asked to resend line {n}, which this exchange never sent "
-                                f"(lines {first}..{sent[-1] if sent else first})")
-
-    def _on_timeout(self):
-        tx = self.inflight[0]
-        if self.link.numbered and self.probes < MAX_PROBES:
-            self.probes += 1
-            self.result.timeouts += 1
-            self._rewind(self.num[tx.idx], drain=False)
-            return
-        t = self.timeouts_s[tx.idx]
-        lineno = self.sources[tx.idx] if self.sources else None
-        where = f"{self.source_name}:{lineno}: " if self.source_name and lineno else ""
-        tries = f" (sent {self.probes + 1} times)" if self.link.numbered else ""
-        raise ReplyTimeout(f"{where}no reply to `{self.cmds[tx.idx]}` within {t:g} s{tries}",
-                           line=self.cmds[tx.idx], timeout_s=t)
 
     def _resync(self):
         """After a failed exchange: tell the kernel where numbering stands, unnumbered."""
