@@ -44,6 +44,7 @@ def run(args) -> int:
         "obstacles": [{"cx_mm": cx, "cy_mm": cy, "side_mm": sd} for cx, cy, sd in obstacles],
         "point": "end of link 3" + (" (the tool: l4 = 0)" if arm.link_mm[3] == 0 else
                                     f" (the tool is l4 = {arm.link_mm[3]:g} mm further along phi)"),
+        "psi": "theta1 + theta2 + theta3 in degrees, continuous along each piece (not wrapped to +-180)",
         "types": sorted({p.type for p in sa.pieces}),
         "intervals": intervals,
         "total_deg": _deg(sa.total_rad()),
