@@ -76,14 +76,23 @@ def clearance_mm(q, squares, arm=None) -> np.ndarray:
     return link_clearance_mm(q, squares, arm).min(axis=-1)
 
 
-def link_clearance_mm(q, squares, arm=None) -> np.ndarray:
-    """(..., L) per link of non-zero length: its distance to the nearest square."""
+def link_clearance_mm(q, squares, arm=None, need=None) -> np.ndarray:
+    """(..., L) per link of non-zero length: its distance to the nearest square. With `need`
+    ((N, L) bool, q flat (N, 3)), only those entries are computed; the others are inf."""
     sq = as_squares(squares)
     cols = []
-    for x0, y0, x1, y1 in _link_ends(q, arm):
+    for k, (x0, y0, x1, y1) in enumerate(_link_ends(q, arm)):
         best = np.full(x0.shape, np.inf)
+        if need is not None:
+            idx = np.flatnonzero(need[:, k])
+            x0, y0, x1, y1 = x0[idx], y0[idx], x1[idx], y1[idx]
+        part = np.full(x0.shape, np.inf)
         for box in zip(*_boxes(sq)):
-            best = np.minimum(best, _seg_box_dist(x0, y0, x1, y1, *box))
+            part = np.minimum(part, _seg_box_dist(x0, y0, x1, y1, *box))
+        if need is not None:
+            best[idx] = part
+        else:
+            best = part
         cols.append(best)
     return np.stack(cols, axis=-1)
 
@@ -131,18 +140,21 @@ def motion_free(qa, qb, squares, arm, clr_a=None, clr_b=None, max_depth=8) -> np
     edge = np.flatnonzero(free & ~(clr_a + clr_b > bound).all(-1))
     t0, t1 = np.zeros(len(edge)), np.ones(len(edge))
     c0, c1 = clr_a[edge], clr_b[edge]
+    need = ~(c0 + c1 > bound[edge])  # per piece, the links not yet certified on it
     for _ in range(max_depth):
         if not len(edge):
             break
         tm = (t0 + t1) / 2
-        cm = link_clearance_mm(qa[edge] + tm[:, None] * (qb - qa)[edge], sq, arm)
+        cm = link_clearance_mm(qa[edge] + tm[:, None] * (qb - qa)[edge], sq, arm, need)
         hit = (cm == 0).any(-1)
         free[edge[hit]] = False
         half = bound[edge] * ((t1 - t0) / 2)[:, None]
-        left = ~hit & ~(c0 + cm > half).all(-1) & free[edge]
-        right = ~hit & ~(cm + c1 > half).all(-1) & free[edge]
+        ok = free[edge] & ~hit
+        need_l, need_r = need & ~(c0 + cm > half), need & ~(cm + c1 > half)
+        left, right = ok & need_l.any(-1), ok & need_r.any(-1)
         edge = np.concatenate([edge[left], edge[right]])
         t0, t1 = np.concatenate([t0[left], tm[right]]), np.concatenate([tm[left], t1[right]])
         c0, c1 = np.concatenate([c0[left], cm[right]]), np.concatenate([cm[left], c1[right]])
+        need = np.concatenate([need_l[left], need_r[right]])
     free[edge] = False
     return free
