@@ -138,23 +138,28 @@ def motion_free(qa, qb, squares, arm, clr_a=None, clr_b=None, max_depth=8) -> np
     bound = sweep_bound_mm(qb - qa, arm)
     free = (clr_a > 0).all(-1) & (clr_b > 0).all(-1)
     edge = np.flatnonzero(free & ~(clr_a + clr_b > bound).all(-1))
+    # from here on only the uncertain motions: gathered once
+    qa, dq, bound = qa[edge], (qb - qa)[edge], bound[edge]
+    piece = np.arange(len(edge))  # each piece's motion, as an index into the gathered arrays
     t0, t1 = np.zeros(len(edge)), np.ones(len(edge))
     c0, c1 = clr_a[edge], clr_b[edge]
-    need = ~(c0 + c1 > bound[edge])  # per piece, the links not yet certified on it
+    need = ~(c0 + c1 > bound)  # per piece, the links not yet certified on it
+    alive = np.ones(len(edge), dtype=bool)
     for _ in range(max_depth):
-        if not len(edge):
+        if not len(piece):
             break
         tm = (t0 + t1) / 2
-        cm = link_clearance_mm(qa[edge] + tm[:, None] * (qb - qa)[edge], sq, arm, need)
+        cm = link_clearance_mm(qa[piece] + tm[:, None] * dq[piece], sq, arm, need)
         hit = (cm == 0).any(-1)
-        free[edge[hit]] = False
-        half = bound[edge] * ((t1 - t0) / 2)[:, None]
-        ok = free[edge] & ~hit
+        alive[piece[hit]] = False
+        half = bound[piece] * ((t1 - t0) / 2)[:, None]
+        ok = alive[piece]
         need_l, need_r = need & ~(c0 + cm > half), need & ~(cm + c1 > half)
         left, right = ok & need_l.any(-1), ok & need_r.any(-1)
-        edge = np.concatenate([edge[left], edge[right]])
+        piece = np.concatenate([piece[left], piece[right]])
         t0, t1 = np.concatenate([t0[left], tm[right]]), np.concatenate([tm[left], t1[right]])
         c0, c1 = np.concatenate([c0[left], cm[right]]), np.concatenate([cm[left], c1[right]])
         need = np.concatenate([need_l[left], need_r[right]])
-    free[edge] = False
+    alive[piece] = False  # still uncertain at the deepest split: counted as colliding
+    free[edge[~alive]] = False
     return free

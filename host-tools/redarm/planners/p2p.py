@@ -78,7 +78,7 @@ class StaticGraph:
         self.edges = np.stack([u, v], axis=1)
         V = len(self.q)
         rows, cols = np.concatenate([u, v]), np.concatenate([v, u])
-        order = np.argsort(rows, kind="stable")  # CSR by hand: rows grouped, no duplicates to sum
+        order = np.argsort(rows)  # CSR by hand: rows grouped (any order inside), no duplicates to sum
         indptr = np.zeros(V + 1, dtype=np.int32)
         np.cumsum(np.bincount(rows, minlength=V), out=indptr[1:])
         m = csr_matrix((np.ones(len(rows)), cols[order].astype(np.int32), indptr), shape=(V, V))
