@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from ..arm import default_arm
-from . import benchmark, best_of
+from . import benchmark, best_of, best_wall_and_cpu
 
 THESIS_OBSTACLE = np.array([[195.0, 90.0, 80.0]])
 
@@ -21,9 +21,9 @@ def p2p_build(quick: bool) -> dict:
     from ..planners.p2p import StaticGraph
     arm = default_arm()
     g = StaticGraph(THESIS_OBSTACLE, arm)
-    t = best_of(lambda: StaticGraph(THESIS_OBSTACLE, arm), 10 if quick else 40)
+    t, cpu = best_wall_and_cpu(lambda: StaticGraph(THESIS_OBSTACLE, arm), 10 if quick else 40)
     return {"configurations": g.configurations, "vertices": g.vertices, "edges": int(len(g.edges)),
-            "build_ms": _ms(t), "thesis_s": 19.8, "speedup_vs_thesis": round(19.8 / t), "target_ms": 10.0,
+            "build_ms": _ms(t), "build_cpu_ms": _ms(cpu), "thesis_s": 19.8, "speedup_vs_thesis": round(19.8 / t), "target_ms": 10.0,
             "ok": t < 0.010}
 
 
@@ -64,12 +64,12 @@ def p2p_build_30(quick: bool) -> dict:
     from ..planners.p2p import P2PParams, StaticGraph
     arm = default_arm()
     n = 20 if quick else 30
-    t0 = time.perf_counter()
     g = StaticGraph(THESIS_OBSTACLE, arm, P2PParams(joint_samples=n))
-    t = time.perf_counter() - t0
+    t, cpu = best_wall_and_cpu(lambda: StaticGraph(THESIS_OBSTACLE, arm, P2PParams(joint_samples=n)), 1 if quick else 2)
     t_free = best_of(lambda: StaticGraph([], arm, P2PParams(joint_samples=n)), 1)
     return {"configurations": g.configurations, "vertices": g.vertices, "edges": int(len(g.edges)),
-            "build_s": round(t, 3), "build_without_obstacle_s": round(t_free, 3), "target_s": 2.0, "ok": t < 2.0}
+            "build_s": round(t, 3), "build_cpu_s": round(cpu, 3), "build_without_obstacle_s": round(t_free, 3),
+            "target_s": 2.0, "ok": t < 2.0}
 
 
 @benchmark("trajectory_arc", "the thesis's arc, 15 points x 100 samples: IK + exact DP (thesis: Floyd-Warshall; target < 2 ms)")
