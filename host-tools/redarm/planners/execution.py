@@ -4,8 +4,6 @@ A plan is a sequence of joint configurations (radians, theta1..theta3 or ..theta
 as synchronised joint moves (thesis: "a simultaneous movement of all joint coordinates of
 equal duration"), with optional stop points (indices after which the arm must come to rest).
 """
-import math
-
 import numpy as np
 
 from ..errors import InputError, RedarmError
@@ -107,8 +105,3 @@ def send_plan(port: str, lines, motors_on: bool = False) -> dict:
             robot.stream(body, progress=bar)
         robot.wait()
     return {"port": port, "lines_sent": len(body)}
-
-
-def finite_or_none(x):
-    x = float(x)
-    return x if math.isfinite(x) else None

@@ -2,7 +2,7 @@
 import numpy as np
 
 from ..errors import InputError
-from ..kinematics import TYPE_NAMES, joint_points
+from ..kinematics import TYPE_NAMES, fk, joint_points
 
 TYPE_COLOURS = {"RR": "#1f77b4", "RL": "#ff7f0e", "LR": "#2ca02c", "LL": "#d62728"}
 
@@ -47,10 +47,26 @@ def _save(fig, path):
         _mpl().close(fig)
 
 
+def _zones(ax, arm, resolution_mm=5.0):
+    """The workspace zones (kin-py's exact zone map) as a pale background: grey by how many
+    solution types reach each point, so zones 1 and 10 (one type) are the palest."""
+    from ..analysis.zones import zone_map
+    z = zone_map(resolution_mm, arm=arm)
+    count = sum((z.mask >> t) & 1 for t in range(4)).astype(float)
+    img = np.ma.masked_equal(count, 0)
+    half = resolution_mm / 2
+    extent = (z.x_mm[0] - half, z.x_mm[-1] + half, z.y_mm[0] - half, z.y_mm[-1] + half)
+    ax.imshow(img, origin="lower", extent=extent, cmap="Greys", vmin=0, vmax=6, alpha=0.5,
+              interpolation="nearest", zorder=0)
+    ax.text(0.02, 0.98, "background: number of solution types (1 to 4, darker = more)",
+            transform=ax.transAxes, ha="left", va="top", fontsize=7, color="0.35")
+
+
 def plot_trajectory(path, out, layers, plans, arm):
     plt = _mpl()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(14, 6))
     _workspace(ax, arm)
+    _zones(ax, arm)
     xy = layers.xy
     ax.plot(xy[:, 0], xy[:, 1], "k--", lw=1, label="desired path")
     best = plans["optimal"]
@@ -114,9 +130,7 @@ def plot_p2p(path, out, graph, res, arm):
 
 
 def _dynamic_frame(ax, res, planner, sc, upto):
-    xy_traj = planner.g.q[planner.g.traj]
-    from ..kinematics import fk
-    txy = fk(xy_traj, planner.arm)[:, :2]
+    txy = fk(planner.g.q[planner.g.traj], planner.arm)[:, :2]
     ax.plot(txy[:, 0], txy[:, 1], "-", color="tab:blue", lw=5, alpha=0.4, label="desired trajectory (eq. 4.3)")
     blocked = res["blocked_points"]
     if blocked:
