@@ -53,8 +53,12 @@ def build_layers(xy, k_samples: int, arm) -> Layers:
 
 
 def edge_weights(qa, qb) -> np.ndarray:
-    """(na, nb) eq. 3.1: sum over theta1..theta3 of |dtheta|."""
-    return np.abs(qa[:, None, :] - qb[None, :, :]).sum(axis=-1)
+    """(na, nb) eq. 3.1: sum over theta1..theta3 of |dtheta| (joint by joint: a summed
+    (na, nb, 3) array is several times slower for these small layers)."""
+    w = np.abs(qa[:, None, 0] - qb[None, :, 0])
+    for k in (1, 2):
+        w += np.abs(qa[:, None, k] - qb[None, :, k])
+    return w
 
 
 # Ties are real, not rounding: a path symmetric about the x-axis has a mirror plan of equal
