@@ -109,3 +109,21 @@ def ik_nearest(quick: bool) -> dict:
     err = float(np.max(np.hypot(*(fk(res.q[res.found], arm)[:, :2] - targets[res.found]).T)))
     return {"targets": n, "found": int(res.found.sum()), "us_per_target": round(elapsed / n * 1e6, 3),
             "max_error_mm": err, "ok": bool(res.found.all()) and err < ROUND_TRIP_TOL_MM}
+
+
+@benchmark("ik_sampled_360", "the thesis's sampled IK, K = 360, both elbows, for 10^3 targets at once")
+def ik_sampled_360(quick: bool) -> dict:
+    arm = default_arm()
+    n = 200 if quick else 1000
+    targets = fk(_random_q(n, arm, seed=3), arm)[:, :2]
+    res = {}
+
+    def run():
+        res["sol"] = ik_sampled(targets, 360, arm)
+    wall, cpu = best_wall_and_cpu(run, 3 if quick else 7)
+    sol = res["sol"]
+    q = sol.q[sol.valid]
+    err = float(np.max(np.hypot(*(fk(q, arm)[:, :2] - targets[np.nonzero(sol.valid)[0]]).T)))
+    return {"targets": n, "k": 360, "solutions": int(sol.valid.sum()),
+            "us_per_target": round(wall / n * 1e6, 3), "cpu_us_per_target": round(cpu / n * 1e6, 3),
+            "max_error_mm": err, "ok": err < ROUND_TRIP_TOL_MM and bool(within_limits(q, arm).all())}

@@ -79,6 +79,7 @@ class SampledIK:
 
 
 MAX_SAMPLES = 1_000_000
+IK_BLOCK = 65536  # (target, psi) pairs per block: bounded temporaries for big batches
 
 
 def sample_psi(k_samples: int) -> np.ndarray:
@@ -105,7 +106,17 @@ def ik_sampled(xy, k_samples: int = 360, arm: ArmModel = None, phi_rad=None) -> 
         if not np.all(np.isfinite(phi_rad)):
             raise InputError("phi must be a finite number")
     wrist = wrist_target(xy, arm, phi_rad)
-    phi = None if phi_rad is None else phi_rad[..., None]
-    q, possible = ik_at(wrist[..., None, :], psi, arm, phi)
-    valid = possible & within_limits(q, arm)
-    return SampledIK(q=q, valid=valid, types=classify(q), psi_rad=psi)
+    shape = wrist.shape[:-1]
+    flat = wrist.reshape(-1, 2)
+    phi = None if phi_rad is None else np.broadcast_to(phi_rad, shape).reshape(-1)
+    k = psi.shape[0]
+    q = np.empty((flat.shape[0], k, 2, 4))
+    valid = np.empty((flat.shape[0], k, 2), dtype=bool)
+    step = max(1, IK_BLOCK // k)  # targets per block
+    for i in range(0, flat.shape[0], step):
+        block_phi = None if phi is None else phi[i:i + step, None]
+        qb, possible = ik_at(flat[i:i + step, None, :], psi, arm, block_phi)
+        q[i:i + step] = qb
+        valid[i:i + step] = possible & within_limits(qb, arm)
+    q = q.reshape(shape + (k, 2, 4))
+    return SampledIK(q=q, valid=valid.reshape(shape + (k, 2)), types=classify(q), psi_rad=psi)
