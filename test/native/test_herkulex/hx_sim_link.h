@@ -48,6 +48,9 @@ class SimLink : public redarm::herkulex::ByteLink {
     }
   }
   void inject_raw(const std::vector<uint8_t>& bytes) { write(bytes.data(), (uint8_t)bytes.size()); }
+  void inject_rx(const std::vector<uint8_t>& bytes) {
+    rx_.insert(rx_.end(), bytes.begin(), bytes.end());
+  }
 
   // Every complete frame the MCU sent, in order (for assertions and hooks).
   std::vector<std::vector<uint8_t>> frames;
