@@ -24,6 +24,7 @@ class Policy:
     refill_per_s: float = 50.0
     rejects_to_close: int = 200
     pin: str = ""
+    wifi_link: bool = False  # act as the D1 mini: M2700 every 5 s, its replies swallowed
 
 
 class Client:
@@ -89,6 +90,9 @@ class Hub:
         self.last_status = None
         self.last_status_t = 0.0
         self.evict_cb = lambda client: None  # set by the server: closes the socket
+        # who wrote each line still awaiting its one final reply (docs/protocol.md): the
+        # bridge's own lines (M2700) get their replies swallowed, as the D1 does
+        self.awaiting = collections.deque()
 
     # --- membership
     def full(self) -> bool:
@@ -213,10 +217,31 @@ class Hub:
             raise Rejected("mega_absent", f"the Mega's port is not open ({self.link.state_text})")
         if not self.link.write_line(line):
             raise Rejected("queue_full", "the bridge's buffer toward the Mega is full; send again after the next reply")
+        self._awaits("client")
         self.broadcast(control("tx", client=c.id, line=line))
+
+    def _awaits(self, owner: str):
+        if len(self.awaiting) > 64:  # a Mega that stopped answering: forget, do not swallow wrongly
+            self.awaiting.clear()
+        self.awaiting.append(owner)
+
+    def send_own_line(self, line: str) -> bool:
+        """A line of the bridge itself (not echoed; its reply is not pushed to clients)."""
+        if self.link.is_open and self.link.write_line(line):
+            self._awaits("bridge")
+            return True
+        return False
+
+    def wifi_link_line(self) -> str:
+        return f"M2700 S{2 if self.clients else 1} C{len(self.clients)}"
 
     # --- from the Mega
     def on_mega_line(self, line: str):
+        if line.startswith("@boot"):
+            self.awaiting.clear()  # a reset forgets every line in flight
+        elif (line == "ok" or line.startswith("ok ") or line.startswith("error:")) and self.awaiting:
+            if self.awaiting.popleft() == "bridge":
+                return
         self.seq = (self.seq + 1) % (1 << 32)
         if line.startswith("@status"):
             self.last_status, self.last_status_t = line, time.monotonic()
@@ -225,6 +250,8 @@ class Hub:
             c.enqueue(frame, droppable=True)
 
     def on_mega_state(self, state: str, text: str):
+        if state == "absent":
+            self.awaiting.clear()
         self.broadcast(control("mega", state=state, text=text))
 
     def on_mega_cut(self):

@@ -69,6 +69,7 @@ class Bridge:
     async def _housekeeping(self):
         ping_every = self.policy.ping_ms / 1000
         next_ping, ping_id = time.monotonic() + ping_every, 0
+        next_wifi, wifi_sent = 0.0, None
         step = min(0.05, self.policy.status_ms / 2000)
         while True:
             now = time.monotonic()
@@ -79,6 +80,10 @@ class Bridge:
             self.hub.tick(now, due, ping_id)
             if self.hub.status_poll_due(now):
                 self.link.write_realtime("?")
+            if self.policy.wifi_link:  # like the D1: every 5 s, and at once when clients change
+                line = self.hub.wifi_link_line()
+                if (now >= next_wifi or line != wifi_sent) and self.hub.send_own_line(line):
+                    next_wifi, wifi_sent = now + 5.0, line
             await asyncio.sleep(step)
 
     def _evicted(self, client):

@@ -17,6 +17,9 @@ def register(sub):
     p.add_argument("--max-clients", type=int, default=8, help="WebSocket client cap (default 8)")
     p.add_argument("--pin", default="", help="PIN a client must give to take control (default: none)")
     p.add_argument("--status-ms", type=int, default=100, help="status poll period while clients are connected")
+    p.add_argument("--wifi-link", action="store_true",
+                   help="act as the D1 mini on the Mega's Wi-Fi UART: send M2700 (link state, clients) every 5 s "
+                        "and keep its replies from the clients (for the virtual robot's wifi pty)")
     p.add_argument("--json", action="store_true", help="print the address as one JSON line once listening")
     p.add_argument("-v", "--verbose", action="store_true", help="log connections and link changes")
     p.set_defaults(func=run)
@@ -47,7 +50,7 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="redarm serve: %(message)s")
     policy = Policy(max_clients=args.max_clients, pin=args.pin, status_ms=args.status_ms,
-                    line_max=line_max_from_protocol())
+                    line_max=line_max_from_protocol(), wifi_link=args.wifi_link)
 
     def announce(bridge):
         if args.json:

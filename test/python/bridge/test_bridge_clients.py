@@ -2,6 +2,7 @@
 import time
 
 import pytest
+from bridge_util import make_bridge
 from wsclient import WsClient
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
@@ -162,5 +163,24 @@ def test_app_ping_and_idle_eviction(mega):
         good.control(type="ping", id=2)
         good.expect_control("pong", id=2)
         good.close()
+    finally:
+        br.stop()
+
+
+def test_wifi_link_lines_are_sent_and_their_replies_kept_from_clients(mega):
+    br = make_bridge(mega.path, wifi_link=True)
+    try:
+        assert wait_for(lambda: "M2700 S1 C0" in mega.received), mega.received
+        c = WsClient(br.ws_url)
+        assert wait_for(lambda: "M2700 S2 C1" in mega.received), "at once when a client comes"
+        c.send("M115")
+        c.expect_line(lambda l: l.startswith("ok"))
+        time.sleep(0.3)
+        oks = [l for _, l in c.lines if l.startswith("ok") or l.startswith("error:")]
+        assert oks == ["ok Q:8"], "one reply: the client's; the M2700 replies were swallowed"
+        assert not any(m.get("line", "").startswith("M2700") for m in c.controls if m["type"] == "tx")
+        seqs = [s for s, _ in c.lines]
+        assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), "no gap for swallowed replies"
+        c.close()
     finally:
         br.stop()
