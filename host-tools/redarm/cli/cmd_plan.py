@@ -23,6 +23,7 @@ def _common(p, plot_help):
     p.add_argument("--plot", metavar="PNG", help=plot_help)
     p.add_argument("--gcode", metavar="FILE", help="write the planned motion as G-code (G0 A B C D, degrees)")
     p.add_argument("--send", metavar="PORT", help="stream the planned motion to a robot (validated whole first)")
+    p.add_argument("--motors-on", action="store_true", help="with --send: turn the motors on (M17) first")
     p.add_argument("--arm", metavar="JSON", help="arm description (default: config/arm.json)")
 
 
@@ -93,7 +94,7 @@ def _execute(args, q, arm, stops=(), comment=None):
             write_gcode(args.gcode, lines)
             out["gcode"] = args.gcode
         if args.send:
-            out["sent"] = send_plan(args.send, lines)
+            out["sent"] = send_plan(args.send, lines, args.motors_on)
     return out
 
 
@@ -177,7 +178,9 @@ def run_dynamic(args) -> int:
                   to_xy=tuple(paths.parse_floats(args.obstacle_to, 2, "--obstacle-to")))
     planner = DynamicPlanner(thesis_trajectory(sc.points, sc.duration_s), arm, args.resolution, args.samples,
                              args.threshold, args.reaction_time, args.clearance)
-    res = run(planner, sc)
+    from tqdm import tqdm
+    with tqdm(total=sc.points - 1, unit="move", desc="simulating", leave=False, disable=None) as bar:
+        res = run(planner, sc, progress=bar)
     out = report(planner, res, sc)
     if res["goal_reached"]:
         out.update(_execute(args, res["q"], arm, comment="redarm plan dynamic (as executed)"))
