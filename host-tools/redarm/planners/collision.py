@@ -76,14 +76,23 @@ def clearance_mm(q, squares, arm=None) -> np.ndarray:
     return link_clearance_mm(q, squares, arm).min(axis=-1)
 
 
-def link_clearance_mm(q, squares, arm=None) -> np.ndarray:
-    """(..., L) per link of non-zero length: its distance to the nearest square."""
+def link_clearance_mm(q, squares, arm=None, need=None) -> np.ndarray:
+    """(..., L) per link of non-zero length: its distance to the nearest square. With `need`
+    ((N, L) bool, q flat (N, 3)), only those entries are computed; the others are inf."""
     sq = as_squares(squares)
     cols = []
-    for x0, y0, x1, y1 in _link_ends(q, arm):
+    for k, (x0, y0, x1, y1) in enumerate(_link_ends(q, arm)):
         best = np.full(x0.shape, np.inf)
+        if need is not None:
+            idx = np.flatnonzero(need[:, k])
+            x0, y0, x1, y1 = x0[idx], y0[idx], x1[idx], y1[idx]
+        part = np.full(x0.shape, np.inf)
         for box in zip(*_boxes(sq)):
-            best = np.minimum(best, _seg_box_dist(x0, y0, x1, y1, *box))
+            part = np.minimum(part, _seg_box_dist(x0, y0, x1, y1, *box))
+        if need is not None:
+            best[idx] = part
+        else:
+            best = part
         cols.append(best)
     return np.stack(cols, axis=-1)
 
@@ -129,20 +138,28 @@ def motion_free(qa, qb, squares, arm, clr_a=None, clr_b=None, max_depth=8) -> np
     bound = sweep_bound_mm(qb - qa, arm)
     free = (clr_a > 0).all(-1) & (clr_b > 0).all(-1)
     edge = np.flatnonzero(free & ~(clr_a + clr_b > bound).all(-1))
+    # from here on only the uncertain motions: gathered once
+    qa, dq, bound = qa[edge], (qb - qa)[edge], bound[edge]
+    piece = np.arange(len(edge))  # each piece's motion, as an index into the gathered arrays
     t0, t1 = np.zeros(len(edge)), np.ones(len(edge))
     c0, c1 = clr_a[edge], clr_b[edge]
+    need = ~(c0 + c1 > bound)  # per piece, the links not yet certified on it
+    alive = np.ones(len(edge), dtype=bool)
     for _ in range(max_depth):
-        if not len(edge):
+        if not len(piece):
             break
         tm = (t0 + t1) / 2
-        cm = link_clearance_mm(qa[edge] + tm[:, None] * (qb - qa)[edge], sq, arm)
+        cm = link_clearance_mm(qa[piece] + tm[:, None] * dq[piece], sq, arm, need)
         hit = (cm == 0).any(-1)
-        free[edge[hit]] = False
-        half = bound[edge] * ((t1 - t0) / 2)[:, None]
-        left = ~hit & ~(c0 + cm > half).all(-1) & free[edge]
-        right = ~hit & ~(cm + c1 > half).all(-1) & free[edge]
-        edge = np.concatenate([edge[left], edge[right]])
+        alive[piece[hit]] = False
+        half = bound[piece] * ((t1 - t0) / 2)[:, None]
+        ok = alive[piece]
+        need_l, need_r = need & ~(c0 + cm > half), need & ~(cm + c1 > half)
+        left, right = ok & need_l.any(-1), ok & need_r.any(-1)
+        piece = np.concatenate([piece[left], piece[right]])
         t0, t1 = np.concatenate([t0[left], tm[right]]), np.concatenate([tm[left], t1[right]])
         c0, c1 = np.concatenate([c0[left], cm[right]]), np.concatenate([cm[left], c1[right]])
-    free[edge] = False
+        need = np.concatenate([need_l[left], need_r[right]])
+    alive[piece] = False  # still uncertain at the deepest split: counted as colliding
+    free[edge[~alive]] = False
     return free
