@@ -20,7 +20,7 @@ class Link:
     arrives while no command is waiting (`Data`, stray `Reply`), from the reader thread."""
 
     def __init__(self, transport, table, numbered=True, timeout_s=DEFAULT_TIMEOUT_S,
-                 wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S):
+                 wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, raw_listeners=None):
         self.transport = transport
         self.table = table
         self.numbered = numbered
@@ -31,7 +31,7 @@ class Link:
         self.acked_since_sync = 0
         self.need_sync = False
         self.listeners = []
-        self.raw_listeners = []  # fn(direction "rx"/"tx", text): a wire log
+        self.raw_listeners = list(raw_listeners or [])  # fn(direction "rx"/"tx", text): a wire log
         self.events = queue.Queue(maxsize=1000)  # unsolicited lines for whoever polls
         self.last_status = None
         self.boot_seen = 0

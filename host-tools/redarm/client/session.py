@@ -40,17 +40,19 @@ def _resets_on_open(port):
 
 def connect(port, baud=DEFAULT_BAUD, timeout_s=DEFAULT_TIMEOUT_S, protocol=None, numbered=True,
             connect_timeout_s=5.0, wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, on_event=None,
-            advanced_ok=True, on_warning=None):
+            advanced_ok=True, on_warning=None, wire_log=None):
     """Open `port` (a device, a pty, or `socket://host:port`), check that a redarm kernel answers,
     and return an `Arm`. `protocol` is a path to protocol.json or a `Table` (default: the repo's).
     With `advanced_ok` the kernel is asked (M2304 S1, when its table has it) to put its free
     queue slots and line number in every `ok`, which the streaming window follows. M115 then
     proves it is a redarm kernel; a protocol version other than the table's is reported through
-    `on_warning(text)` (default: `warnings.warn`)."""
+    `on_warning(text)` (default: `warnings.warn`). `wire_log(direction, text)` sees every line
+    sent ("tx") and received ("rx") from the start, handshake included."""
     table = protocol if isinstance(protocol, Table) else Table.load(protocol)
     transport = Transport(port, baud=baud)
     try:
-        link = Link(transport, table, numbered=numbered, timeout_s=timeout_s, wait_timeout_s=wait_timeout_s)
+        link = Link(transport, table, numbered=numbered, timeout_s=timeout_s, wait_timeout_s=wait_timeout_s,
+                    raw_listeners=[wire_log] if wire_log else None)
         arm = Arm(link)
         if on_event:
             arm.on_event(on_event)

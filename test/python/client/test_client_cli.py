@@ -161,3 +161,12 @@ def test_ctrl_c_during_a_wait_stops_the_arm(bot, url):
     out, err = proc.communicate(timeout=10)
     assert proc.returncode == 130 and "the arm was told to stop" in err and "Traceback" not in err
     assert bot.state == "stopped"
+
+
+def test_wire_log(url, tmp_path, capsys):
+    log = tmp_path / "wire.log"
+    assert main(["send", url, "M114", "--log", str(log)] + P) == 0
+    text = log.read_text().splitlines()
+    assert text[0].startswith("# redarm wire log")
+    assert any(l.split()[1:] == [">>", "M110", "N0"] for l in text)
+    assert any(" << X:200.00" in l for l in text) and any(">> N" in l and "M114*" in l for l in text)
