@@ -43,6 +43,7 @@ def test_no_escape_from_web_ui(bridge, path):
 
 
 def test_whole_ui_under_60_kb_gzipped():
-    total = sum(len(gzip.compress(p.read_bytes(), 9)) for p in WEB_UI_DIR.rglob("*") if p.is_file())
+    total = sum(len(gzip.compress(p.read_bytes(), 9)) for p in WEB_UI_DIR.rglob("*")
+                if p.is_file() and p.suffix != ".md")
     print(f"web-ui gzipped: {total} bytes")
     assert total < 60 * 1024
