@@ -189,7 +189,8 @@ def run_dynamic(args) -> int:
         out.update(plot_dynamic(args.plot, args.gif, res, planner, sc))
     r = out["replan_ms"]
     text = [f"graph: {planner.vertices} vertices, {planner.edges} edges (built in {planner.build_s:.2f} s)",
-            f"goal reached: {out['goal_reached']} in {out['ticks']} moves; min clearance {out['min_clearance_mm']} mm",
+            f"goal reached: {out['goal_reached']} after {out['ticks']} ticks of {sc.duration_s / (sc.points - 1):g} s; "
+            f"least clearance {out['min_clearance_mm']} mm (touched: {out['touched_obstacle']})",
             f"replans: {r['count']} (median {r['median']} ms, max {r['max']} ms)"]
     _finish(args, out, text)
     if not res["goal_reached"]:
