@@ -97,27 +97,32 @@ class StaticGraph:
         cell = np.floor(gx / p.cell_mm) * 1e6 + np.floor(gy / p.cell_mm)  # one key per cell
         types = classify(lattice).ravel()
         idx = np.indices(kept.shape).reshape(3, -1)
+        offsets = _lattice_offsets(steps, p.beta_rad)
+        # kept and staying inside the lattice along the fast axes (axis 0 cannot wrap), per (d1, d2)
+        inside = {}
+        for d1, d2 in {(int(o[1]), int(o[2])) for o in offsets}:
+            inside[d1, d2] = kept_f & (idx[1] + d1 >= 0) & (idx[1] + d1 < n) & (idx[2] + d2 >= 0) & (idx[2] + d2 < n)
         has_obstacles = len(self.obstacles) > 0
         if has_obstacles:
             clr = np.full((int((self.arm.link_mm > 0).sum()), kept_f.size), -1.0)
             clr[:, kept_f] = link_clearance_mm(self.q, self.obstacles, self.arm).T
+            clr_min = clr.min(0)
+            bounds = sweep_bound_mm(offsets * steps, self.arm)  # per offset and link
         sure_u, sure_v, test_u, test_v = [], [], [], []
-        for d in _lattice_offsets(steps, p.beta_rad):
+        for k, d in enumerate(offsets):
             shift = int(d[0] * n * n + d[1] * n + d[2])  # > 0: offsets are lexicographically positive
             a, b = slice(0, kept_f.size - shift), slice(shift, None)
-            ok = kept_f[a] & kept_f[b]
-            for axis in (1, 2):  # stay inside the lattice along the fast axes (axis 0 cannot wrap)
-                if d[axis]:
-                    i = idx[axis, a]
-                    ok &= (i + d[axis] >= 0) & (i + d[axis] < n)
+            ok = inside[int(d[1]), int(d[2])][a] & kept_f[b]
             ok &= (gx[a] - gx[b]) ** 2 + (gy[a] - gy[b]) ** 2 < p.alpha_mm ** 2
             ok &= (cell[a] == cell[b]) | (types[a] == types[b])
             if has_obstacles:  # the sweep bound depends on the offset only: certify whole slices
-                sure = ok.copy()
-                for c, bound in zip(clr, sweep_bound_mm(d * steps, self.arm)):
-                    sure &= c[a] + c[b] > bound
-                test = ok & ~sure
-                test_u.append(ids_f[a][test]), test_v.append(ids_f[b][test])
+                sure = ok & (clr_min[a] + clr_min[b] > bounds[k].max())
+                rest = np.flatnonzero(ok & ~sure)  # per link, on the few left
+                ra, rb = rest, rest + shift
+                per_link = np.all(clr[:, ra] + clr[:, rb] > bounds[k][:, None], axis=0)
+                sure[rest[per_link]] = True
+                test = rest[~per_link]
+                test_u.append(ids_f[test]), test_v.append(ids_f[test + shift])
                 ok = sure
             sure_u.append(ids_f[a][ok]), sure_v.append(ids_f[b][ok])
         u, v = np.concatenate(sure_u), np.concatenate(sure_v)
