@@ -185,7 +185,8 @@ def test_ten_thousand_lines_of_garbage(robot):
     t0 = time.monotonic()
     for i in range(0, len(payload), 4096):
         robot.usb.ser.write(payload[i:i + 4096])
-    robot.usb.ser.write(b"\nM999\nM115\n")
+    # a full queue of long dwells legitimately holds the port (flow control): stop clears it
+    robot.usb.ser.write(b"\n!\nM999\nM115\n")
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and b"FIRMWARE_NAME:redarm" not in b"".join(received[-50:]):
         time.sleep(0.2)

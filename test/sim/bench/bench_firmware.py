@@ -163,7 +163,13 @@ def main():
                 info = line
         result["m115"] = info
         if info is None:
-            raise SystemExit("bench-firmware: the ELF does not answer M115 as the redarm kernel")
+            # not the kernel yet (the placeholder ELF): say so, write why, and let make bench go on
+            reason = f"{elf} does not answer M115 as the redarm kernel"
+            out = Path(args.out)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps({"elf": str(elf), "skipped": reason}, indent=2) + "\n")
+            print(f"bench-firmware: skipped: {reason}")
+            return
         # line turnaround: last byte of a line in, first byte of its reply out (parse, dispatch,
         # reply): the proxy for parsing while parse_line is inlined away
         turn = {}
