@@ -98,8 +98,9 @@ def test_flood_is_rate_limited_then_closed_and_only_whole_lines_arrive(bridge, m
         except ConnectionClosed:
             break
     errors = []
+    deadline = time.monotonic() + 20  # bounded: a bridge that never evicts fails, not hangs
     with pytest.raises(ConnectionClosed) as info:
-        while True:
+        while time.monotonic() < deadline:
             item = c._take(c.ws.recv(timeout=5))
             if isinstance(item, dict) and item["type"] == "error":
                 errors.append(item["code"])
