@@ -24,8 +24,6 @@ pytestmark = pytest.mark.skipif(not simproc.HARNESS.exists(),
 def sim():
     if not ELF.exists():
         pytest.fail(f"{ELF} missing: run `make firmware` (make test does)")
-    if b"FIRMWARE_NAME:redarm" not in ELF.read_bytes():
-        pytest.skip(f"{ELF.name} is not the redarm kernel yet (the placeholder firmware)")
     log = open(os.devnull, "w")
     s = simproc.SimProcess(elf=ELF, fast=True, stderr=log)
     yield s
