@@ -82,6 +82,8 @@ class Acks:
             self.n_done += 1
             self.result.acked += 1
             self.result.lost_replies += 1
+            if self.on_ack:
+                self.on_ack(i, None)
 
     def _accepted_below(self, n):
         """The kernel has every line numbered below n: those whose reply was lost are done."""
@@ -108,9 +110,13 @@ class Acks:
 
     def _finish(self, idx, reply):
         reply.data, self.data = self.data, []
-        if not self.done[idx]:
-            self.done[idx] = True
-            self.n_done += 1
+        if self.done[idx]:
+            if self.replies[idx] is None and reply.ok:  # its reply was counted lost: here it is
+                self.replies[idx] = reply
+                self.result.lost_replies -= 1
+            return
+        self.done[idx] = True
+        self.n_done += 1
         self.replies[idx] = reply
         self._advance_low()
         self.link.acked_since_sync += 1

@@ -231,14 +231,16 @@ def _progress_hook(progress, total):
     """on_ack for an Exchange: a tqdm-like bar (`update`) or a callable(done, total)."""
     if progress is None:
         return None
-    done = [0]
+    seen = set()  # a line counted once, even if recovery settles it twice
 
     def on_ack(idx, reply):
-        done[0] += 1
+        if idx in seen:
+            return
+        seen.add(idx)
         if hasattr(progress, "update"):
             progress.update(1)
         else:
-            progress(done[0], total)
+            progress(len(seen), total)
     return on_ack
 
 

@@ -23,9 +23,10 @@ def test_faults_on_the_wire_lose_nothing_and_double_nothing(table, fault):
             if fault == "drop_reply":
                 hits = set(bot._reply_count + i for i in rng.sample(range(2, 110), 6))
             setattr(bot, fault, hits)
-            result = arm.stream(MOVES)
+            acks = []
+            result = arm.stream(MOVES, progress=lambda done, total: acks.append(done))
             assert bot.executed == MOVES, "every line run exactly once, in order"
-            assert result.acked == len(MOVES)
+            assert result.acked == len(MOVES) and acks[-1] == len(MOVES) == len(acks)
             if fault != "drop_reply":
                 assert result.resends >= 1
             arm.send("M114")  # and the link is still in step afterwards
