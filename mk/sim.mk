@@ -35,7 +35,9 @@ sim-e2e: firmware sim-harness venv
 bench-firmware: firmware sim-harness venv
 	$(PY) test/sim/bench/bench_firmware.py --out $(BUILD)/bench/firmware.json
 
-# pytest (the last step of make test) needs the ELF and the harness already built.
+# pytest (the last step of make test) needs the ELF and the harness already built, also
+# under make -j.
 TEST_STEPS += sim-harness
+pytest: firmware sim-harness
 BENCH_STEPS += bench-firmware
 -include $(shell find $(SIM_BUILD)/obj -name '*.d' 2>/dev/null)

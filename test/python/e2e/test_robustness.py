@@ -155,8 +155,10 @@ def garbage_line(rng):
         n = rng.randrange(1, 40) if rng.random() < 0.9 else rng.randrange(90, 200)
         return bytes(rng.choice(range(0x20, 0x7F)) for _ in range(n))
     letters = "GMXYZRABCDFTNPSVLH"
-    code = rng.choice(["G0", "G1", "G4", "M280", "M203", "M206", "M220", "M2301", "M2302", "M114",
-                       "M2300", "M110", "M999", "G91", "G90", "M17", "M2232", "M2510", "M569"])
+    # not M206 / M569 / M2510: valid values there remap joints to servos, and the limit check
+    # below reads the servo targets with the default mapping of config/arm.json
+    code = rng.choice(["G0", "G1", "G4", "M280", "M203", "M220", "M2301", "M2302", "M114",
+                       "M2300", "M110", "M999", "G91", "G90", "M17", "M2232", "M2303", "G28"])
     words = []
     for _ in range(rng.randrange(0, 4)):
         value = rng.choice([f"{rng.uniform(-1000, 1000):.3f}", "nan", "inf", "-", "1e99",
