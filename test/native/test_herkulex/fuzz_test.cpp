@@ -14,21 +14,41 @@ TEST(Fuzz, ModelSurvivesAnyBytes) {
   double t = 0;
   size_t replies = 0;
   uint8_t b;
-  for (int i = 0; i < 200000; ++i) {
+  auto put = [&](uint8_t v) {
     t += 86e-6;
-    // Mostly noise, with frame-like bursts so the parsers get past the header now and then.
-    uint8_t v = (uint8_t)rng();
-    if (rng() % 8 == 0) v = 0xFF;
     bus.on_mcu_byte(v, t);
     while (bus.next_reply_byte(t, &b)) ++replies;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    if (rng() % 2) {  // noise, FF-heavy so the parsers get past the header now and then
+      for (int k = (int)(rng() % 30); k > 0; --k) put(rng() % 4 ? (uint8_t)rng() : 0xFF);
+      continue;
+    }
+    // A frame with valid checksums and random content: any command, address, length, value.
+    std::vector<uint8_t> f = {0xFF, 0xFF, 0, (uint8_t)(rng() % 6), (uint8_t)(rng() % 14), 0, 0};
+    if (f[3] == 0) f[3] = 0xFE;
+    for (int k = (int)(rng() % 12); k > 0; --k) f.push_back((uint8_t)rng());
+    f[2] = (uint8_t)f.size();
+    uint8_t x = (uint8_t)(f[2] ^ f[3] ^ f[4]);
+    for (size_t k = 7; k < f.size(); ++k) x ^= f[k];
+    f[5] = (uint8_t)(x & 0xFE);
+    f[6] = (uint8_t)(~x & 0xFE);
+    for (uint8_t v : f) put(v);
   }
-  bus.advance(t + 1);
-  for (int id = 1; id <= 4; ++id) {
-    hxmodel::Servo* s = bus.servo(id);
-    if (!s) continue;  // an EEP write + reboot may have renamed it: also fine
-    EXPECT_LE(s->calibrated_count(), 1023);
+  t += 1.0;  // past any reboot and garbage timeout
+  bus.advance(t);
+  EXPECT_GT(replies, 0u);
+  // Every servo still answers a STAT at whatever ID the noise left it (an EEP write of the ID
+  // followed by a REBOOT renames it; ACK policy 0 still answers STAT).
+  for (size_t i = 0; i < bus.size(); ++i) {
+    hxmodel::Servo& s = bus.at(i);
+    EXPECT_LE(s.calibrated_count(), 1023);
+    const uint8_t id = s.id();
+    const uint8_t x = (uint8_t)(7 ^ id ^ 7);
+    t = send(bus, {0xFF, 0xFF, 7, id, 7, (uint8_t)(x & 0xFE), (uint8_t)(~x & 0xFE)}, t + 0.3);
+    EXPECT_GE(collect(bus, t + 0.01).size(), 9u) << "servo " << i << " id " << (int)id;
+    t += 0.01;
   }
-  SUCCEED() << replies << " reply bytes";
 }
 
 struct DriverFuzz : BusFixture {};
