@@ -73,16 +73,29 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
     if (psi[i] - psi[m - 1] > 1e-6f) psi[m++] = psi[i];
   }
   n = m;
-  // Type of each piece per elbow (-1: infeasible), tested at its midpoint.
+  // Type of each piece per elbow (-1: infeasible), tested at its midpoint by directions only
+  // (no atan2: a midpoint lies well inside its piece, away from every limit it could meet).
+  const Arc arc1 = make_arc(arm.min_rad[0], arm.max_rad[0]);
+  const Arc arc2 = make_arc(arm.min_rad[1], arm.max_rad[1]);
+  const Arc arc3 = make_arc(arm.min_rad[2], arm.max_rad[2]);
   int8_t piece[kMaxBoundaries][2];
   for (int i = 0; i + 1 < n; ++i) {
+    piece[i][0] = piece[i][1] = -1;
     const float mid = 0.5f * (psi[i] + psi[i + 1]);
     const float c = cos(mid), s = sin(mid);
+    const float px = x_mm - l3 * c, py = y_mm - l3 * s;
+    float r2, c2, s2_abs;
+    if (!two_link_c2(l1, l2, px, py, &r2, &c2, &s2_abs)) continue;
     for (int e = 0; e < 2; ++e) {
-      Joints q;
-      piece[i][e] = -1;
-      if (solve_at_dir(arm, x_mm, y_mm, mid, c, s, (Elbow)e, &q) && limits123(arm, q))
-        piece[i][e] = (int8_t)classify(q);
+      const float s2 = e == 0 ? s2_abs : -s2_abs;
+      float cx, cy;
+      two_link_dir(l1, l2, px, py, c2, s2, &cx, &cy);
+      const float d2x = cx * c2 - cy * s2, d2y = cy * c2 + cx * s2;  // link 2, length r2
+      const float c3 = d2x * c + d2y * s, s3 = d2x * s - d2y * c;    // theta3, length r2
+      if (!in_arc(arc2, c2, s2, 0.0f) || !in_arc(arc1, cx, cy, 0.0f) || !in_arc(arc3, c3, s3, 0.0f))
+        continue;
+      const int l2_bit = (e == 1 && s2 < 0.0f) ? 2 : 0;  // theta2 = -0 counts as R
+      piece[i][e] = (int8_t)(l2_bit + (s3 < 0.0f ? 1 : 0));
     }
   }
   bool any = false;

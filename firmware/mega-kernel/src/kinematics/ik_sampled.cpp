@@ -15,28 +15,6 @@ namespace {
 
 constexpr int kBlock = 32;  // samples per exact cos/sin of psi
 
-// The arc [min, max] of a joint as unit vectors, for "is this direction inside?" tests.
-struct Arc {
-  float c_min, s_min, c_max, s_max;
-  float span;
-};
-
-Arc make_arc(float min, float max) {
-  Arc a = {cos(min), sin(min), cos(max), sin(max), max - min};
-  return a;
-}
-
-// Whether the direction (c, s) (any length l) may lie in the arc; false only when it is
-// clearly outside (by more than about 1e-4 rad).
-inline bool maybe_in_arc(const Arc& a, float c, float s, float l) {
-  if (a.span >= 2.0f * kPi - 1e-3f) return true;
-  const float eps = 1e-4f * l;
-  const float from_min = a.c_min * s - a.s_min * c;  // cross(u_min, d): > 0 when d is past min
-  const float to_max = c * a.s_max - s * a.c_max;    // cross(d, u_max): > 0 when d is before max
-  if (a.span <= kPi) return from_min >= -eps && to_max >= -eps;
-  return !(from_min < -eps && to_max < -eps);  // the complement arc is the short one
-}
-
 }  // namespace
 
 int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, Solution* out,
@@ -50,9 +28,9 @@ int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, So
   const float reach_max = l1 + l2, reach_min = fabs(l1 - l2);
   if (t - l3 > reach_max * 1.000001f || t + l3 < reach_min * 0.999999f) return 0;
   if (!detail::in_limit(arm, 3, 0.0f)) return 0;  // theta4 = 0 in every sampled solution
-  const Arc arc1 = make_arc(arm.min_rad[0], arm.max_rad[0]);
-  const Arc arc2 = make_arc(arm.min_rad[1], arm.max_rad[1]);
-  const Arc arc3 = make_arc(arm.min_rad[2], arm.max_rad[2]);
+  const detail::Arc arc1 = detail::make_arc(arm.min_rad[0], arm.max_rad[0]);
+  const detail::Arc arc2 = detail::make_arc(arm.min_rad[1], arm.max_rad[1]);
+  const detail::Arc arc3 = detail::make_arc(arm.min_rad[2], arm.max_rad[2]);
   const float step = 2.0f * kPi / (float)(k_samples - 1);
   // cos/sin of psi = base + j step from exact values of both: two roundings, not a drift.
   const int block = k_samples < kBlock ? k_samples : kBlock;
@@ -78,13 +56,13 @@ int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, So
     if (!detail::two_link_c2(l1, l2, px, py, &r2, &c2, &s2_abs)) continue;
     for (int e = 0; e < 2; ++e) {
       const float s2 = e == 0 ? s2_abs : -s2_abs;
-      if (!maybe_in_arc(arc2, c2, s2, 1.0f)) continue;
+      if (!detail::in_arc(arc2, c2, s2, 1e-4f)) continue;
       float cx, cy;
       detail::two_link_dir(l1, l2, px, py, c2, s2, &cx, &cy);
-      if (!maybe_in_arc(arc1, cx, cy, r2)) continue;
+      if (!detail::in_arc(arc1, cx, cy, 1e-4f * r2)) continue;
       // Link 2's direction is link 1's turned by theta2; theta3 turns it onto u(psi).
       const float d2x = cx * c2 - cy * s2, d2y = cy * c2 + cx * s2;
-      if (!maybe_in_arc(arc3, d2x * c + d2y * s, d2x * s - d2y * c, r2)) continue;
+      if (!detail::in_arc(arc3, d2x * c + d2y * s, d2x * s - d2y * c, 1e-4f * r2)) continue;
       Joints q;
       q.rad[0] = atan2(cy, cx);
       q.rad[1] = atan2(s2, c2);

@@ -48,6 +48,26 @@ inline void two_link_dir(float l1, float l2, float px_mm, float py_mm, float c2,
   *cx = px_mm * k1 + py_mm * k2;
 }
 
+// A joint's range [min, max] as unit vectors, for "is this direction inside?" tests without
+// atan2 (the samplers test most candidates this way and solve only the survivors).
+struct Arc {
+  float c_min, s_min, c_max, s_max;
+  float span;
+};
+inline Arc make_arc(float min, float max) {
+  Arc a = {cos(min), sin(min), cos(max), sin(max), max - min};
+  return a;
+}
+// Whether the direction (c, s) (of any length) lies in the arc, up to eps (in units of that
+// length): eps > 0 keeps doubtful cases for an exact test, eps = 0 decides.
+inline bool in_arc(const Arc& a, float c, float s, float eps) {
+  if (a.span >= 2.0f * kPi - 1e-3f) return true;
+  const float from_min = a.c_min * s - a.s_min * c;  // cross(u_min, d): > 0 when d is past min
+  const float to_max = c * a.s_max - s * a.c_max;    // cross(d, u_max): > 0 when d is before max
+  if (a.span <= kPi) return from_min >= -eps && to_max >= -eps;
+  return !(from_min < -eps && to_max < -eps);  // the complement arc is the short one
+}
+
 // solve_at_psi with cos/sin of psi already known (the samplers share them).
 bool solve_at_dir(const ArmModel& arm, float x_mm, float y_mm, float psi_rad, float cos_psi,
                   float sin_psi, Elbow elbow, Joints* q);
