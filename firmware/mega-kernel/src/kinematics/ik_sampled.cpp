@@ -3,7 +3,8 @@
 // Fast because most (psi, elbow) pairs fail a limit: each is first tested without any
 // trigonometry (the directions of links 1..3 against the limit arcs, with a small margin so
 // nothing feasible is rejected); atan2 runs only for the survivors, which then pass the exact
-// limit test. cos/sin of psi come from one exact pair per 32 samples and a table of offsets.
+// limit test. cos/sin of psi come from one exact pair per 32 samples and a table of offsets;
+// the angles of consecutive samples mostly from small turns (no atan2, see small_turn).
 #include "kinematics/kin_internal.h"
 
 namespace redarm {
@@ -13,7 +14,8 @@ using detail::kPi;
 
 namespace {
 
-constexpr int kBlock = 32;  // samples per exact cos/sin of psi
+constexpr int kBlock = 32;       // samples per exact cos/sin of psi
+constexpr int kExactEvery = 8;   // incremental angles between two exact atan2
 
 }  // namespace
 
@@ -40,6 +42,10 @@ int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, So
     s_off[j] = sin(step * (float)j);
   }
   float c_base = 1.0f, s_base = 0.0f;
+  struct Track {  // the last solved sample of an elbow
+    int k, since;
+    float t1, t2, ux, uy, c2, s2;
+  } track[2] = {{-2, 0, 0, 0, 0, 0, 0, 0}, {-2, 0, 0, 0, 0, 0, 0, 0}};
   int found = 0;
   for (int k = 0; k < k_samples; ++k) {
     // linspace(-pi, pi, K): both ends included, the last one exactly pi.
@@ -64,8 +70,25 @@ int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, So
       const float d2x = cx * c2 - cy * s2, d2y = cy * c2 + cx * s2;
       if (!detail::in_arc(arc3, d2x * c + d2y * s, d2x * s - d2y * c, 1e-4f * r2)) continue;
       Joints q;
-      q.rad[0] = atan2(cy, cx);
-      q.rad[1] = atan2(s2, c2);
+      // Angles: a small turn from the same elbow's previous sample when there is one (a
+      // step of psi moves each link a little), atan2 at most every kExactEvery samples.
+      const float inv_r2 = 1.0f / r2;
+      const float ux = cx * inv_r2, uy = cy * inv_r2;
+      Track& tr = track[e];
+      float turn1, turn2;
+      if (tr.k == k - 1 && tr.since < kExactEvery &&
+          detail::small_turn(tr.ux, tr.uy, ux, uy, &turn1) &&
+          detail::small_turn(tr.c2, tr.s2, c2, s2, &turn2)) {
+        q.rad[0] = detail::wrap_once(tr.t1 + turn1);
+        q.rad[1] = detail::wrap_once(tr.t2 + turn2);
+        ++tr.since;
+      } else {
+        q.rad[0] = atan2(cy, cx);
+        q.rad[1] = atan2(s2, c2);
+        tr.since = 0;
+      }
+      tr.k = k, tr.t1 = q.rad[0], tr.t2 = q.rad[1];
+      tr.ux = ux, tr.uy = uy, tr.c2 = c2, tr.s2 = s2;
       q.rad[2] = wrap_angle(psi - q.rad[0] - q.rad[1]);
       q.rad[3] = 0.0f;
       if (!within_limits(arm, q)) continue;

@@ -9,21 +9,6 @@ namespace {
 
 TrackGeometry g_track = {{0, 0, 0}, {0, 0, 0}, 0, 0, 0, 0, 0, 0, 0, 0, false};
 
-// asin(y) for |y| <= 0.2 to 2e-8: the angle between two unit vectors from their cross product.
-float small_asin(float y) {
-  const float y2 = y * y;
-  if (y2 < 2.5e-3f) return y * (1.0f + y2 * (1.0f / 6.0f + y2 * (3.0f / 40.0f)));  // |y| < 0.05
-  return y * (1.0f + y2 * (1.0f / 6.0f + y2 * (3.0f / 40.0f + y2 * (5.0f / 112.0f))));
-}
-
-// The angle from unit vector a to unit vector b when it is small; false when it is not.
-bool small_turn(float ax, float ay, float bx, float by, float* angle) {
-  const float cr = ax * by - ay * bx;
-  if (cr > 0.2f || cr < -0.2f || !(ax * bx + ay * by > 0.0f)) return false;
-  *angle = small_asin(cr);
-  return true;
-}
-
 }  // namespace
 
 const TrackGeometry* track_geometry(const ArmModel& arm, const Joints& cur) {

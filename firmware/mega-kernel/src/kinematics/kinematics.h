@@ -80,7 +80,9 @@ int solve_sampled(const ArmModel& arm, float x_mm, float y_mm, int k_samples, So
 // (reach, each joint limit, theta2 = 0 and theta3 = 0 where the type changes) is a circle
 // intersection or an arccos, the pieces between them are tested at their midpoints and merged.
 // Intervals lie in [-pi, pi], sorted, per type; one that ends at pi and one of the same type
-// that starts at -pi are the same piece of the circle (kept apart, as sampling sees them).
+// that starts at -pi are the same piece of the circle (kept apart, as sampling sees them);
+// [a, a] is one isolated configuration (e.g. the arm stretched to full reach). theta4 = 0
+// must be within its limit, as for solve_sampled.
 // Ok when any type has an interval; Unreachable when no configuration reaches the point,
 // OutOfLimits when none within the limits does; InvalidInput on NaN or infinity. out is
 // always written (empty on failure).
@@ -123,8 +125,11 @@ struct IkResult {
 // (or 3 %) of the least sum (tested against 3. on random moves).
 // 3. global (ik_select.cpp): the closed-form feasible_psi intervals of the allowed types are
 //    searched (grid, then golden section about the best local minima), pruned by the same
-//    bound. Large moves, infeasible or disallowed current elbows or types end here. theta4: phi - psi when phi is asked for, else kept at its current value
-// (clamped into its limits). Without phi, (x, y) is the wrist (joint 4), as in solve_sampled.
+//    bound. Large moves, infeasible or disallowed current elbows or types end here.
+// Cost on the ATmega2560 (make bench-kin-avr): path 1 about 35,000 cycles, the global path
+// 1.5 to 6 million; for interpolated lines use solve_track (about 16,000).
+// theta4: phi - psi when phi is asked for, else kept at its current value (clamped into its
+// limits). Without phi, (x, y) is the wrist (joint 4), as in solve_sampled.
 // On failure q is `current` unchanged (theta4 clamped) and status says why.
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
 
