@@ -140,3 +140,33 @@ def test_status_watch_until_interrupted(url):
     rows = [json.loads(line) for line in (first + out).splitlines()]
     assert proc.returncode == 0 and len(rows) >= 3 and all(r["state"] == "idle" for r in rows)
     assert "Traceback" not in err
+
+
+def test_term_reads_piped_lines(url, bot):
+    r = _cli("term", url, *P, "--no-color", input="M114\n?\nG77\n")
+    assert r.returncode == 0, r.stderr
+    out = r.stdout
+    assert "X:200.00" in out and "<< @status state:idle" in out and "!! not sent: unknown command G77" in out
+    assert bot.executed == ["M114"]
+
+
+def test_ctrl_c_during_a_wait_stops_the_arm(bot, url):
+    bot.move_s = 5.0
+    proc = subprocess.Popen([sys.executable, "-m", "redarm", "send", url, "G0 X1 Y1", "M400", *P,
+                             "--timeout", "10"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 10
+    while "M400" not in bot.executed and time.monotonic() < end:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 130 and "the arm was told to stop" in err and "Traceback" not in err
+    assert bot.state == "stopped"
+
+
+def test_wire_log(url, tmp_path, capsys):
+    log = tmp_path / "wire.log"
+    assert main(["send", url, "M114", "--log", str(log)] + P) == 0
+    text = log.read_text().splitlines()
+    assert text[0].startswith("# redarm wire log")
+    assert any(l.split()[1:] == [">>", "M110", "N0"] for l in text)
+    assert any(" << X:200.00" in l for l in text) and any(">> N" in l and "M114*" in l for l in text)
