@@ -106,9 +106,11 @@ def test_stop_then_reset(arm):
 
 def test_cli_run_on_the_simulator(sim, tmp_path):
     f = tmp_path / "square.gcode"
-    f.write_text("M17\nG0 X250 Y-50\nG0 X250 Y50\nG0 X200 Y50 TRR\nG0 A0 B0 C0 D0\n")
+    f.write_text("M17\nG0 X250 Y-50\nG1 X250 Y50 F3000\nG1 X200 Y50\nG0 A0 B0 C0 D0\n")
     r = subprocess.run([sys.executable, "-m", "redarm", "run", sim.usb, str(f), "--json", "--timeout", "10"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     doc = json.loads(r.stdout)
     assert doc["ok"] and doc["acked"] == 5
+    with client.connect(sim.usb, timeout_s=10) as arm:
+        assert arm.pose().joints_deg == pytest.approx((0, 0, 0, 0), abs=0.5)
