@@ -13,7 +13,7 @@ from .transport import Closed
 
 FALLBACK_WINDOW = 2      # lines in flight when the kernel reports no free slots
 MAX_WINDOW = 16
-DEFAULT_RX_BYTES = 128   # half the kernel's 256-byte receive ring, unless the table says otherwise
+DEFAULT_RX_BYTES = 192   # three quarters of the kernel's 256-byte receive ring, unless the table says otherwise
 QUIET_S = 0.25           # after a resend request: how long silence means the rest was lost
 POLL_S = (0.02, 0.2)     # queue full and nothing in flight: `?` from this often, backing off to this
 BARRIER_FLAGS = {"waits", "sync"}  # the reply comes when the action ends: alone in flight
