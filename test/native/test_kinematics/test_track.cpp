@@ -112,6 +112,33 @@ TEST(Track, OutwardToTheEdgeOfReach) {
   }
 }
 
+TEST(Track, TheCacheOnlySpeedsUp) {
+  // The same step from the same configuration, once with the cache holding it (the previous
+  // result) and once after the cache was taken by another configuration: the same answer.
+  const ArmModel& arm = default_arm();
+  Rng rng(31);
+  for (int i = 0; i < 500; ++i) {
+    const Joints start = random_joints(arm, &rng);
+    const Pose p = forward(arm, start);
+    const IkResult first = solve_track(arm, at(p.x_mm + 0.5f, p.y_mm), start);
+    if (first.status != IkStatus::Ok) continue;
+    const IkRequest next = at(p.x_mm + 1.0f, p.y_mm + 0.3f);
+    const IkResult warm = solve_track(arm, next, first.q);
+    (void)solve_track(arm, at(150, 150), random_joints(arm, &rng));  // the cache moves on
+    const IkResult cold = solve_track(arm, next, first.q);
+    // Equal up to float rounding, which near the stretched arm (theta2 -> 0) is amplified in
+    // the angles (by 1 / sin theta2), not in the position.
+    ASSERT_EQ(warm.status, cold.status);
+    for (int k = 0; k < 4; ++k) ASSERT_NEAR(warm.q.rad[k], cold.q.rad[k], 2e-4f) << i;
+    ASSERT_LT(xy_error_mm(arm, warm.q, forward(arm, cold.q).x_mm, forward(arm, cold.q).y_mm), 1e-3f);
+    const IkResult n_warm = solve_nearest(arm, next, warm.q);
+    (void)solve_nearest(arm, at(150, 150), random_joints(arm, &rng));
+    const IkResult n_cold = solve_nearest(arm, next, warm.q);
+    ASSERT_EQ(n_warm.status, n_cold.status);
+    for (int k = 0; k < 4; ++k) ASSERT_NEAR(n_warm.q.rad[k], n_cold.q.rad[k], 2e-4f) << i;
+  }
+}
+
 TEST(Track, BadInputAndUnreachable) {
   const ArmModel& arm = default_arm();
   const Joints cur = {{0.1f, 0.2f, 0.3f, 0.4f}};
