@@ -75,6 +75,19 @@ int main() {
     const IkRequest req = {tx[k] + 1.0f, ty[k], false, 0.0f, kAllTypes};
     g_sink = solve_nearest(arm, req, qs[k]).q.rad[0];
   });
+  // Lines of 1 mm steps, each from the previous result (the kernel's interpolation).
+  Joints line_q[kTargets];
+  for (int i = 0; i < kTargets; ++i) line_q[i] = qs[i];
+  int line_k[kTargets] = {0};
+  const double track = best_of(10, 5000, [&](int i) {
+    const int k = i & (kTargets - 1);
+    const float d = 1.0f + (float)(line_k[k]++ % 40);  // 40 steps, then start again
+    if (d == 1.0f) line_q[k] = qs[k];
+    const IkRequest req = {tx[k] + 0.6f * d, ty[k] + 0.8f * d, false, 0.0f, kAllTypes};
+    const IkResult r = solve_track(arm, req, line_q[k]);
+    if (r.status == IkStatus::Ok) line_q[k] = r.q;
+    g_sink = r.q.rad[0];
+  });
   // A far target from an unrelated configuration: the global path.
   const double near_far = best_of(10, 2000, [&](int i) {
     const int k = i & (kTargets - 1);
@@ -88,5 +101,6 @@ int main() {
   printf("  feasible_psi (closed-form intervals)        %8.2f us\n", iv * 1e6);
   printf("  solve_nearest, 1 mm step (fast path)        %8.2f us\n", near_fast * 1e6);
   printf("  solve_nearest, far target (global search)   %8.2f us\n", near_far * 1e6);
+  printf("  solve_track, lines of 1 mm steps            %8.2f us\n", track * 1e6);
   return 0;
 }
