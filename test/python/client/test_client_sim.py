@@ -69,26 +69,41 @@ def test_cartesian_move_and_unreachable_target(arm):
     assert arm.pose().x == pytest.approx(250, abs=0.5)  # nothing moved
 
 
-def test_stream_with_corrupted_lines_runs_each_once(arm):
+def _damage(mode, data):
+    """What a bad cable does to one line on its way in."""
+    i = len(data) // 2
+    if mode == "flip":
+        return data[:i] + bytes([data[i] ^ 0x01]) + data[i + 1:]
+    if mode == "drop":
+        return data[:i] + data[i + 1:]
+    if mode == "noise":
+        return data[:i] + b"\xff" + data[i + 1:]
+    return data[:-1]  # glue: the newline lost, the line runs into the next
+
+
+@pytest.mark.parametrize("mode", ["flip", "drop", "noise", "glue"])
+def test_damaged_lines_run_exactly_once(arm, mode):
+    """Relative moves (G91): a line lost or run twice would show in the final angles."""
     arm.motors_on()
-    lines = [f"G0 A{(i % 9) - 4} B{(i % 5) * 3} C{-(i % 7)} D0" for i in range(60)]
+    arm.move_joints(a=0, b=0, c=0, d=0, wait=True)
+    lines = ["G91"] + ["G0 A1 B-1"] * 30 + ["G90"]
     wire = arm.link.transport
     real_write = wire.write
     count = [0]
 
-    def corrupting_write(data):
+    def damaging_write(data):
         count[0] += 1
-        if count[0] % 7 == 0 and data.startswith(b"N") and len(data) > 8:
-            data = data[:5] + bytes([data[5] ^ 0x01]) + data[6:]  # one flipped bit on the way in
+        if count[0] % 6 == 0 and data.startswith(b"N") and len(data) > 8:
+            data = _damage(mode, data)
         real_write(data)
-    wire.write = corrupting_write
+    wire.write = damaging_write
     try:
         result = arm.stream(lines)
     finally:
         wire.write = real_write
-    assert result.acked == 60 and result.resends >= 1
+    assert result.acked == len(lines) and result.resends >= 1
     arm.wait()
-    assert arm.pose().joints_deg == pytest.approx((59 % 9 - 4, (59 % 5) * 3, -(59 % 7), 0), abs=0.5)
+    assert arm.pose().joints_deg == pytest.approx((30, -30, 0, 0), abs=0.01)
 
 
 def test_stop_then_reset(arm):
