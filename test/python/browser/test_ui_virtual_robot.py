@@ -145,3 +145,33 @@ def test_stop_ends_motion_on_the_virtual_robot(robot, driver):
     shot(driver, "sim-stopped")
     el(driver, "clear").click()
     wait_until(lambda: el(driver, "state").text == "holding", 5, "M999 back to holding")
+
+
+def test_cartesian_target_with_a_chosen_type(robot, driver):
+    import numpy as np
+    from selenium.webdriver.support.ui import Select
+
+    from redarm.kinematics import fk
+
+    info, br, trace = robot
+    driver.find_element(By.CSS_SELECTOR, '[data-tab="move"]').click()
+    wait_until(lambda: el(driver, "state").text == "holding", 5, "holding")
+    el(driver, "feed").clear()
+    for id_, v in (("cx", "220"), ("cy", "80")):
+        el(driver, id_).clear()
+        el(driver, id_).send_keys(v)
+    Select(el(driver, "ctype")).select_by_visible_text("LL")
+    assert "LL" in el(driver, "cnote").text, "the UI's own IK previews an LL solution"
+    el(driver, "cgo").click()
+    sent = wait_until(lambda: [e.get_attribute("textContent") for e in driver.find_elements(By.CSS_SELECTOR, "#log .tx")
+                               if "X220" in e.get_attribute("textContent")], 5, "the Cartesian line")
+    assert sent[-1].startswith("G0 X220 Y80") and "TLL" in sent[-1], sent[-1]
+
+    def arrived():
+        q = joints_deg(trace)
+        x, y = fk(np.radians(q))[:2]
+        return q[1] < 0 and q[2] < 0 and abs(x - 220) < 3 and abs(y - 80) < 3 and q
+    q = wait_until(arrived, 20, "the servos at (220, 80) in an LL configuration")
+    wait_until(lambda: "LL" in el(driver, "readout").text, 3, "the readout shows the type")
+    shot(driver, "sim-cartesian-LL")
+    assert all(-90 <= v <= 90 for v in q)
