@@ -17,7 +17,7 @@ from redarm.bridge import serial_link
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 
-def wait_for(pred, timeout=3.0):
+def wait_for(pred, timeout=10.0):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if pred():
@@ -79,17 +79,27 @@ def test_binary_frame_rejected(bridge, mega):
 
 def test_oversized_frame_closes_with_1009_and_bridge_stays_up(bridge, mega):
     ws = connect(bridge.ws_url)
-    ws.recv(timeout=3)
+    ws.recv(timeout=10)
     ws.send("G0 " + "9" * 10000)
     with pytest.raises(ConnectionClosed) as info:
         while True:
-            ws.recv(timeout=3)
+            ws.recv(timeout=10)
     assert info.value.rcvd.code == 1009
     assert not any("999" in l for l in mega.received)
     still_serves(bridge.ws_url, mega)
 
 
-def test_flood_is_rate_limited_then_closed_and_only_whole_lines_arrive(bridge, mega):
+def test_flood_is_rate_limited_then_closed_and_only_whole_lines_arrive(mega):
+    # a slow refill, so that even a sender slowed by a loaded machine floods it: 100 rejected
+    # frames in a row need only 100 frames/s from this test
+    bridge = make_bridge(mega.path, bucket=20, refill_per_s=1, rejects_to_close=100)
+    try:
+        _flood(bridge, mega)
+    finally:
+        bridge.stop()
+
+
+def _flood(bridge, mega):
     c = WsClient(bridge.ws_url)
     sent = [f"G4 P{i}" for i in range(600)]
     for s in sent:
@@ -109,7 +119,7 @@ def test_flood_is_rate_limited_then_closed_and_only_whole_lines_arrive(bridge, m
     assert set(errors) <= {"flood", "queue_full"}
     assert any(m["type"] == "bye" and m["code"] == "flood" for m in c.controls)
     time.sleep(0.3)
-    assert 40 <= len(mega.received) < 600
+    assert 20 <= len(mega.received) < 600
     assert all(line in sent for line in mega.received), "every line the Mega got is one whole line sent"
     assert len(set(mega.received)) == len(mega.received)
     still_serves(bridge.ws_url, mega)
@@ -184,7 +194,7 @@ def test_silent_mega_is_reported(monkeypatch):
     b = make_bridge(m.path)
     try:
         c = WsClient(b.ws_url)
-        msg = c.expect_control("mega", timeout=3)
+        msg = c.expect_control("mega", timeout=10)
         assert msg["state"] == "silent"
         c.send("M115")  # still forwarded: the Mega may only be slow
         c.expect_control("tx", line="M115")
@@ -199,8 +209,9 @@ def test_babbling_mega_is_reported_and_escaped():
     b = make_bridge(m.path)
     try:
         c = WsClient(b.ws_url)
-        assert c.expect_control("mega", timeout=3)["state"] == "noisy" if c.hello["mega"] != "noisy" else True
-        c.expect_control("warn", code="mega_line_cut", timeout=3)
+        if c.hello["mega"] != "noisy":  # the noise may have been seen before this client came
+            assert c.expect_control("mega", state="noisy", timeout=10)
+        c.expect_control("warn", code="mega_line_cut", timeout=10)
         seq, line = c.expect_line(lambda l: "\\x" in l)
         assert all(" " <= ch <= "~" for ch in line) and len(line) <= 256 * 4
         c.close()
@@ -217,7 +228,7 @@ def test_absent_mega_refuses_lines_and_recovers_on_a_new_port():
     try:
         c = WsClient(b.ws_url)
         m.close()
-        assert c.expect_control("mega", state="absent", timeout=3)
+        assert c.expect_control("mega", state="absent", timeout=10)
         c.send("M115")
         assert c.expect_control("error")["code"] == "mega_absent"
         c.send("!")

@@ -8,7 +8,7 @@ from wsclient import WsClient
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 
-def wait_for(pred, timeout=3.0):
+def wait_for(pred, timeout=10.0):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if pred():
@@ -98,10 +98,10 @@ def test_client_cap_closes_with_1013(mega):
         a, b = WsClient(br.ws_url), WsClient(br.ws_url)
         from websockets.sync.client import connect
         ws = connect(br.ws_url)
-        msg = ws.recv(timeout=3)
+        msg = ws.recv(timeout=10)
         assert '"bye"' in msg and '"full"' in msg
         try:
-            ws.recv(timeout=3)
+            ws.recv(timeout=10)
             raise AssertionError("expected a close")
         except ConnectionClosed as exc:
             assert exc.rcvd.code == 1013
@@ -138,7 +138,7 @@ def test_app_ping_and_idle_eviction(mega):
     from websockets.exceptions import ConnectionClosed
     from websockets.sync.client import connect
 
-    br = make_bridge(mega.path, ping_ms=200, timeout_ms=800)
+    br = make_bridge(mega.path, ping_ms=300, timeout_ms=1500)
     try:
         good = WsClient(br.ws_url)
         good.control(type="ping", id="x1")
@@ -147,7 +147,7 @@ def test_app_ping_and_idle_eviction(mega):
         mute = connect(br.ws_url)  # reads but never answers anything
         codes = []
         t0 = time.monotonic()
-        while not codes and time.monotonic() - t0 < 3:
+        while not codes and time.monotonic() - t0 < 8:
             try:
                 mute.recv(timeout=0.05)
             except TimeoutError:

@@ -6,7 +6,7 @@ from websockets.sync.client import connect
 
 
 class WsClient:
-    def __init__(self, url: str, timeout: float = 5.0):
+    def __init__(self, url: str, timeout: float = 10.0):
         self.ws = connect(url, open_timeout=timeout, close_timeout=2)  # noqa: closed in close()
         self.lines = []  # (seq, line)
         self.controls = []
@@ -25,7 +25,7 @@ class WsClient:
         self.lines.append((int(seq), line))
         return (int(seq), line)
 
-    def expect(self, pred, timeout: float = 5.0):
+    def expect(self, pred, timeout: float = 10.0):
         """Read until pred(item) holds for a control dict or a (seq, line) tuple; returns it."""
         end = time.monotonic() + timeout
         while True:
@@ -36,11 +36,11 @@ class WsClient:
             if pred(item):
                 return item
 
-    def expect_control(self, type_, timeout=5.0, **fields):
+    def expect_control(self, type_, timeout=10.0, **fields):
         return self.expect(lambda m: isinstance(m, dict) and m.get("type") == type_
                            and all(m.get(k) == v for k, v in fields.items()), timeout)
 
-    def expect_line(self, pred, timeout=5.0):
+    def expect_line(self, pred, timeout=10.0):
         return self.expect(lambda m: isinstance(m, tuple) and pred(m[1]), timeout)
 
     def send(self, frame):

@@ -59,8 +59,13 @@ def shot(drv, name: str) -> Path:
     return path
 
 
+# waits return as soon as their condition holds; the slack only matters on a machine so
+# loaded (8 developers on 2 cores) that the browser runs several times slower than usual
+SLACK = float(os.environ.get("REDARM_TEST_SLACK", "3"))
+
+
 def wait_until(pred, timeout=5.0, what="condition"):
-    end = time.monotonic() + timeout
+    end = time.monotonic() + timeout * SLACK
     last = None
     while time.monotonic() < end:
         try:
