@@ -58,7 +58,7 @@ void golden(const SelectCtx& ctx, float a, float b, Elbow e, TypeMask types, Bes
   const float g = 0.381966f;
   float x1 = a + g * (b - a), x2 = b - g * (b - a);
   float f1 = eval_psi(ctx, x1, e, types, best, false), f2 = eval_psi(ctx, x2, e, types, best, false);
-  for (int it = 0; it < 24 && b - a > 2e-6f; ++it) {
+  for (int it = 0; it < 20 && b - a > 1e-5f; ++it) {
     if (f1 < f2) {
       b = x2, x2 = x1, f2 = f1;
       x1 = a + g * (b - a);
