@@ -127,7 +127,7 @@ struct IkResult {
 //    searched (grid, then golden section about the best local minima), pruned by the same
 //    bound. Large moves, infeasible or disallowed current elbows or types end here.
 // Cost on the ATmega2560 (make bench-kin-avr): path 1 about 35,000 cycles, the global path
-// 1.5 to 6 million; for interpolated lines use solve_track (about 16,000).
+// 1.3 to 5.4 million; for interpolated lines use solve_track (about 16,000).
 // theta4: phi - psi when phi is asked for, else kept at its current value (clamped into its
 // limits). Without phi, (x, y) is the wrist (joint 4), as in solve_sampled.
 // On failure q is `current` unchanged (theta4 clamped) and status says why.
