@@ -24,8 +24,6 @@ pytestmark = pytest.mark.skipif(not simproc.HARNESS.exists(),
 def sim():
     if not ELF.exists():
         pytest.fail(f"{ELF} missing: run `make firmware` (make test does)")
-    if b"FIRMWARE_NAME:redarm" not in ELF.read_bytes():
-        pytest.skip(f"{ELF.name} is not the redarm kernel yet (the placeholder firmware)")
     log = open(os.devnull, "w")
     s = simproc.SimProcess(elf=ELF, fast=True, stderr=log)
     yield s
@@ -108,9 +106,11 @@ def test_stop_then_reset(arm):
 
 def test_cli_run_on_the_simulator(sim, tmp_path):
     f = tmp_path / "square.gcode"
-    f.write_text("M17\nG0 X250 Y-50\nG0 X250 Y50\nG0 X200 Y50 TRR\nG0 A0 B0 C0 D0\n")
+    f.write_text("M17\nG0 X250 Y-50\nG1 X250 Y50 F3000\nG1 X200 Y50\nG0 A0 B0 C0 D0\n")
     r = subprocess.run([sys.executable, "-m", "redarm", "run", sim.usb, str(f), "--json", "--timeout", "10"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     doc = json.loads(r.stdout)
     assert doc["ok"] and doc["acked"] == 5
+    with client.connect(sim.usb, timeout_s=10) as arm:
+        assert arm.pose().joints_deg == pytest.approx((0, 0, 0, 0), abs=0.5)
