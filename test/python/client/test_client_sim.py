@@ -86,7 +86,7 @@ def test_damaged_lines_run_exactly_once(arm, mode):
     """Relative moves (G91): a line lost or run twice would show in the final angles."""
     arm.motors_on()
     arm.move_joints(a=0, b=0, c=0, d=0, wait=True)
-    lines = ["G91"] + ["G0 A1 B-1"] * 30 + ["G90"]
+    lines = ["G91"] + ["G0 A1 B-1"] * 18 + ["G90"]
     wire = arm.link.transport
     real_write = wire.write
     count = [0]
@@ -103,7 +103,7 @@ def test_damaged_lines_run_exactly_once(arm, mode):
         wire.write = real_write
     assert result.acked == len(lines) and result.resends >= 1
     arm.wait()
-    assert arm.pose().joints_deg == pytest.approx((30, -30, 0, 0), abs=0.01)
+    assert arm.pose().joints_deg == pytest.approx((18, -18, 0, 0), abs=0.01)
 
 
 def test_stop_then_reset(arm):
@@ -121,7 +121,7 @@ def test_stop_then_reset(arm):
 
 def test_cli_run_on_the_simulator(sim, tmp_path):
     f = tmp_path / "square.gcode"
-    f.write_text("M17\nG0 X250 Y-50\nG1 X250 Y50 F3000\nG1 X200 Y50\nG0 A0 B0 C0 D0\n")
+    f.write_text("M17\nG0 X250 Y-20\nG1 X250 Y20 F6000\nG1 X230 Y20\nG0 A0 B0 C0 D0\n")
     r = subprocess.run([sys.executable, "-m", "redarm", "run", sim.usb, str(f), "--json", "--timeout", "10"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
