@@ -48,6 +48,22 @@ def test_input_paced_at_baud_rate_and_nothing_dropped(probe):
     assert FRAME_CYCLES * 0.999 <= per_byte < FRAME_CYCLES * 1.10, per_byte
 
 
+def test_slow_reader_loses_no_output(probe):
+    """16 KB of replies (4 pty buffers) while the client reads nothing: all there when it reads."""
+    usb = Port(probe.usb)
+    usb.drain()
+    lines = [f"spew {i:04d} 0123456789abcdefghijklmnopqrstu" for i in range(400)]
+    usb.send("spew 400")
+    total = sum(len(l) + 1 for l in lines)
+    deadline = time.monotonic() + 60
+    while probe.control("stats")["usb_tx"] < total and time.monotonic() < deadline:
+        time.sleep(0.1)  # the MCU writes it all while we read nothing
+    got = usb.read_until(lambda l: l == lines[-1], timeout_s=30)
+    assert got is not None
+    assert [l for l in got if l.startswith("spew")] == lines
+    assert probe.control("stats")["usb_tx_dropped"] == 0
+
+
 def test_leds_and_heartbeat(probe):
     usb = Port(probe.usb)
     usb.send("led 5")

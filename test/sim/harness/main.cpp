@@ -57,7 +57,8 @@ void stats_json(char* out, int len) {
            "{\"ok\":true,\"t_s\":%.7f,\"cycles\":%llu,\"wall_s\":%.3f,\"speed\":%.3f,"
            "\"cpu_s\":%.3f,\"speed_cpu\":%.3f,"
            "\"idle_fraction\":%.4f,\"resets\":%llu,\"min_sp\":%u,\"usb_rx\":%llu,\"usb_tx\":%llu,"
-           "\"wifi_rx\":%llu,\"wifi_tx\":%llu,\"bus_rx\":%llu,\"bus_tx\":%llu,\"state\":%d}",
+           "\"wifi_rx\":%llu,\"wifi_tx\":%llu,\"bus_rx\":%llu,\"bus_tx\":%llu,\"state\":%d,"
+           "\"usb_tx_dropped\":%llu,\"wifi_tx_dropped\":%llu}",
            sim, (unsigned long long)g_sim.avr->cycle, wall, wall > 0 ? sim / wall : 0, cpu,
            cpu > 0 ? sim / cpu : 0,
            g_sim.avr->cycle ? (double)g_sim.idle_cycles / g_sim.avr->cycle : 0,
@@ -65,7 +66,8 @@ void stats_json(char* out, int len) {
            (unsigned long long)g_sim.usb.rx_bytes, (unsigned long long)g_sim.usb.tx_bytes,
            (unsigned long long)g_sim.wifi.rx_bytes, (unsigned long long)g_sim.wifi.tx_bytes,
            (unsigned long long)g_sim.bus.rx_bytes, (unsigned long long)g_sim.bus.tx_bytes,
-           g_sim.avr->state);
+           g_sim.avr->state, (unsigned long long)g_sim.usb.tx_dropped,
+           (unsigned long long)g_sim.wifi.tx_dropped);
 }
 
 static void on_reset(avr_t* avr) {

@@ -24,8 +24,11 @@ struct UartPort {
   uint64_t next_rx_cycle = 0;
   bool xoff = true;  // simavr's input FIFO full (or receiver not yet enabled)
   uint64_t rx_bytes = 0, tx_bytes = 0, tx_dropped = 0;
-  uint8_t tx_buf[4096];  // MCU -> host bytes not yet written to the pty
-  uint32_t tx_len = 0;
+  // MCU -> host bytes not yet taken by the pty: a ring of 1 MB, so a slow reader loses nothing
+  // (if nobody reads at all, the oldest bytes go first)
+  static constexpr uint32_t kTxRing = 1u << 20;
+  uint8_t* tx_ring = nullptr;
+  uint32_t tx_head = 0, tx_tail = 0;
   avr_irq_t* irq_input = nullptr;
 };
 

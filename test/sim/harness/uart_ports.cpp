@@ -48,8 +48,12 @@ static void on_output(struct avr_irq_t*, uint32_t value, void* param) {
     bus_on_tx(g_sim, byte);
     return;
   }
-  if (p.tx_len < sizeof(p.tx_buf)) p.tx_buf[p.tx_len++] = byte;
-  else p.tx_dropped++;  // nobody is reading the pty: keep the newest output, not the oldest
+  if (!p.tx_ring) return;
+  if (p.tx_head - p.tx_tail == UartPort::kTxRing) {
+    p.tx_tail++;  // nobody is reading the pty: keep the newest output, not the oldest
+    if (p.tx_dropped++ == 0) log_line("%s pty: nobody reads it, dropping its oldest output", p.label);
+  }
+  p.tx_ring[p.tx_head++ % UartPort::kTxRing] = byte;
 }
 
 static void on_xoff(struct avr_irq_t*, uint32_t value, void* param) {
@@ -73,6 +77,7 @@ bool uart_setup(Sim& s, UartPort& p, bool with_pty, char* err, int errlen) {
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ(p.name), UART_IRQ_OUT_XON),
                           on_xon, &p);
   if (!with_pty) return true;
+  p.tx_ring = (uint8_t*)malloc(UartPort::kTxRing);
   if (openpty(&p.master_fd, &p.slave_fd, p.pty_path, nullptr, nullptr) != 0) {
     snprintf(err, errlen, "openpty for %s failed: %s", p.label, strerror(errno));
     return false;
@@ -126,12 +131,13 @@ void uart_host_io(Sim& s, UartPort& p) {
     ssize_t n = read(p.master_fd, buf, space);
     for (ssize_t i = 0; i < n; i++) ring_push(p, buf[i]);
   }
-  if (p.tx_len > 0) {
-    ssize_t n = write(p.master_fd, p.tx_buf, p.tx_len);
-    if (n > 0) {
-      memmove(p.tx_buf, p.tx_buf + n, p.tx_len - n);
-      p.tx_len -= (uint32_t)n;
-    }
+  while (p.tx_head != p.tx_tail) {
+    uint32_t at = p.tx_tail % UartPort::kTxRing;
+    uint32_t run = p.tx_head - p.tx_tail;
+    if (run > UartPort::kTxRing - at) run = UartPort::kTxRing - at;  // up to the ring's end
+    ssize_t n = write(p.master_fd, p.tx_ring + at, run);
+    if (n <= 0) break;  // the pty is full: the rest waits for the reader
+    p.tx_tail += (uint32_t)n;
   }
 }
 
