@@ -62,14 +62,20 @@ struct PortState {
 };
 PortState ports[board::kCommandPorts];
 
+// Linear search reading only the code from flash; the row is copied once found. The last
+// row found is kept: the parser asks for its type letters, then the dispatcher for the row.
+CmdDef last_found;
 bool find(char letter, uint16_t number, CmdDef* out) {
+  if (last_found.fn && last_found.letter == letter && last_found.number == number) {
+    *out = last_found;
+    return true;
+  }
   for (uint8_t i = 0; i < kTableSize; ++i) {
-    CmdDef d;
-    ra_memcpy_pgm(&d, &kTable[i], sizeof(d));
-    if (d.letter == letter && d.number == number) {
-      *out = d;
-      return true;
-    }
+    if ((char)ra_pgm_byte(&kTable[i].letter) != letter) continue;
+    if (ra_pgm_word(&kTable[i].number) != number) continue;
+    ra_memcpy_pgm(&last_found, &kTable[i], sizeof(last_found));
+    *out = last_found;
+    return true;
   }
   return false;
 }
