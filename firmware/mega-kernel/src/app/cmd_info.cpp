@@ -112,6 +112,12 @@ Err cmd_M122(Ctx& c) {
   o.pstr(RA_PSTR(" stack_margin:")).u32(board::stack_never_used()).pstr(RA_PSTR(" loop_max_us:")).u32(k.loop_max_us);
   o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1);
   o.pstr(RA_PSTR(" segment_ik_max_us:")).u32(k.exec.take_ik_max_us()).end();
+  uint32_t now = board::millis_now();
+  if (now != k.loop_since_ms) {
+    o.pstr(RA_PSTR("loop passes_per_s:")).u32(k.loop_count * 1000u / (now - k.loop_since_ms)).end();
+  }
+  k.loop_count = 0;
+  k.loop_since_ms = now;
   k.loop_max_us = 0;
   return Err::Ok;
 }

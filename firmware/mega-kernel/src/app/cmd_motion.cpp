@@ -17,7 +17,9 @@ Err move(Ctx& c, bool linear) {
   const Words& w = c.w;
   if (w.has('F') && !(w.get('F') > 0.0f && w.get('F') <= 1.0e6f)) return Err::bad_value;
   const motion::PlanPose& base = k.planner.pose();
-  kin::Pose tool = k.planner.tool();
+  // FK costs about a millisecond on the AVR: only when a relative Cartesian word needs it.
+  kin::Pose tool = {0, 0, 0, 0};
+  if (k.relative && (w.has('X') || w.has('Y') || w.has('R'))) tool = k.planner.tool();
   motion::MoveRequest m = {};
   m.linear = linear;
   m.port = c.port;

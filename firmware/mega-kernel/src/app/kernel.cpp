@@ -43,10 +43,17 @@ void take_faults() {
   }
 }
 
+// Pulses follow the executed pose; recomputed only when it (or the motors' state) changed.
 void apply_pwm() {
+  static float last_z = -1e9f, last_g = -1e9f;
+  static bool last_on = false;
   Kernel& k = the_kernel;
-  const settings::Settings& s = settings::current();
   const motion::PlanPose& p = k.exec.now();
+  if (p.z_mm == last_z && p.grip_pct == last_g && k.torque_on == last_on) return;
+  last_z = p.z_mm;
+  last_g = p.grip_pct;
+  last_on = k.torque_on;
+  const settings::Settings& s = settings::current();
   board::pwm_set_us(board::kPwmZ, k.torque_on ? motion::z_to_us(s, p.z_mm) : 0);
   board::pwm_set_us(board::kPwmGripper, k.torque_on ? motion::grip_to_us(s, p.grip_pct) : 0);
 }
@@ -185,6 +192,7 @@ void step() {
   }
   uint32_t dt = board::micros_now() - t0;
   if (dt > k.loop_max_us) k.loop_max_us = dt;
+  ++k.loop_count;
 }
 
 }  // namespace app

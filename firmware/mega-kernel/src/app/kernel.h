@@ -38,6 +38,8 @@ struct Kernel {
   uint8_t fault_joint;
   motion::PlanPose check_saved;  // planned pose when check mode was entered
   uint32_t loop_max_us;  // longest loop pass since the last M122
+  uint32_t loop_count;   // passes since the last M122
+  uint32_t loop_since_ms;
 };
 
 Kernel& kernel();
