@@ -1,6 +1,7 @@
 """One session with the kernel: the line queue from the reader thread, events kept apart from
 replies, numbering state, the connect handshake, real-time bytes and status requests."""
 import queue
+import sys
 import threading
 import time
 
@@ -19,7 +20,7 @@ class Link:
     arrives while no command is waiting (`Data`, stray `Reply`), from the reader thread."""
 
     def __init__(self, transport, table, numbered=True, timeout_s=DEFAULT_TIMEOUT_S,
-                 wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S):
+                 wait_timeout_s=DEFAULT_WAIT_TIMEOUT_S, raw_listeners=None):
         self.transport = transport
         self.table = table
         self.numbered = numbered
@@ -30,7 +31,7 @@ class Link:
         self.acked_since_sync = 0
         self.need_sync = False
         self.listeners = []
-        self.raw_listeners = []  # fn(direction "rx"/"tx", text): a wire log
+        self.raw_listeners = list(raw_listeners or [])  # fn(direction "rx"/"tx", text): a wire log
         self.events = queue.Queue(maxsize=1000)  # unsolicited lines for whoever polls
         self.last_status = None
         self.boot_seen = 0
@@ -78,7 +79,11 @@ class Link:
             except (queue.Empty, queue.Full):
                 pass
         for fn in list(self.listeners):
-            fn(item)
+            try:
+                fn(item)
+            except Exception as exc:  # a user's callback must not kill the reader thread
+                print(f"redarm.client: event callback {getattr(fn, '__name__', fn)} raised "
+                      f"{type(exc).__name__}: {exc}", file=sys.stderr)
 
     # -- caller side -------------------------------------------------------------------------
     def write_line(self, text):

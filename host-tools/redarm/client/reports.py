@@ -47,6 +47,12 @@ class Pose:
     def joints_deg(self):
         return (self.a, self.b, self.c, self.d)
 
+    @property
+    def measured_deg(self):
+        """The angles the servos last reported (MA: .. MD:), or None when the kernel has none."""
+        values = tuple(_opt(self.extra, k) for k in ("MA", "MB", "MC", "MD"))
+        return None if None in values else values
+
     @classmethod
     def parse(cls, lines, tokens=None) -> "Pose":
         values = {k: v for k, v in (tokens or {}).items() if k not in ("Q", "N") and v is not None}
@@ -117,3 +123,21 @@ class Info:
             values.update(_pairs(line))
         name = values.get("FIRMWARE_NAME", "")
         return cls(name=name, values=values, lines=list(lines))
+
+
+@dataclass
+class Reach:
+    """The kernel's answer to a reachability query (M2301): can a G0 get there, and how."""
+    reachable: bool
+    types: list = field(default_factory=list)  # the solution types that reach it
+    joints_deg: tuple = None                   # the solution a G0 would take
+    type: str = None
+    error: str = None                          # why not (the error's name), when unreachable
+
+    @classmethod
+    def parse(cls, tokens) -> "Reach":
+        t = dict(tokens)
+        joints = tuple(_opt(t, k) for k in "ABCD")
+        types = [x for x in (t.get("types") or "").split(",") if x and x != "none"]
+        return cls(reachable=t.get("reach", "1") not in ("0", None), types=types,
+                   joints_deg=None if None in joints else joints, type=t.get("type"))

@@ -140,33 +140,70 @@ class PsiSets:
         return out
 
 
-def psi_intervals(xy, arm: ArmModel = None, phi_rad=None) -> PsiSets:
-    """Closed-form feasible psi sets (theta1..theta3 within limits) for targets xy (..., 2)."""
-    arm = arm_or_default(arm)
-    xy = check_xy(xy)
-    shape = xy.shape[:-1]
-    wrist = wrist_target(xy, arm, phi_rad).reshape(-1, 2)
-    n = wrist.shape[0]
-    cands = boundary_psi(wrist, arm)
+def sorted_bounds(cands) -> np.ndarray:
+    """(N, B): candidates (N, M) in [-pi, pi] with -pi and pi added, sorted, near-duplicates
+    dropped, NaN-padded to the widest row."""
+    n = cands.shape[0]
     cands = np.where(np.isfinite(cands), np.clip(cands, -np.pi, np.pi), np.nan)
     ends = np.broadcast_to(np.array([-np.pi, np.pi]), (n, 2))
     bounds = np.sort(np.concatenate([ends, cands], axis=1), axis=1)
     dup = np.diff(bounds, axis=1) <= ARC_EPS_RAD
     bounds[:, 1:][dup] = np.nan
     bounds = np.sort(bounds, axis=1)
-    width = int(np.max(np.sum(np.isfinite(bounds), axis=1)))
-    bounds = bounds[:, :width]
+    width = int(np.max(np.sum(np.isfinite(bounds), axis=1))) if n else 2
+    return bounds[:, :width]
+
+
+def psi_intervals(xy, arm: ArmModel = None, phi_rad=None, extra_bounds=None, reject=None) -> PsiSets:
+    """Closed-form feasible psi sets (theta1..theta3 within limits) for targets xy (..., 2).
+
+    extra_bounds(wrist (N, 2)) -> (N, M) more boundaries and reject(q (..., 4)) -> bool (...)
+    more conditions, e.g. collision events and a collision test (redarm.analysis.service_angle
+    uses them for obstacles): every psi where reject can change must be among the bounds.
+    """
+    arm = arm_or_default(arm)
+    xy = check_xy(xy)
+    shape = xy.shape[:-1]
+    wrist = wrist_target(xy, arm, phi_rad).reshape(-1, 2)
+    blocks = [_psi_block(wrist[i:i + BLOCK], arm, extra_bounds, reject) for i in range(0, len(wrist), BLOCK)]
+    if not blocks:
+        return PsiSets(shape, np.full((0, 2), np.nan), np.full((0, 1, 2), -1, np.int8), np.full((0, 2, 2), -1, np.int8))
+    width = max(b[0].shape[1] for b in blocks)
+
+    def pad(a, fill, target):
+        extra = target - a.shape[1]
+        return a if extra == 0 else np.concatenate([a, np.full((a.shape[0], extra) + a.shape[2:], fill, a.dtype)], 1)
+
+    bounds = np.concatenate([pad(b[0], np.nan, width) for b in blocks])
+    arc_type = np.concatenate([pad(b[1], -1, width - 1) for b in blocks])
+    point_type = np.concatenate([pad(b[2], -1, width) for b in blocks])
+    return PsiSets(shape=shape, bounds=bounds, arc_type=arc_type, point_type=point_type)
+
+
+BLOCK = 2048  # targets per block: keeps the (targets, arcs, elbows, joints) temporaries small
+
+
+def _psi_block(wrist, arm, extra_bounds, reject):
+    n = wrist.shape[0]
+    cands = boundary_psi(wrist, arm)
+    if extra_bounds is not None:
+        cands = np.concatenate([cands, np.asarray(extra_bounds(wrist), dtype=float).reshape(n, -1)], axis=1)
+    bounds = sorted_bounds(cands)
     w = wrist[:, None, :]
 
     mids = 0.5 * (bounds[:, :-1] + bounds[:, 1:])
     arc_ok = np.isfinite(mids)
     q, possible = ik_at(w, np.where(arc_ok, mids, 0.0), arm)
     feasible = possible & _limits_ok(q, arm, LIMIT_SLACK_RAD) & arc_ok[..., None]
+    if reject is not None:
+        feasible &= ~reject(q)
     arc_type = np.where(feasible, classify(q), -1).astype(np.int8)
 
     pt_ok = np.isfinite(bounds)
     qb, possible_b = ik_at(w, np.where(pt_ok, bounds, 0.0), arm, reach_slack=POINT_SLACK)
     feas_b = possible_b & _limits_ok(qb, arm, POINT_SLACK) & pt_ok[..., None]
+    if reject is not None:
+        feas_b &= ~reject(qb)
     # Neighbours wrap around: the arc before -pi is the last one, the arc after +pi the first.
     count = np.sum(pt_ok, axis=1)
     last_arc = np.take_along_axis(arc_type, (count - 2)[:, None, None], axis=1)
@@ -176,4 +213,4 @@ def psi_intervals(xy, arm: ArmModel = None, phi_rad=None) -> PsiSets:
     right[np.arange(n), count - 1] = arc_type[:, 0]
     isolated = feas_b & (left < 0) & (right < 0)
     point_type = np.where(isolated, classify(qb), -1).astype(np.int8)
-    return PsiSets(shape=shape, bounds=bounds, arc_type=arc_type, point_type=point_type)
+    return bounds, arc_type, point_type

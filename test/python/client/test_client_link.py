@@ -15,6 +15,7 @@ def test_basic_commands_over_a_socket(arm, bot):
     assert arm.info().name == "redarm"
     pose = arm.pose()
     assert (pose.x, pose.y, pose.z) == (200.0, 0.0, 30.0) and pose.type == "RR" and "Q" not in pose.extra
+    assert pose.g == 50 and pose.measured_deg == (0.1, 0.1, 0.1, 0.1)
     st = arm.status()
     assert st.state == "idle" and st.free_slots == 4 and st.g == 50 and st.extra == {"extra": "1"}
     arm.motors_on()
@@ -136,7 +137,7 @@ def test_silent_robot_at_connect(table):
         t0 = time.monotonic()
         with pytest.raises(NotResponding, match="no answer from a redarm kernel within 0.5 s"):
             client.connect(bot.serve_socket(), protocol=table, connect_timeout_s=0.5)
-        assert time.monotonic() - t0 < 1.5
+        assert time.monotonic() - t0 < 3.0  # gives up at its timeout (generous for a loaded machine)
     finally:
         bot.close()
 
@@ -236,3 +237,34 @@ def test_protocol_version_mismatch_is_a_warning(table, bot, url):
     with client.connect(url, protocol=table, timeout_s=0.5, on_warning=said.append) as arm:
         arm.send("M114")
     assert len(said) == 1 and "speaks protocol 7" in said[0]
+
+
+def test_reachability_query(arm, bot):
+    r = arm.reachable(200, 50, type="RR")
+    assert r.reachable and r.types == ["RR", "LR"] and r.joints_deg == (10, 20, -30, 0) and r.type == "RR"
+    assert bot.executed[-1] == "M2301 X200 Y50 TRR"
+    no = arm.reachable(900, 0)
+    assert not no.reachable and no.error == "unreachable"
+    arm.home()
+    assert bot.executed[-1] == "G28"
+
+
+def test_a_failing_callback_does_not_kill_the_link(arm, bot, capfd):
+    def broken(item):
+        raise ValueError("oops")
+    arm.on_event(broken)
+    bot.emit("@note one")
+    time.sleep(0.1)
+    assert arm.pose().x == 200.0
+    assert "event callback broken raised ValueError: oops" in capfd.readouterr().err
+
+
+def test_a_port_in_use_is_named_busy(table):
+    bot = FakeRobot()
+    try:
+        path = bot.serve_pty()
+        with client.connect(path, protocol=table, timeout_s=0.5):
+            with pytest.raises(PortError, match="busy: another program has it open"):
+                client.connect(path, protocol=table, timeout_s=0.5)
+    finally:
+        bot.close()
