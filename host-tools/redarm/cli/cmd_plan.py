@@ -117,8 +117,10 @@ def run_trajectory(args) -> int:
         xy = paths.line_points(*paths.parse_floats(args.line, 4, "--line"), args.points)
     else:
         xy = paths.resample(paths.load_points(args.points_file), args.points)
-    if args.samples < 2:
-        raise InputError("--samples must be at least 2")
+    if not 2 <= args.samples <= 1000:
+        raise InputError("--samples must be from 2 to 1000 (the DP holds a samples^2 matrix per point)")
+    if args.points > 100_000:
+        raise InputError("--points must be at most 100000")
     if not math.isfinite(args.stop_s) or args.stop_s < 0:
         raise InputError("--stop-s must be a finite number >= 0")
     from_q = np.radians(paths.parse_floats(args.from_joints, 3, "--from-joints")) if args.from_joints else None

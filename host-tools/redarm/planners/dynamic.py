@@ -87,6 +87,10 @@ class DynamicPlanner:
         for name, v in (("resolution", resolution_mm), ("threshold", threshold_rad)):
             if not (np.isfinite(v) and v > 0):
                 raise InputError(f"{name} must be a finite number > 0")
+        if resolution_mm < 2.0:
+            raise InputError("resolution below 2 mm makes a graph of millions of vertices; use >= 2")
+        if int(samples) != samples or not 2 <= samples <= 360:
+            raise InputError("samples per cell must be an integer from 2 to 360")
         if not (np.isfinite(reaction_time_s) and reaction_time_s >= 0 and np.isfinite(clearance_mm)):
             raise InputError("reaction time and clearance must be finite numbers >= 0")
         t0 = time.perf_counter()

@@ -25,6 +25,9 @@ from ..kinematics import classify, fk
 from .collision import arm_hits, as_squares, link_clearance_mm, motion_free, sweep_bound_mm
 
 
+MAX_JOINT_SAMPLES = 40  # 64,000 configurations; 30 (27,000) is the benchmarked scale
+
+
 @dataclass(frozen=True)
 class P2PParams:
     joint_samples: int = 10
@@ -34,8 +37,9 @@ class P2PParams:
     snap_tol_mm: float = None  # None: the cell side (see StaticGraph.snap)
 
     def check(self):
-        if int(self.joint_samples) != self.joint_samples or self.joint_samples < 2:
-            raise InputError("--joint-samples must be an integer >= 2")
+        if int(self.joint_samples) != self.joint_samples or not 2 <= self.joint_samples <= MAX_JOINT_SAMPLES:
+            raise InputError(f"--joint-samples must be an integer from 2 to {MAX_JOINT_SAMPLES} "
+                             "(the graph grows with its cube times the neighbours within beta)")
         for name in ("alpha_mm", "beta_rad", "cell_mm"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):

@@ -87,7 +87,8 @@ def test_an_obstacle_on_the_arm_makes_it_step_away_or_wait(planner_factory, arm)
     assert step.waiting or not config_collides(step.q, np.array([(elbow[0], elbow[1], 10.0)]), arm)
 
 
-@pytest.mark.parametrize("kwargs", [{"resolution_mm": 0}, {"threshold_rad": float("nan")}, {"reaction_time_s": -1}])
+@pytest.mark.parametrize("kwargs", [{"resolution_mm": 0}, {"resolution_mm": 0.5}, {"samples": 1},
+                                    {"threshold_rad": float("nan")}, {"reaction_time_s": -1}])
 def test_bad_parameters(arm, kwargs):
     with pytest.raises(InputError):
         DynamicPlanner(thesis_trajectory(), arm, **kwargs)

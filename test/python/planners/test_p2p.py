@@ -97,6 +97,7 @@ def test_cli_json_and_exit_codes(cli, tmp_path):
     (["--start", "nan,0", "--goal", "120,10"], "finite"),
     (["--start", "-100,210", "--goal", "120,10", "--obstacle", "1,2,-3"], "side"),
     (["--start", "-100,210", "--goal", "120,10", "--alpha", "0"], "alpha"),
+    (["--start", "-100,210", "--goal", "120,10", "--joint-samples", "500"], "joint-samples"),
     (["--start", "0,0", "--goal", "120,10", "--obstacle", "0,0,1000"], "inside an obstacle"),
 ])
 def test_cli_bad_input_is_one_line(cli, argv, needle):
