@@ -24,8 +24,6 @@ pytestmark = pytest.mark.skipif(not simproc.HARNESS.exists(),
 def sim():
     if not ELF.exists():
         pytest.fail(f"{ELF} missing: run `make firmware` (make test does)")
-    if b"FIRMWARE_NAME:redarm" not in ELF.read_bytes():
-        pytest.skip(f"{ELF.name} is not the redarm kernel yet (the placeholder firmware)")
     log = open(os.devnull, "w")
     s = simproc.SimProcess(elf=ELF, fast=True, stderr=log)
     yield s
@@ -71,26 +69,41 @@ def test_cartesian_move_and_unreachable_target(arm):
     assert arm.pose().x == pytest.approx(250, abs=0.5)  # nothing moved
 
 
-def test_stream_with_corrupted_lines_runs_each_once(arm):
+def _damage(mode, data):
+    """What a bad cable does to one line on its way in."""
+    i = len(data) // 2
+    if mode == "flip":
+        return data[:i] + bytes([data[i] ^ 0x01]) + data[i + 1:]
+    if mode == "drop":
+        return data[:i] + data[i + 1:]
+    if mode == "noise":
+        return data[:i] + b"\xff" + data[i + 1:]
+    return data[:-1]  # glue: the newline lost, the line runs into the next
+
+
+@pytest.mark.parametrize("mode", ["flip", "drop", "noise", "glue"])
+def test_damaged_lines_run_exactly_once(arm, mode):
+    """Relative moves (G91): a line lost or run twice would show in the final angles."""
     arm.motors_on()
-    lines = [f"G0 A{(i % 9) - 4} B{(i % 5) * 3} C{-(i % 7)} D0" for i in range(60)]
+    arm.move_joints(a=0, b=0, c=0, d=0, wait=True)
+    lines = ["G91"] + ["G0 A1 B-1"] * 18 + ["G90"]
     wire = arm.link.transport
     real_write = wire.write
     count = [0]
 
-    def corrupting_write(data):
+    def damaging_write(data):
         count[0] += 1
-        if count[0] % 7 == 0 and data.startswith(b"N") and len(data) > 8:
-            data = data[:5] + bytes([data[5] ^ 0x01]) + data[6:]  # one flipped bit on the way in
+        if count[0] % 6 == 0 and data.startswith(b"N") and len(data) > 8:
+            data = _damage(mode, data)
         real_write(data)
-    wire.write = corrupting_write
+    wire.write = damaging_write
     try:
         result = arm.stream(lines)
     finally:
         wire.write = real_write
-    assert result.acked == 60 and result.resends >= 1
+    assert result.acked == len(lines) and result.resends >= 1
     arm.wait()
-    assert arm.pose().joints_deg == pytest.approx((59 % 9 - 4, (59 % 5) * 3, -(59 % 7), 0), abs=0.5)
+    assert arm.pose().joints_deg == pytest.approx((18, -18, 0, 0), abs=0.01)
 
 
 def test_stop_then_reset(arm):
@@ -108,9 +121,11 @@ def test_stop_then_reset(arm):
 
 def test_cli_run_on_the_simulator(sim, tmp_path):
     f = tmp_path / "square.gcode"
-    f.write_text("M17\nG0 X250 Y-50\nG0 X250 Y50\nG0 X200 Y50 TRR\nG0 A0 B0 C0 D0\n")
+    f.write_text("M17\nG0 X250 Y-20\nG1 X250 Y20 F6000\nG1 X230 Y20\nG0 A0 B0 C0 D0\n")
     r = subprocess.run([sys.executable, "-m", "redarm", "run", sim.usb, str(f), "--json", "--timeout", "10"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     doc = json.loads(r.stdout)
     assert doc["ok"] and doc["acked"] == 5
+    with client.connect(sim.usb, timeout_s=10) as arm:
+        assert arm.pose().joints_deg == pytest.approx((0, 0, 0, 0), abs=0.5)
