@@ -2,6 +2,7 @@
 #include "settings/sequences.h"
 
 #include "board/eeprom.h"
+#include "board/system.h"
 #include "kinematics/kinematics.h"
 #include "motion/ft90m.h"
 #include "settings/settings.h"
@@ -121,6 +122,7 @@ void clear(uint8_t s) {
     if (!decode(raw, &which, &p) || which == s) continue;
     if (out != in) board::eeprom_update(kPointsAddr + out * kPointBytes, raw, kPointBytes);
     ++out;
+    board::watchdog_kick();  // a full compaction rewrites up to 4 KB: about 13 s
   }
   header.count = out;
   write_header();
