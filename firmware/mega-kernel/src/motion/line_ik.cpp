@@ -1,19 +1,59 @@
-// Line steps over the kinematics library's tracking solve, with the kernel's theta4 rule.
+// Held-psi line IK: wrist point from psi, then the law of cosines for the l1/l2 pair.
 #include "motion/line_ik.h"
+
+#include <math.h>
 
 #include "motion/planner.h"
 
 namespace redarm {
 namespace motion {
 
+bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
+             kin::SolutionType type, kin::Joints* out) {
+  const kin::ArmModel& arm = kin::default_arm();
+  const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2], l4 = arm.link_mm[3];
+  // End of link 3 (l4 turns with phi), then joint 3's position.
+  float px = x_mm - l4 * cosf(phi_rad), py = y_mm - l4 * sinf(phi_rad);
+  float wx = px - l3 * cosf(psi_rad), wy = py - l3 * sinf(psi_rad);
+  float c2 = (wx * wx + wy * wy - l1 * l1 - l2 * l2) / (2.0f * l1 * l2);
+  if (!(c2 >= -1.0f && c2 <= 1.0f)) return false;
+  bool elbow_r = type == kin::SolutionType::RR || type == kin::SolutionType::RL;
+  float t2 = acosf(c2);
+  if (!elbow_r) t2 = -t2;
+  float t1 = atan2f(wy, wx) - atan2f(l2 * sinf(t2), l1 + l2 * cosf(t2));
+  const float kPi = 3.14159265f;
+  while (t1 > kPi) t1 -= 2 * kPi;
+  while (t1 <= -kPi) t1 += 2 * kPi;
+  float t3 = psi_rad - t1 - t2;
+  while (t3 > kPi) t3 -= 2 * kPi;
+  while (t3 <= -kPi) t3 += 2 * kPi;
+  kin::Joints q = {{t1, t2, t3, 0.0f}};
+  q.rad[3] = has_phi ? phi_rad - psi_rad : 0.0f;
+  while (q.rad[3] > kPi) q.rad[3] -= 2 * kPi;
+  while (q.rad[3] <= -kPi) q.rad[3] += 2 * kPi;
+  if (!has_phi) q.rad[3] = wrist_for_phi(phi_rad, q);
+  if (!kin::within_limits(arm, q) || kin::classify(q) != type) return false;
+  *out = q;
+  return true;
+}
+
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out) {
+  float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
+  if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+  // Near a limit the held psi fails first: let it slide by the least that works (1..16 deg
+  // either way) before the full selector, which is much slower on the AVR.
+  const float kDeg = 3.14159265f / 180.0f;
+  for (float d = 1.0f; d <= 16.0f; d *= 2.0f) {
+    if (line_ik(x_mm, y_mm, psi + d * kDeg, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+    if (line_ik(x_mm, y_mm, psi - d * kDeg, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+  }
   kin::IkRequest req = {x_mm, y_mm, has_phi, phi_rad, kin::type_bit(type)};
-  kin::IkResult r = kin::solve_track(kin::default_arm(), req, prev);
+  kin::IkResult r = kin::solve_nearest(kin::default_arm(), req, prev);
   if (r.status != kin::IkStatus::Ok) return r.status;
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
-  return kin::classify(*out) == type ? kin::IkStatus::Ok : kin::IkStatus::NoSolutionOfType;
+  return kin::IkStatus::Ok;
 }
 
 }  // namespace motion

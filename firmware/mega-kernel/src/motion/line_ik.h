@@ -1,7 +1,8 @@
-// IK along a line: each interpolated point continues from the previous solution with the
-// orientation psi of link 3 held (kin::solve_track: about 16,000 cycles on the AVR, so a line
-// gets new servo targets every 11.2 ms), sliding along a joint limit when one is reached,
-// and the nearest solution of the line's type when that is not enough.
+// IK along a line: hold the orientation psi of link 3 from one point to the next and solve
+// the two-link l1/l2 problem with the elbow of the held type. A handful of float operations
+// (about a millisecond on the AVR), so a line gets new servo targets every 11.2 ms; when the
+// held psi cannot reach the point within the limits, the caller falls back to the full
+// selector (kin::solve_nearest) for that point.
 #pragma once
 
 #include "kinematics/kinematics.h"
@@ -9,8 +10,12 @@
 namespace redarm {
 namespace motion {
 
-// The next point of a line of solution type `type`, from `prev`. Without phi the tool keeps
-// orientation phi_rad when theta4 allows it (else theta4 stops at its nearest limit).
+// Joints reaching (x, y) with link 3 at psi and theta2's sign from `type`; theta4 from phi
+// when has_phi, else wrist_rule(phi). False when out of reach, out of limits or of another type.
+bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
+             kin::SolutionType type, kin::Joints* out);
+
+// The next point of a line: held psi first, the nearest solution of the type otherwise.
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out);
 
