@@ -40,8 +40,8 @@ def _check_quad(a, what, min_side):
                 raise InputError(f"{what}: points {i + 1} and {j + 1} coincide (degenerate calibration)")
     cross = []
     for i in range(4):
-        p, q, r = a[i], a[(i + 1) % 4], a[(i + 2) % 4]
-        cross.append(float(np.cross(q - p, r - q)))
+        (px, py), (qx, qy), (rx, ry) = a[i], a[(i + 1) % 4], a[(i + 2) % 4]
+        cross.append(float((qx - px) * (ry - qy) - (qy - py) * (rx - qx)))
     span = max(np.ptp(a[:, 0]), np.ptp(a[:, 1]))
     if min(abs(c) for c in cross) < 0.01 * span * span:
         raise InputError(f"{what}: three of the four points are collinear (degenerate calibration)")

@@ -57,7 +57,7 @@ class Detector:
     """Finds the regions of one colour range in BGR frames."""
 
     def __init__(self, hsv_range=RED, min_area_px=30.0, kernel_px=3, largest_only=False):
-        self.boxes = tuple((np.array(lo, np.uint8), np.array(hi, np.uint8)) for lo, hi in hsv_range)
+        self.boxes = tuple((tuple(int(v) for v in lo), tuple(int(v) for v in hi)) for lo, hi in hsv_range)  # scalars: fast inRange
         if not self.boxes:
             raise InputError("the HSV range is empty")
         if not (np.isfinite(min_area_px) and min_area_px >= 0):

@@ -6,7 +6,8 @@ calibration implies (its four table points land on its four published image poin
 `close_camera()` looks more steeply and fills the frame. Frames can carry sensor noise, blur,
 a lighting gain and gradient, and distractor objects of other colours.
 """
-from dataclasses import dataclass, field
+import functools
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -66,11 +67,15 @@ class Look:
     gain: float = 1.0  # overall lighting
     gradient: float = 0.0  # extra gain from left to right (-1..1)
     seed: int = 0
-    rng: np.random.Generator = field(default=None, repr=False)
 
 
 def table_image(size=(640, 480), seed=0) -> np.ndarray:
-    """A light wooden-grey table with faint grain, the same for a given seed."""
+    """A light wooden-grey table with faint grain, the same for a given seed (a copy)."""
+    return _table(tuple(size), int(seed)).copy()
+
+
+@functools.lru_cache(maxsize=4)
+def _table(size, seed):
     w, h = size
     rng = np.random.default_rng(seed)
     base = np.empty((h, w, 3), np.float32)
@@ -82,21 +87,27 @@ def table_image(size=(640, 480), seed=0) -> np.ndarray:
 def render(camera: Camera, squares, look: Look = None, background=None) -> np.ndarray:
     """A BGR uint8 frame of the squares (drawn in order, the last on top)."""
     look = look or Look()
-    img = (table_image(camera.size) if background is None else background.astype(np.float32)).copy()
+    img = table_image(camera.size) if background is None else background.astype(np.float32)
     for sq in squares:
         pts = np.round(camera.project(sq.corners_mm()) * 16).astype(np.int32)  # 4 bits of subpixel
-        layer = np.zeros(img.shape[:2], np.uint8)
-        cv2.fillConvexPoly(layer, pts, 255, lineType=cv2.LINE_AA, shift=4)
+        x0, y0 = np.maximum(pts.min(0) // 16 - 2, 0)
+        x1, y1 = np.minimum(pts.max(0) // 16 + 3, (img.shape[1], img.shape[0]))
+        if x1 <= x0 or y1 <= y0:
+            continue  # outside the frame
+        layer = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        cv2.fillConvexPoly(layer, pts - np.int32([x0 * 16, y0 * 16]), 255, lineType=cv2.LINE_AA, shift=4)
         a = layer.astype(np.float32)[..., None] / 255.0
-        img = img * (1 - a) + np.float32(sq.bgr) * a
+        img[y0:y1, x0:x1] = img[y0:y1, x0:x1] * (1 - a) + np.float32(sq.bgr) * a
     w = camera.size[0]
     gain = look.gain * (1 + look.gradient * (np.arange(w, dtype=np.float32) / max(1, w - 1) - 0.5))
     img = img * gain[None, :, None]
     if look.blur_px > 0:
         img = cv2.GaussianBlur(img, (0, 0), look.blur_px)
     if look.noise_sigma > 0:
-        rng = look.rng or np.random.default_rng(look.seed)
-        img = img + rng.normal(0, look.noise_sigma, img.shape).astype(np.float32)
+        noise = np.empty((img.shape[0], img.shape[1] * 3), np.float32)  # one channel: every colour gets noise
+        cv2.setRNGSeed(int(look.seed))
+        cv2.randn(noise, 0.0, float(look.noise_sigma))
+        img += noise.reshape(img.shape)
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
