@@ -48,7 +48,7 @@ link.addEventListener("line", ({ detail: { line, seq, ts } }) => {
     }
     if (line.startsWith("@fault")) renderState("fault");
   }
-  else if (classify(line) === "data") health.take(parseTokens(line), "reply");
+  else if (classify(line) === "data" && /^(servo|bus|port|memory)\b/.test(line)) health.take(parseTokens(line), "reply", line);
   con.mega(line);
 });
 link.addEventListener("tx", ({ detail: m }) => {
@@ -103,7 +103,7 @@ armReady = Promise.all([fetchJson("/arm.json"), Protocol.load()]).then(([armDesc
   $("hquery").hidden = !cmds.diag;
   $("hquery").textContent = cmds.diag ? `Read servo status (${cmds.diag})` : "";
   $("hquery").addEventListener("click", () => send(cmds.diag).then((r) => {
-    for (const l of r.data) health.take(parseTokens(l), cmds.diag);
+    for (const l of r.data) health.take(parseTokens(l), cmds.diag, l);
     health.render();
   }).catch(() => {}));
   if (!proto.ok) banner("The kernel's command table (/protocol.json) is not available: only the console and STOP work until it is.");

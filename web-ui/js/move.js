@@ -85,7 +85,7 @@ export function buildMovePanel({ arm, cmds, view, send, link }) {
     $("cnote").textContent = q ? `${q.map((v) => v.toFixed(1)).join("°  ")}°  (${q[1] < 0 ? "L" : "R"}${q[2] < 0 ? "L" : "R"})`
       : "unreachable with these choices";
   };
-  for (const id of ["cx", "cy", "cphi", "ctype"]) $(id).addEventListener("input", preview);
+  for (const id of ["cx", "cy", "cphi", "ctype"]) for (const ev of ["input", "change"]) $(id).addEventListener(ev, preview);
   if (!cmds.cart) $("cgo").disabled = true;
   if (!cmds.line) $("cline").closest("label").hidden = true;
   $("cgo").addEventListener("click", () => {

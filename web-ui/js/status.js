@@ -18,7 +18,7 @@ export function parseTokens(line) {
     if (c <= 0) continue;
     const k = p.slice(0, c), v = p.slice(c + 1);
     const n = Number(v);
-    out[k] = v !== "" && Number.isFinite(n) ? n : v;
+    out[k] = v !== "" && !/^0x/i.test(v) && Number.isFinite(n) ? n : v; // hex status bytes stay as written
   }
   return out;
 }

@@ -129,7 +129,9 @@ class FakeMega:
             self.send(self.status_line()[len("@status "):].split(" ", 1)[1])
         elif cmd == "M122":
             for i, v in enumerate(self.joints):
-                self.send(f"servo:{i + 1} status:0x00 V:7.4 T:{31 + i}")
+                self.send(f"servo joint:{i + 1} seen:1 status:0x00 detail:0x40 torque:0x60 volt:7.40 "
+                          f"temp_raw:{96 + i} count:512 fault:ok")  # the kernel's M122 format
+            self.send("bus ready:1 requests:48 replies:48 timeouts:0 retries:0 bad_checksums:0 jogs:2")
         elif cmd in ("G0", "G1", "G28"):
             if not self.motors:
                 self.send("error:18 motors are off: send M17")

@@ -138,7 +138,8 @@ def test_health_from_diagnostics(rig, driver):
     el(driver, "hquery").click()
     cards = wait_until(lambda: [c for c in driver.execute_script(
         "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)") if "servo 3" in c], 3, "servo cards")
-    assert any("temperature" in c and "33" in c for c in cards)
+    assert any("7.4 V" in c and "temperature (raw)98" in c and "faultok" in c for c in cards), cards
+    assert driver.execute_script("return document.querySelectorAll('#servos .servo.bad').length") == 0
     shot(driver, "health")
 
 

@@ -80,15 +80,21 @@ def el(drv, id_):
     return drv.find_element(By.ID, id_)
 
 
+def ensure_ui(driver, br):
+    """Each test may run alone: open the UI on this bridge unless it is open already."""
+    if not driver.current_url.startswith(br.url):
+        driver.get(br.url)
+    wait_until(lambda: "in control" in el(driver, "conn").text, 10, "the UI online")
+    wait_until(lambda: el(driver, "state").text in ("idle", "holding", "stopped"), 10, "a status from the kernel")
+
+
 def joints_deg(trace):
     return trace.last_joints()
 
 
 def test_motors_slider_servos_and_drawing(robot, driver):
     info, br, trace = robot
-    driver.get(br.url)
-    wait_until(lambda: "in control" in el(driver, "conn").text, 10, "the UI online")
-    wait_until(lambda: el(driver, "state").text in ("idle", "holding"), 10, "a status from the kernel")
+    ensure_ui(driver, br)
     if el(driver, "motors").get_attribute("aria-pressed") != "true":
         el(driver, "motors").click()
     wait_until(lambda: el(driver, "state").text == "holding", 10, "motors on (state holding)")
@@ -113,6 +119,7 @@ def test_motors_slider_servos_and_drawing(robot, driver):
 
 def test_stop_ends_motion_on_the_virtual_robot(robot, driver):
     info, br, trace = robot
+    ensure_ui(driver, br)
     driver.find_element(By.CSS_SELECTOR, '[data-tab="move"]').click()
     el(driver, "feed").clear()
     el(driver, "feed").send_keys("300")  # deg/min: slow enough to stop mid-move even with --fast
@@ -154,7 +161,12 @@ def test_cartesian_target_with_a_chosen_type(robot, driver):
     from redarm.kinematics import fk
 
     info, br, trace = robot
+    ensure_ui(driver, br)
     driver.find_element(By.CSS_SELECTOR, '[data-tab="move"]').click()
+    if el(driver, "state").text == "stopped":
+        el(driver, "clear").click()
+    if el(driver, "motors").get_attribute("aria-pressed") != "true":
+        el(driver, "motors").click()
     wait_until(lambda: el(driver, "state").text == "holding", 5, "holding")
     el(driver, "feed").clear()
     for id_, v in (("cx", "220"), ("cy", "80")):
@@ -175,3 +187,15 @@ def test_cartesian_target_with_a_chosen_type(robot, driver):
     wait_until(lambda: "LL" in el(driver, "readout").text, 3, "the readout shows the type")
     shot(driver, "sim-cartesian-LL")
     assert all(-90 <= v <= 90 for v in q)
+
+
+def test_servo_health_from_the_kernel_diagnostics(robot, driver):
+    info, br, trace = robot
+    ensure_ui(driver, br)
+    driver.find_element(By.CSS_SELECTOR, '[data-tab="health"]').click()
+    el(driver, "hquery").click()
+    cards = wait_until(lambda: (lambda cs: len(cs) == 4 and cs)([c for c in driver.execute_script(
+        "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)") if c.startswith("servo")]),
+        5, "four servo cards from M122")
+    assert len(cards) == 4 and all(" V" in c for c in cards), cards
+    shot(driver, "sim-health")
