@@ -60,7 +60,8 @@ def run(args) -> int:
             if _bridge_available():
                 port = sim.wifi if args.bridge_port == "wifi" else sim.usb
                 bridge = subprocess.Popen([sys.executable, "-m", "redarm", "serve", port,
-                                           "--http", args.http])
+                                           "--http", args.http]
+                                          + (["--wifi-link"] if args.bridge_port == "wifi" else []))
                 children.append(bridge)
                 info["http"] = f"http://{args.http}/"
             else:

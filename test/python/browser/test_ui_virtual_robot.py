@@ -199,3 +199,31 @@ def test_servo_health_from_the_kernel_diagnostics(robot, driver):
         5, "four servo cards from M122")
     assert len(cards) == 4 and all(" V" in c for c in cards), cards
     shot(driver, "sim-health")
+
+
+def test_sequence_saved_to_the_robot_and_loaded_back(robot, driver):
+    info, br, trace = robot
+    ensure_ui(driver, br)
+    if el(driver, "state").text == "stopped":
+        el(driver, "clear").click()
+    if el(driver, "motors").get_attribute("aria-pressed") != "true":
+        el(driver, "motors").click()
+    wait_until(lambda: el(driver, "state").text == "holding", 5, "holding")
+    driver.execute_script(
+        "const s = window.redarm.seq; s.points = [{A: 10, B: 20, C: -5, D: 0, Z: 30, G: 100},"
+        " {A: -20, B: 30, C: 10, D: 5, Z: 20, G: 40}]; s.render();")
+    driver.find_element(By.CSS_SELECTOR, '[data-tab="seq"]').click()
+    from selenium.webdriver.support.ui import Select
+    Select(el(driver, "sslot")).select_by_visible_text("5")
+    el(driver, "ssave").click()
+    driver.switch_to.alert.accept()
+    wait_until(lambda: "Saving to slot 5: done" in el(driver, "snote").text, 30, "saved on the robot")
+    driver.execute_script("window.redarm.seq.points = []; window.redarm.seq.render();")
+    el(driver, "sload").click()
+    wait_until(lambda: "Loading slot 5: done" in el(driver, "snote").text, 10, "loaded from the robot")
+    pts = driver.execute_script("return window.redarm.seq.points")
+    assert len(pts) == 2
+    for got, want in zip(pts, [(10, 20, -5, 0, 30, 100), (-20, 30, 10, 5, 20, 40)]):
+        # EEPROM packs angles in 12 bits and Z, gripper in 8 and 7: near, not exact
+        assert all(abs(got[k] - w) < 1.5 for k, w in zip("ABCDZ", want)) and abs(got["G"] - want[5]) < 2, got
+    shot(driver, "sim-sequence")
