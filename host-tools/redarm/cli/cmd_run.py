@@ -21,8 +21,10 @@ def register(sub):
                                    "mode (M2303: every target solved, nothing moves) unless --no-check. "
                                    "--dry-run checks only: against the table (no PORT needed), and with "
                                    "a PORT in the kernel's check mode too.")
-    p.add_argument("target", nargs="+", metavar="PORT FILE", help="the port and the G-code file "
-                   "(with --dry-run: just the file)")
+    p.usage = "redarm run [options] PORT FILE\n       redarm run --dry-run [options] [PORT] FILE"
+    p.add_argument("port", metavar="PORT", help="serial device, pty, or socket://HOST:PORT "
+                   "(with --dry-run and no PORT: the file)")
+    p.add_argument("file", metavar="FILE", nargs="?", help="the G-code file")
     add_port_options(p, port=False)
     p.add_argument("--dry-run", action="store_true",
                    help="check only (with PORT: also in the kernel's check mode); nothing moves")
@@ -38,13 +40,12 @@ def register(sub):
 
 
 def run(args) -> int:
-    args.port = None
-    if args.dry_run and len(args.target) == 1:
-        path = args.target[0]
-    elif len(args.target) == 2:
-        args.port, path = args.target
+    if args.file is None:
+        if not args.dry_run:
+            raise InputError("give PORT and FILE (or --dry-run FILE to check a file without a robot)")
+        args.port, path = None, args.port
     else:
-        raise InputError("give PORT and FILE (or --dry-run FILE)")
+        path = args.file
     table = Table.load(args.protocol)
     program = load_program(path, table)
     summary = {"file": path, "lines": program.total_lines, "commands": len(program)}
