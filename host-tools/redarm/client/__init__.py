@@ -11,16 +11,20 @@
         arm.wait()                                          # M400: until the queue is empty
         print(arm.pose())                                   # M114 -> Pose(x, y, z, r, a..d, type)
         print(arm.status().state)                           # `?` -> Status(state, ..., free_slots)
+        arm.check(open("job.gcode"))                        # M2303: every target solved, nothing moves
         arm.stream(open("job.gcode"), progress=tqdm_bar)    # windowed by the kernel's free slots
-        arm.gripper(50); arm.move_z(10); arm.stop()         # `!` stops at once
+        arm.reachable(250, 50, type="LL")                   # M2301 -> Reach(reachable, types, joints_deg)
+        arm.gripper(50); arm.move_z(10); arm.home()         # M280 P1 S50, G0 Z10, G28
+        arm.stop(); arm.reset()                             # `!` stops at once; M999 clears it
 
 Every line is checked against the kernel's table (docs/protocol.json) before it is sent, and a
 whole stream before its first line. Lines go out numbered with a checksum (`N<n> ...*<xor>`);
 the client re-sends from the line the kernel names, and asks again after a timeout. Events
 (`@...` lines) never mix with replies: `arm.on_event(fn)` or `arm.next_event()`.
 
-Failures are `redarm.errors.RedarmError` subclasses from `redarm.client.errors`: PortError,
-PortDisconnected, ReplyTimeout, NotResponding, RobotError (code, name, text, line), RobotHalted,
+Failures are `redarm.errors.RedarmError` subclasses from `redarm.client.errors` (also
+`redarm.client.RedarmError`): PortError, PortDisconnected, ReplyTimeout, NotResponding,
+RobotError (code, name, text, line), RobotHalted (a @fault/@error/@stop/@boot during a stream),
 ProtocolViolation, CommandInvalid, TableError. See docs/python-api.md.
 """
 from ..errors import RedarmError
