@@ -6,7 +6,7 @@
     with redarm.client.connect("/dev/ttyACM0") as arm:     # or a pty, or "socket://host:port"
         arm.motors_on()
         arm.move_to(200, 50, z=30, r=0, type="RR")          # G0: mm and degrees
-        arm.move_to(220, 0, linear=True, speed=50)          # G1: the tool follows the line
+        arm.move_to(220, 0, linear=True, speed=3000)        # G1 F3000 (mm/min): along the line
         arm.move_joints(a=10, b=20, c=-30, d=0)             # G0 A.. B.. C.. D.. in degrees
         arm.wait()                                          # M400: until the queue is empty
         print(arm.pose())                                   # M114 -> Pose(x, y, z, r, a..d, type)
