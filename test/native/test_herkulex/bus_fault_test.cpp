@@ -165,6 +165,25 @@ TEST_F(Faults, PositionJunkAndGarbageSizeBytesAreSurvived) {
   EXPECT_NEAR(bus.position_deg(1), q[1], 0.17f);
 }
 
+TEST_F(Faults, MalformedAcksAreRetriedThenReported) {
+  // Servo 2 answers its polls with a read ACK whose Len disagrees with its size.
+  bus.set_poll_period_us(0);
+  run(0.01);
+  inject("silent:2");
+  link.on_frame = [&](const std::vector<uint8_t>& f) {
+    if (f[3] != 2 || f[4] != 0x04) return;
+    uint8_t ack[32];
+    const uint8_t d[5] = {f[7], 9, 0, 0, 0x40};  // claims 9 register bytes, carries 1
+    BuildResult r = build_packet(ack, sizeof ack, 2, 0x44, d, 5);
+    link.inject_rx(std::vector<uint8_t>(ack, ack + r.size));
+  };
+  bus.set_poll_period_us(1);
+  ASSERT_TRUE(run_until([&] { return bus.faulted(); }, 0.1));
+  EXPECT_EQ(bus.servo(1).fault, HxError::BadReply);
+  EXPECT_EQ(bus.stats().timeouts, 0u);  // each malformed ACK was retried at once
+  EXPECT_EQ(bus.stats().retries, 2u);
+}
+
 TEST_F(Faults, InvalidPacketFlagIsClearedNotReported) {
   // A request to servo 2 corrupted on the way (checksum broken): the servo flags 0x08 / 0x04.
   link.inject_raw(hex("FF FF 0A 02 03 00 00 34 01 60"));

@@ -64,7 +64,7 @@ Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(
   waiting_ = false;
   unit_ = kUnitNone;
   wait_joint_ = wait_cmd_ = wait_addr_ = failures_ = 0;
-  saw_bad_checksum_ = false;
+  saw_bad_checksum_ = saw_bad_reply_ = false;
   sent_us_ = timeout_us_ = 0;
   jog_pending_ = stop_pending_ = false;
   jog_ticks_ = 0;
@@ -174,7 +174,14 @@ void Bus::drain_rx(uint32_t now_us) {
 
 void Bus::handle_packet(const Packet& p, uint32_t now_us) {
   Ack a;
-  if (decode_ack(p, &a) != AckError::Ok) return;
+  if (decode_ack(p, &a) != AckError::Ok) {
+    // The awaited servo answering the awaited command, malformed: retry now.
+    if (waiting_ && p.id == cal_[wait_joint_].id && (uint8_t)(p.cmd & ~kAckFlag) == wait_cmd_) {
+      saw_bad_reply_ = true;
+      fail_attempt(now_us);
+    }
+    return;
+  }
   if (!waiting_ || a.id != cal_[wait_joint_].id || (uint8_t)a.request != wait_cmd_) return;
   const bool read = a.request == Cmd::RamRead || a.request == Cmd::EepRead;
   if (read && (a.addr != wait_addr_ || a.len != tx_[8])) return;  // a late ACK of another read
@@ -193,7 +200,7 @@ void Bus::handle_packet(const Packet& p, uint32_t now_us) {
   const Unit unit = unit_;
   unit_ = kUnitNone;
   failures_ = 0;
-  saw_bad_checksum_ = false;
+  saw_bad_checksum_ = saw_bad_reply_ = false;
   if (unit == kUnitOp) op_reply(a);
 }
 
@@ -229,16 +236,16 @@ void Bus::fail_attempt(uint32_t now_us) {
     ++stats_.retries;
     if (unit == kUnitOp) op_step_ = 0;  // writes before the read may have been lost too
     else if (unit == kUnitPoll) poll_joint_ = wait_joint_;  // poll the same servo again
-    // kUnitClearFlag: the flag stays pending and is retried by start_next().
     last_poll_us_ = now_us - poll_period_us_;
     return;
   }
-  const HxError e = saw_bad_checksum_ ? HxError::BadChecksum : HxError::NoReply;
+  const HxError e = saw_bad_checksum_ ? HxError::BadChecksum
+                    : saw_bad_reply_   ? HxError::BadReply
+                                       : HxError::NoReply;
   failures_ = 0;
-  saw_bad_checksum_ = false;
+  saw_bad_checksum_ = saw_bad_reply_ = false;
   latch(wait_joint_, e);
   if (unit == kUnitOp) op_next_joint(e);
-  if (unit == kUnitClearFlag) clear_pending_ &= (uint8_t)~(1u << wait_joint_);
 }
 
 bool Bus::faulted() const {

@@ -36,7 +36,7 @@ enum class HxError : uint8_t {
   Faulted,          // a fault is latched: clear() first
   NoReply,          // no ACK after the retries
   BadChecksum,      // ACKs arrived, every one corrupted
-  BadReply,         // an ACK of the wrong layout
+  BadReply,         // ACKs arrived from the right servo with a malformed layout
   TorqueRefused,    // torque written but the servo did not take it
   InputVoltage,     // status error 0x01
   PotLimit,         // 0x02
@@ -130,7 +130,8 @@ class Bus {
   // One synchronised S_JOG to every joint (broadcast): joint angles in degrees and the move
   // time, rounded to 11.2 ms ticks (max 2844.8 ms). Validated in full before anything is sent.
   HxError move(const float* joint_deg, float duration_ms, uint32_t now_us);
-  // Stop at once: S_JOG with the stop flag, servos hold where they are. Pre-empts polling.
+  // Stop at once: S_JOG with the stop flag, servos hold where they are (tags carry the last
+  // measured positions; servos never heard from are left out). Pre-empts any transaction.
   HxError stop(uint32_t now_us);
 
   // Round-robin status polling (RAM_READ 52, 8 bytes: torque .. position + status).
@@ -155,7 +156,7 @@ class Bus {
 
  private:
   enum Op : uint8_t { kOpNone, kOpInit, kOpTorque, kOpClear, kOpRead, kOpWrite };
-  enum Unit : uint8_t { kUnitNone, kUnitOp, kUnitPoll, kUnitClearFlag };
+  enum Unit : uint8_t { kUnitNone, kUnitOp, kUnitPoll };
   HxError start_op(Op op, uint32_t now_us);
   void drain_rx(uint32_t now_us);
   void handle_packet(const Packet& p, uint32_t now_us);
@@ -191,6 +192,7 @@ class Bus {
   uint8_t wait_addr_;
   uint8_t failures_;  // failed attempts of the current unit
   bool saw_bad_checksum_;
+  bool saw_bad_reply_;
   uint32_t sent_us_;
   uint32_t timeout_us_;
 

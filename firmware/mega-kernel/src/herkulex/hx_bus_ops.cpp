@@ -21,7 +21,7 @@ HxError Bus::start_op(Op op, uint32_t now_us) {
   op_ = op;
   op_step_ = 0;
   failures_ = 0;
-  saw_bad_checksum_ = false;
+  saw_bad_checksum_ = saw_bad_reply_ = false;
   result_ = HxError::Ok;
   if (op == kOpInit || op == kOpTorque || op == kOpClear) {
     op_joint_ = 0;
@@ -289,7 +289,7 @@ void Bus::op_reply(const Ack& a) {
 void Bus::op_next_joint(HxError e) {
   if (e != HxError::Ok && result_ == HxError::Ok) result_ = e;
   failures_ = 0;
-  saw_bad_checksum_ = false;
+  saw_bad_checksum_ = saw_bad_reply_ = false;
   op_step_ = 0;
   if (op_joint_ < op_last_) {
     ++op_joint_;
