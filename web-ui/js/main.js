@@ -128,6 +128,10 @@ function onStatus(line, recv, seqNo) {
   renderState(t.state);
   health.take(t, "@status");
   if (!view) return;
+  // MA..MD: the last angles the servos measured (docs/protocol.md), drawn as an outline during
+  // motion to show the lag; at rest they may date from the move's last poll, so not then
+  const meas = ["MA", "MB", "MC", "MD"].map((k) => t[k]);
+  view.setMeasured(t.state === "moving" && meas.every((v) => typeof v === "number") ? meas : null);
   view.setPose(q, { recv, seq: seqNo, A: q[0], G: t.G });
   const f = (v, d = 1) => (typeof v === "number" ? v.toFixed(d) : "–");
   $("readout").textContent = `${t.state ?? "?"}  ${t.type ?? ""}\nx ${f(t.X)}  y ${f(t.Y)}  z ${f(t.Z)} mm\nφ ${f(t.R)}°  grip ${f(t.G, 0)} %  Q ${t.Q ?? "–"}`;

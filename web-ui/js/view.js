@@ -88,6 +88,7 @@ export class ArmView {
   }
 
   setTarget(q) { this.target = q; this.request(); }
+  setMeasured(q) { this.measured = q; }
   setPick(xy) { this.pick = xy; this.request(); }
 
   request() {
@@ -125,6 +126,7 @@ export class ArmView {
     if (this.target) this._arm(g, this.target, true);
     if (this.pick) this._cross(g, this.pick);
     if (this.q) this._arm(g, this.q, false);
+    if (this.measured) this._outline(g, this.measured);
     if (this.onDrawn) this.onDrawn(this.meta);
   }
 
@@ -169,6 +171,16 @@ export class ArmView {
     g.lineWidth = 1.5;
     g.beginPath(); g.arc(px, py, 9, 0, 2 * Math.PI);
     g.moveTo(px - 14, py); g.lineTo(px + 14, py); g.moveTo(px, py - 14); g.lineTo(px, py + 14); g.stroke();
+  }
+
+  // the servos' own measured angles: a thin line over the commanded arm, visible when they lag
+  _outline(g, q) {
+    const pts = this.arm.points(q).map(([x, y]) => this.toScreen(x, y));
+    g.strokeStyle = "rgba(255,255,255,0.85)";
+    g.lineWidth = 1.5;
+    g.setLineDash([2, 3]);
+    g.beginPath(); g.moveTo(...pts[0]); for (const p of pts.slice(1)) g.lineTo(...p); g.stroke();
+    g.setLineDash([]);
   }
 
   _arm(g, q, ghost) {

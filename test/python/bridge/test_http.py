@@ -47,3 +47,13 @@ def test_whole_ui_under_60_kb_gzipped():
                 if p.is_file() and p.suffix != ".md")
     print(f"web-ui gzipped: {total} bytes")
     assert total < 60 * 1024
+
+
+@pytest.mark.parametrize("http", ["nonsense", "127.0.0.1:99999", ":8080", "127.0.0.1:port"])
+def test_serve_rejects_a_bad_address_in_one_line(http):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "redarm", "serve", "/dev/null", "--http", http],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and out.stderr.count("\n") == 1 and "--http" in out.stderr, out.stderr
