@@ -68,7 +68,8 @@ class AnnotatedSink:
                     if not self.writer.isOpened():
                         raise InputError(f"cannot write a video to {self.target}")
                 self.writer.write(image)
-            elif not cv2.imwrite(str(self.target / f"frame_{self.count:05d}.png"), image):
+            elif not cv2.imwrite(str(self.target / f"frame_{self.count:05d}.png"), image,
+                                 [cv2.IMWRITE_PNG_COMPRESSION, 1]):
                 raise InputError(f"cannot write into {self.target}")
         if self.show:
             try:

@@ -43,7 +43,15 @@ class FollowLoop:
         self.cfg = config or FollowConfig()
         self.sink, self.emit, self.on_move = sink, emit, on_move
         self.frames, self.moves, self.replans, self.untrusted = 0, 0, 0, 0
-        self.latency_ms = []  # frame in hand -> replanned command handed to the wire
+        self.latency_ms = []  # frame in hand -> replanned command's first byte handed to the wire
+        self._tx_s = None
+        link = getattr(robot, "link", None)
+        if link is not None and hasattr(link, "raw_listeners"):
+            link.raw_listeners.append(self._on_tx)
+
+    def _on_tx(self, direction, text):
+        if direction == "tx" and self._tx_s is None and text.lstrip("N0123456789 ").startswith("G0"):
+            self._tx_s = time.perf_counter()
 
     def start(self):
         """Motors on, then to the trajectory's first configuration."""
@@ -93,13 +101,17 @@ class FollowLoop:
             return record
         self.untrusted = 0
         events = self.tracker.update(found, t_s)
+        t1 = time.perf_counter()
         self.planner.update_obstacles(self.tracker.squares(), now_s=t_s)
         step = self.planner.step()
+        t2 = time.perf_counter()
         record.update(obstacles=[t.as_dict() for t in self.tracker.visible()], events=events)
         if step is not None and not step.waiting:
             line = _line(step.q)
+            self._tx_s = None
             self.robot.send(line)
-            sent = time.perf_counter()
+            acked = time.perf_counter()
+            sent = self._tx_s or acked  # a robot object without a link: the ok's time
             if step.replanned:
                 self.replans += 1
                 self.latency_ms.append((sent - t0) * 1e3)
@@ -108,7 +120,9 @@ class FollowLoop:
             if self.on_move:
                 self.on_move(index, t_s, step)
             record.update(command=line, replanned=step.replanned, on_trajectory=step.on_trajectory,
-                          latency_ms=round((sent - t0) * 1e3, 3))
+                          latency_ms=round((sent - t0) * 1e3, 3),
+                          timing_ms={"detect": round((t1 - t0) * 1e3, 3), "plan": round((t2 - t1) * 1e3, 3),
+                                     "to_wire": round((sent - t2) * 1e3, 3), "ok": round((acked - sent) * 1e3, 3)})
         else:
             record.update(command=None, waiting=step is not None, at_goal=self.planner.at_goal)
         self.frames += 1
