@@ -87,6 +87,14 @@ TEST_F(Model, AccelerationProfileStartsSlow) {
   jog(2, 812, 100);
   bus.advance(t - 0.005 + 0.56);
   EXPECT_NEAR(s(2).exact_position_count() - 512, 150, 2);
+  // Acceleration Ratio 0 (RAM 8), as a streaming kernel may set it: constant speed.
+  t += 1.2;
+  const uint8_t zero = 0;
+  tx(build_ram_write(f, sizeof f, 3, ram::kAccelerationRatio, &zero, 1));
+  torque(3, Torque::On);
+  jog(3, 812, 100);
+  bus.advance(t - 0.005 + 0.112);
+  EXPECT_NEAR(s(3).exact_position_count() - 512, 30, 1);  // a tenth of the way at a tenth
 }
 
 TEST_F(Model, PositionIsQuantisedToCounts) {
