@@ -57,7 +57,7 @@ class Locator:
         top = self.cal.world_to_top([[cx, cy]])[0]
         W, H = self.cal.top_size
         inside = bool(-0.5 <= top[0] <= W - 0.5 and -0.5 <= top[1] <= H - 0.5)
-        return Obstacle(float(cx), float(cy), max(w, d), w, d, float(abs(m["m00"])),
+        return Obstacle(float(cx), float(cy), float(max(w, d)), w, d, float(abs(m["m00"])),
                         tuple(float(v) for v in region.centre_px), tuple(float(v) for v in top), inside, region)
 
     def locate(self, frame_bgr) -> list:
