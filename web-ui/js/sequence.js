@@ -47,7 +47,12 @@ export class SequenceEditor {
           const v = Number(inp.value);
           if (Number.isFinite(v)) { p[k] = v; this.persist(); } else inp.value = p[k];
         });
-        li.appendChild(inp);
+        const cell = document.createElement("label");
+        cell.className = "cell";
+        const cap = document.createElement("small");
+        cap.textContent = k;
+        cell.append(cap, inp);
+        li.appendChild(cell);
       }
       const ops = document.createElement("span");
       ops.className = "ops";
