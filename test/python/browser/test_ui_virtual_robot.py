@@ -186,7 +186,7 @@ def test_cartesian_target_with_a_chosen_type(robot, driver):
     q = wait_until(arrived, 20, "the servos at (220, 80) in an LL configuration")
     wait_until(lambda: "LL" in el(driver, "readout").text, 3, "the readout shows the type")
     shot(driver, "sim-cartesian-LL")
-    assert all(-90 <= v <= 90 for v in q)
+    assert all(-90 - QUANTUM_DEG <= v <= 90 + QUANTUM_DEG for v in q), q  # the servo counts 0.325 deg
 
 
 def test_servo_health_from_the_kernel_diagnostics(robot, driver):
