@@ -118,14 +118,23 @@ def stop_latency(robot, how):
         robot.usb.write(b"!")
     else:
         robot.usb.send("M112")
-    needle = b"!" if how == "!" else b"M112"
-    rx = robot.trace.wait_for(lambda e: e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
-                              and needle in bytes.fromhex(e["hex"]), timeout_s=30, since=before)
-    assert rx, f"{how} never reached the MCU (no uart rx in the trace)"
-    # the MCU has a byte one frame after its start bit; for M112, its newline
+    needle = b"!" if how == "!" else b"M112\n"
     frame = 10 / 117647
-    offset = bytes.fromhex(rx["hex"]).index(needle) + len(needle)  # a burst may hold more bytes
-    t_cmd = rx["t_s"] + offset * frame + (0 if how == "!" else frame)
+    t_cmd = None
+    deadline = time.monotonic() + 30
+    while t_cmd is None and time.monotonic() < deadline:
+        # the bytes may be split over several trace lines: rebuild the stream with byte times
+        robot.trace.poll()
+        stream = [(e["t_s"] + k * frame, b) for e in robot.trace.events[before:]
+                  if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
+                  for k, b in enumerate(bytes.fromhex(e["hex"]))]
+        data = bytes(b for _, b in stream)
+        at = data.find(needle)
+        if at >= 0:
+            t_cmd = stream[at + len(needle) - 1][0] + frame  # the MCU has the last byte
+        else:
+            time.sleep(0.05)
+    assert t_cmd is not None, f"{how} never reached the MCU (no uart rx in the trace)"
     time.sleep(0.5)
     robot.sim.control("stats")
     t_stop = last_motion_time(robot, t_cmd)
