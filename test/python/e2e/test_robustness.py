@@ -5,7 +5,9 @@ import time
 
 import pytest
 
-from .robot import ARM, COUNT_DEG, Robot, jog_targets, kernel_or_skip
+from redarm.paths import REPO_ROOT as ROOT
+
+from .robot import ARM, COUNT_DEG, jog_targets, kernel_or_skip
 
 
 @pytest.fixture(scope="module")
@@ -196,17 +198,35 @@ def test_ten_thousand_lines_of_garbage(robot):
     t0 = time.monotonic()
     for i in range(0, len(payload), 4096):
         robot.usb.ser.write(payload[i:i + 4096])
-    # a full queue of long dwells legitimately holds the port (flow control): stop clears it
-    robot.usb.ser.write(b"\n!\nM999\nM115\n")
+    # The kernel is slower than the line rate on garbage, and a UART has no flow control: its
+    # receive buffer overflows and bytes are lost, as on a real board. So the questions come
+    # after the burst has been delivered, not at its end.
     deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and b"FIRMWARE_NAME:redarm" not in b"".join(received[-50:]):
+    while time.monotonic() < deadline and robot.sim.control("stats")["usb_rx"] < len(payload):
         time.sleep(0.2)
+    time.sleep(0.5)
+    robot.usb.ser.write(b"\n!")  # a full queue of long dwells legitimately holds the port
+    time.sleep(0.2)
+    answered = False
+    for _ in range(5):  # each line gets one reply; ask again if a reply was for stale input
+        robot.usb.ser.write(b"M999\nM115\n")
+        t_ask = time.monotonic()
+        while time.monotonic() - t_ask < 20 and not answered:
+            answered = b"FIRMWARE_NAME:redarm" in b"".join(received[-50:])
+            time.sleep(0.1)
+        if answered:
+            break
     stop_reader.set()
     t.join(2)
     wall = time.monotonic() - t0
     text = b"".join(received)
     print(f"10,000 garbage lines ({len(payload)} bytes) answered in {wall:.1f} s wall")
-    assert b"FIRMWARE_NAME:redarm" in text, "the kernel no longer answers M115"
+    if b"FIRMWARE_NAME:redarm" not in text:
+        artifact = ROOT / "test-artifacts" / "e2e" / "garbage-2024.bin"
+        artifact.parent.mkdir(parents=True, exist_ok=True)
+        artifact.write_bytes(payload)
+        raise AssertionError(f"the kernel no longer answers M115 on USB after the garbage "
+                             f"(payload kept in {artifact}); last output: {text[-400:]!r}")
     assert robot.reset_count() == boots_before, "the kernel reset under garbage"
     events = robot.trace.events[mark:]
     lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
