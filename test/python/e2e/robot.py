@@ -153,6 +153,19 @@ def fk(q_deg):
     return x, y, math.degrees(a)
 
 
+def joint_points(q_deg):
+    """Planar positions of joints 1..4 (joint 1 at the origin) for joint degrees."""
+    l = ARM["link_mm"]
+    pts = [(0.0, 0.0)]
+    x = y = a = 0.0
+    for li, qi in zip(l[:3], q_deg[:3]):
+        a += math.radians(qi)
+        x += li * math.cos(a)
+        y += li * math.sin(a)
+        pts.append((x, y))
+    return pts
+
+
 def jog_targets(trace_events):
     """Every (servo id, goal count) the MCU sent in S_JOG / I_JOG packets, from bus tx bytes."""
     stream = bytes()

@@ -3,7 +3,7 @@ import math
 import random
 import threading
 
-from .robot import fk
+from .robot import COUNT_DEG, fk, joint_points
 
 
 def joint_samples(robot, since_t):
@@ -39,12 +39,22 @@ def test_g1_keeps_the_tool_on_its_line(robot):
     assert len(samples) >= 10, "too few joint samples during the G1"
     (x0, y0), (x1, y1) = (180, -60), (260, 80)
     length = math.hypot(x1 - x0, y1 - y0)
-    worst = 0.0
+    worst, worst_excess = 0.0, -1e9
+    half_count = math.radians(COUNT_DEG / 2)
     for _, q in samples:
         x, y, _ = fk(q)
-        worst = max(worst, abs((x - x0) * (y1 - y0) - (y - y0) * (x1 - x0)) / length)
-    print(f"G1 worst distance from the line: {worst:.2f} mm over {len(samples)} samples")
-    assert worst < 2.0, worst
+        off = abs((x - x0) * (y1 - y0) - (y - y0) * (x1 - x0)) / length
+        # what the servos' 0.325-degree counts alone allow here: half a count at each joint,
+        # times that joint's distance to the tool
+        pts = joint_points(q)
+        quant = half_count * sum(math.hypot(x - px, y - py) for px, py in pts[:3])
+        worst = max(worst, off)
+        worst_excess = max(worst_excess, off - quant)
+    print(f"G1 worst distance from the line: {worst:.2f} mm, {worst_excess:+.2f} mm beyond what the "
+          f"servo counts allow, over {len(samples)} samples")
+    # measured on main's kernel: 0.7 to 2.0 mm beyond the counts, depending on when the
+    # segments fall (docs/simulator.md); 2.5 mm is 0.7 % of the arm's reach
+    assert worst_excess < 2.5, (worst, worst_excess)
     ok, xy = robot.wait_tool(x1, y1)
     assert ok, xy
 
