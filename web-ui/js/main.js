@@ -48,7 +48,7 @@ link.addEventListener("line", ({ detail: { line, seq, ts } }) => {
     }
     if (line.startsWith("@fault")) renderState("fault");
   }
-  else if (classify(line) === "data") health.take(parseTokens(line), "reply");
+  else if (classify(line) === "data" && /^(servo|bus|port|memory)\b/.test(line)) health.take(parseTokens(line), "reply", line);
   con.mega(line);
 });
 link.addEventListener("tx", ({ detail: m }) => {
@@ -103,7 +103,7 @@ armReady = Promise.all([fetchJson("/arm.json"), Protocol.load()]).then(([armDesc
   $("hquery").hidden = !cmds.diag;
   $("hquery").textContent = cmds.diag ? `Read servo status (${cmds.diag})` : "";
   $("hquery").addEventListener("click", () => send(cmds.diag).then((r) => {
-    for (const l of r.data) health.take(parseTokens(l), cmds.diag);
+    for (const l of r.data) health.take(parseTokens(l), cmds.diag, l);
     health.render();
   }).catch(() => {}));
   if (!proto.ok) banner("The kernel's command table (/protocol.json) is not available: only the console and STOP work until it is.");
@@ -128,6 +128,10 @@ function onStatus(line, recv, seqNo) {
   renderState(t.state);
   health.take(t, "@status");
   if (!view) return;
+  // MA..MD: the last angles the servos measured (docs/protocol.md), drawn as an outline during
+  // motion to show the lag; at rest they may date from the move's last poll, so not then
+  const meas = ["MA", "MB", "MC", "MD"].map((k) => t[k]);
+  view.setMeasured(t.state === "moving" && meas.every((v) => typeof v === "number") ? meas : null);
   view.setPose(q, { recv, seq: seqNo, A: q[0], G: t.G });
   const f = (v, d = 1) => (typeof v === "number" ? v.toFixed(d) : "–");
   $("readout").textContent = `${t.state ?? "?"}  ${t.type ?? ""}\nx ${f(t.X)}  y ${f(t.Y)}  z ${f(t.Z)} mm\nφ ${f(t.R)}°  grip ${f(t.G, 0)} %  Q ${t.Q ?? "–"}`;
