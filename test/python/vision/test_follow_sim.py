@@ -14,7 +14,7 @@ from redarm.planners.dynamic import DynamicPlanner
 from redarm.planners.scenario import Scenario, thesis_trajectory
 from redarm.vision.annotate import AnnotatedSink
 from redarm.vision.calibration import THESIS_WORLD_MM, Calibration
-from redarm.vision.follow import FollowLoop, FollowStopped
+from redarm.vision.follow import FollowLoop
 from redarm.vision.locate import Locator
 from redarm.vision.render import BLUE_BGR, Look, Square, close_camera, render, write_video
 from redarm.vision.sources import VideoSource
@@ -112,16 +112,16 @@ def test_follow_reaches_the_goal_and_never_touches_the_obstacle(robot, video, ar
     print(f"follow: {summary}, min clearance {worst:.1f} mm")
 
 
-def test_a_video_that_ends_before_the_goal_stops_the_arm(robot, video, arm, tmp_path):
+def test_follow_cli_stops_the_arm_when_the_video_ends_early(robot, video, cli, tmp_path):
     from redarm import client
     path, cal, frames = video
-    short = tmp_path / "short.avi"
-    write_video(short, frames[:5], FPS)
-    planner = DynamicPlanner(thesis_trajectory(POINTS), arm)
-    with client.connect(robot.sim.usb) as arm_link, VideoSource(short) as source:
-        loop = FollowLoop(planner, Locator(cal), Tracker(), arm_link)
-        loop.start()
-        with pytest.raises(FollowStopped, match="before the goal.*stopped"):
-            loop.run(source)
-        assert arm_link.status().state in ("stopped", "holding", "idle")
+    short, cal_file = tmp_path / "short.avi", tmp_path / "cal.json"
+    write_video(short, frames[:4], FPS)
+    cal.save(cal_file)
+    code, _, out, err = cli("follow", robot.sim.usb, "--video", short, "--calib", cal_file, "--points", POINTS)
+    assert code == 2 and "before the goal" in err and "the arm was stopped" in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert len([l for l in out.splitlines() if l.startswith('{"frame"')]) == 4
+    with client.connect(robot.sim.usb) as arm_link:
+        assert arm_link.status().state == "stopped"  # `!` was sent: the kernel waits for M999
         arm_link.reset()
