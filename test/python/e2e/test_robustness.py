@@ -5,7 +5,9 @@ import time
 
 import pytest
 
-from .robot import ARM, COUNT_DEG, Robot, jog_targets, kernel_or_skip
+from redarm.paths import REPO_ROOT as ROOT
+
+from .robot import ARM, COUNT_DEG, jog_targets, kernel_or_skip
 
 
 @pytest.fixture(scope="module")
@@ -118,14 +120,23 @@ def stop_latency(robot, how):
         robot.usb.write(b"!")
     else:
         robot.usb.send("M112")
-    needle = b"!" if how == "!" else b"M112"
-    rx = robot.trace.wait_for(lambda e: e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
-                              and needle in bytes.fromhex(e["hex"]), timeout_s=30, since=before)
-    assert rx, f"{how} never reached the MCU (no uart rx in the trace)"
-    # the MCU has a byte one frame after its start bit; for M112, its newline
+    needle = b"!" if how == "!" else b"M112\n"
     frame = 10 / 117647
-    offset = bytes.fromhex(rx["hex"]).index(needle) + len(needle)  # a burst may hold more bytes
-    t_cmd = rx["t_s"] + offset * frame + (0 if how == "!" else frame)
+    t_cmd = None
+    deadline = time.monotonic() + 30
+    while t_cmd is None and time.monotonic() < deadline:
+        # the bytes may be split over several trace lines: rebuild the stream with byte times
+        robot.trace.poll()
+        stream = [(e["t_s"] + k * frame, b) for e in robot.trace.events[before:]
+                  if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"
+                  for k, b in enumerate(bytes.fromhex(e["hex"]))]
+        data = bytes(b for _, b in stream)
+        at = data.find(needle)
+        if at >= 0:
+            t_cmd = stream[at + len(needle) - 1][0] + frame  # the MCU has the last byte
+        else:
+            time.sleep(0.05)
+    assert t_cmd is not None, f"{how} never reached the MCU (no uart rx in the trace)"
     time.sleep(0.5)
     robot.sim.control("stats")
     t_stop = last_motion_time(robot, t_cmd)
@@ -187,17 +198,35 @@ def test_ten_thousand_lines_of_garbage(robot):
     t0 = time.monotonic()
     for i in range(0, len(payload), 4096):
         robot.usb.ser.write(payload[i:i + 4096])
-    # a full queue of long dwells legitimately holds the port (flow control): stop clears it
-    robot.usb.ser.write(b"\n!\nM999\nM115\n")
+    # The kernel is slower than the line rate on garbage, and a UART has no flow control: its
+    # receive buffer overflows and bytes are lost, as on a real board. So the questions come
+    # after the burst has been delivered, not at its end.
     deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and b"FIRMWARE_NAME:redarm" not in b"".join(received[-50:]):
+    while time.monotonic() < deadline and robot.sim.control("stats")["usb_rx"] < len(payload):
         time.sleep(0.2)
+    time.sleep(0.5)
+    robot.usb.ser.write(b"\n!")  # a full queue of long dwells legitimately holds the port
+    time.sleep(0.2)
+    answered = False
+    for _ in range(5):  # each line gets one reply; ask again if a reply was for stale input
+        robot.usb.ser.write(b"M999\nM115\n")
+        t_ask = time.monotonic()
+        while time.monotonic() - t_ask < 20 and not answered:
+            answered = b"FIRMWARE_NAME:redarm" in b"".join(received[-50:])
+            time.sleep(0.1)
+        if answered:
+            break
     stop_reader.set()
     t.join(2)
     wall = time.monotonic() - t0
     text = b"".join(received)
     print(f"10,000 garbage lines ({len(payload)} bytes) answered in {wall:.1f} s wall")
-    assert b"FIRMWARE_NAME:redarm" in text, "the kernel no longer answers M115"
+    if b"FIRMWARE_NAME:redarm" not in text:
+        artifact = ROOT / "test-artifacts" / "e2e" / "garbage-2024.bin"
+        artifact.parent.mkdir(parents=True, exist_ok=True)
+        artifact.write_bytes(payload)
+        raise AssertionError(f"the kernel no longer answers M115 on USB after the garbage "
+                             f"(payload kept in {artifact}); last output: {text[-400:]!r}")
     assert robot.reset_count() == boots_before, "the kernel reset under garbage"
     events = robot.trace.events[mark:]
     lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
