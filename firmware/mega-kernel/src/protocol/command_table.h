@@ -79,11 +79,13 @@
     "|Z:float:mm/s:maximum speed of the Z stage",                                            \
     "maximum speeds", "Each within the joint's limit from config/arm.json.")                 \
   X(M, 206, kSync | kSettings, RA_W_JOINTS4("zero offset", "deg"), "joint zero offsets",     \
-    "Servo angle at joint angle 0 (calibration).")                                           \
+    "Servo angle at joint angle 0 (calibration). The bus is re-initialised: motors off, "  \
+    "send M17.")                                           \
   X(M, 220, kStoppedOk, "S:float:%:speed factor, 1..100", "speed factor",                    \
     "Scales the speed of later moves.")                                                      \
   X(M, 280, kQueued, "P:int::0 = Z stage, 1 = gripper|S:float::Z in mm or gripper opening in %", \
-    "FT90M servo position", "In queue order. Without S: reports the position as a data line.") \
+    "FT90M servo position", "In queue order, motors on (M17). Without S: reports the planned "  \
+    "position as a data line.") \
   X(M, 400, kWaits | kStoppedOk, "", "wait for the queue to empty",                          \
     "The ok comes when every queued move has ended (@busy meanwhile); error:26 if stopped.") \
   X(M, 500, kSync | kStoppedOk, "", "save settings to EEPROM", "")                           \
@@ -92,7 +94,7 @@
   X(M, 502, kSync | kStoppedOk, "", "reset settings to defaults", "RAM only; M500 stores.")   \
   X(M, 503, kStoppedOk, "", "print settings", "As data lines that are themselves commands.") \
   X(M, 569, kSync | kSettings, RA_W_JOINTS4("direction (+1 or -1)", ""), "joint directions",  \
-    "Servo direction per joint (calibration).")                                              \
+    "Servo direction per joint (calibration). Motors off afterwards, as for M206.")                                              \
   X(M, 999, kStoppedOk, "", "leave the stopped or fault state",                              \
     "Clears servo status and latched faults, restores torque as it was; an error if a "      \
     "fault persists.")                                                                       \
@@ -125,7 +127,8 @@
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
     "")                                                                                      \
   X(M, 2510, kSync | kSettings, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""),              \
-    "joint servo IDs", "Takes effect at once (the bus is re-initialised).")                  \
+    "joint servo IDs", "Distinct IDs; takes effect at once (the bus is re-initialised: motors "  \
+    "off, send M17).")                  \
   X(M, 2520, kSync | kSettings, "P:int::0 = Z stage, 1 = gripper|"                            \
     "L:int:us:pulse at Z min / gripper closed|H:int:us:pulse at Z max / gripper open",       \
     "FT90M pulse calibration", "Pulses between 500 and 2500 us.")                            \
