@@ -45,6 +45,8 @@ def register(sub):
     src.add_argument("--points", nargs=4, metavar="X,Y", help="the four image points, px")
     src.add_argument("--from-images", nargs=4, metavar="IMAGE", help="four images, the object at each position")
     src.add_argument("--thesis", action="store_true", help="the thesis's own image points")
+    src.add_argument("--camera", type=int, metavar="INDEX",
+                     help="interactive: place the object at each position in turn, press Enter, it is found")
     c.add_argument("--world", nargs=4, metavar="X,Y", help="the four table positions, mm "
                    "(default the thesis's 500,400 0,400 0,-400 500,-400)")
     c.add_argument("--hsv", default="red", metavar="RANGE", help="colour of the object (for --from-images)")
@@ -94,11 +96,13 @@ def calibrate(args) -> int:
         pts, how = _pairs(args.points, "--points"), "given"
     else:
         det = Detector(parse_hsv_range(args.hsv), args.min_area, largest_only=True)
+        shots = _camera_shots(args.camera, world) if args.camera is not None else \
+            [(path, read_image(path)) for path in args.from_images]
         pts = []
-        for path in args.from_images:
-            found = det.detect(read_image(path))
+        for name, frame in shots:
+            found = det.detect(frame)
             if not found:
-                raise InputError(f"no object of the colour {args.hsv} in {path}: cannot calibrate")
+                raise InputError(f"no object of the colour {args.hsv} in {name}: cannot calibrate")
             pts.append(found[0].centre_px)
         how = "detected"
     cal = Calibration(pts, world, source=how)
@@ -108,6 +112,23 @@ def calibrate(args) -> int:
     else:
         print(f"calibration written to {args.output} (image points {how})")
     return 0
+
+
+def _camera_shots(index, world):
+    """One frame per calibration position, taken when the user presses Enter."""
+    from ..vision.sources import CameraSource
+    shots = []
+    with CameraSource(index) as cam:
+        frames = cam.frames()
+        for i, (x, y) in enumerate(world, start=1):
+            try:
+                input(f"place the object at position {i}: ({x:g}, {y:g}) mm, then press Enter ")
+            except EOFError:
+                raise InputError("calibration cancelled (no input)") from None
+            for _ in range(3):  # the newest frame, not one the driver kept from before
+                _, _, frame = next(frames)
+            shots.append((f"the frame of position {i}", frame))
+    return shots
 
 
 def locate(args) -> int:

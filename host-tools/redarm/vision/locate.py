@@ -3,7 +3,7 @@
 The outline is mapped point by point (camera px -> top view -> eq. 4.4-4.5), and the centre
 is the area centroid of the mapped polygon: a perspective maps straight edges to straight
 edges, so this is the centre of the footprint itself, where the image centroid would be
-pulled towards the camera. The footprint side is the larger side of the mapped bounding box
+pulled towards the camera. The footprint side is the larger side of the mapped outline's bounding box
 (the planners take obstacles as axis-aligned squares).
 """
 from dataclasses import dataclass
@@ -48,12 +48,10 @@ class Locator:
             cx, cy = m["m10"] / m["m00"], m["m01"] / m["m00"]
         else:  # a sliver: fall back to the mean of its outline
             cx, cy = poly.mean(0)
-        # the contour runs through boundary pixel centres: half a pixel inside the blob on each side
-        px_mm = np.abs(self.cal.image_to_world(np.array([region.centre_px, np.add(region.centre_px, (1, 0)),
-                                                         np.add(region.centre_px, (0, 1))])))
-        grow = 0.5 * max(np.hypot(*(px_mm[1] - px_mm[0])), np.hypot(*(px_mm[2] - px_mm[0])))
-        w = float(np.ptp(poly[:, 0])) + 2 * grow
-        d = float(np.ptp(poly[:, 1])) + 2 * grow
+        # the contour runs through boundary pixel centres, and the threshold keeps edge pixels a
+        # little more than half covered: the two offsets cancel (within 1 mm on rendered frames)
+        w = float(np.ptp(poly[:, 0]))
+        d = float(np.ptp(poly[:, 1]))
         top = self.cal.world_to_top([[cx, cy]])[0]
         W, H = self.cal.top_size
         inside = bool(-0.5 <= top[0] <= W - 0.5 and -0.5 <= top[1] <= H - 0.5)

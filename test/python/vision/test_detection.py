@@ -29,7 +29,7 @@ def test_centre_within_3_mm_with_noise_blur_light_and_a_distractor(camera):
             err = np.hypot(found[0].x_mm - x, found[0].y_mm - y)
             worst = max(worst, err)
             assert err < 3.0, (look, x, y, err)
-            assert 28 < found[0].side_mm < 45  # footprint: the square, grown a little by blur (never smaller)
+            assert 29 < found[0].side_mm < 36, found[0].side_mm  # footprint: the 31 mm square, a little more with blur
     print(f"worst centre error {worst:.2f} mm")
 
 
