@@ -266,3 +266,45 @@ TEST(D1Hub, QueueFullWhenTheUartIsStuck) {
   while ((pos = r.uart.out.find(g, pos)) != std::string::npos) { whole++; pos += g.size(); }
   EXPECT_EQ(whole, kTxQueueBytes / 91);  // every accepted line reached the UART whole
 }
+
+TEST(D1Hub, ControlMessagesWaitInTheBacklogInOrderNeverDropped) {
+  Rig r;
+  r.hub.on_connect(1, r.now);
+  r.hub.on_connect(2, r.now);
+  r.mega("@boot\n");
+  r.ws.cap[2] = 0;                 // client 2's async queue is full for a moment
+  r.text(1, "M17");                // tx echo -> backlog of 2
+  r.mega("ok\n");                  // a Mega line -> dropped for 2
+  r.text(1, "{\"type\":\"release\"}");  // role -> backlog
+  EXPECT_EQ(r.hub.clients(), 2u);
+  r.ws.cap.erase(2);               // it drains
+  r.run_ms(20);
+  auto& f = r.ws.frames[2];
+  ASSERT_GE(f.size(), 3u);
+  EXPECT_EQ(f[f.size() - 3], "{\"type\":\"tx\",\"client\":1,\"line\":\"M17\"}");
+  EXPECT_NE(f[f.size() - 2].find("\"type\":\"role\""), std::string::npos);
+  EXPECT_NE(f.back().find("\"code\":\"dropped\",\"count\":1"), std::string::npos);
+  r.run_ms(3000);
+  EXPECT_EQ(r.ws.closed.count(2), 0u);  // drained in time: not stalled
+}
+
+TEST(D1Hub, ResettingMegaMidLineAndVanishingClient) {
+  Rig r;
+  r.hub.on_connect(1, r.now);
+  r.text(1, "M17");
+  r.mega("o");                     // the Mega resets mid-reply
+  r.mega(std::string("\x00\xF0\xFF", 3));
+  r.mega("\n@boot redarm v1\n");
+  r.mega("ok\n");                  // not swallowed, not matched to M17's lost reply wrongly
+  EXPECT_EQ(r.ws.last(1), std::to_string(r.hub.seq()) + " ok");
+  // A browser that vanishes mid-message: the first piece arrived, then the socket closed.
+  r.uart.out.clear();
+  std::string piece(700, 'G');
+  r.hub.on_partial(1, false, piece.data(), piece.size(), 2000, r.now);
+  r.hub.on_disconnect(1, r.now);
+  r.hub.tick(r.now);
+  EXPECT_EQ(r.uart.out.find('G'), std::string::npos);
+  EXPECT_EQ(r.hub.clients(), 0u);
+  EXPECT_TRUE(r.hub.on_connect(2, r.now));  // and a new one is served
+  EXPECT_EQ(r.hub.controller(), 2u);
+}

@@ -15,7 +15,11 @@ constexpr size_t kMegaLineCut = 256;     // bytes of one Mega line pushed to cli
 constexpr size_t kFrameHardMax = 4096;   // bigger frames: close 1009
 constexpr size_t kTxQueueBytes = 1024;   // lines held for the Mega's UART, written whole
 constexpr size_t kOutFrameMax = 1800;    // one outgoing frame: hello with a 256-byte status line escaped twice
-constexpr uint8_t kAwaitMax = 64;        // unanswered lines remembered (4.6)
+constexpr uint8_t kAwaitMax = 64;
+// Control messages are never dropped: when a client's async queue is full they wait here
+// (per client) and go first once it drains; a full backlog means the client is stalled.
+constexpr uint8_t kBacklogFrames = 3;
+constexpr size_t kBacklogBytes = 256;        // unanswered lines remembered (4.6)
 
 constexpr uint32_t kPingMs = 5000;
 constexpr uint32_t kTimeoutMs = 15000;

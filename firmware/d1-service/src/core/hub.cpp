@@ -18,14 +18,39 @@ Hub::Slot* Hub::find(uint32_t id) {
   return nullptr;
 }
 
-bool Hub::send_control(Slot& s, const char* frame, size_t len) {
-  if (ws_.send(s.id, frame, len)) return true;
-  // Control messages are never dropped: a client that cannot take one is stalled.
-  if (s.used) evict(s, 4001, nullptr, "send queue full");
-  return false;
+void Hub::mark_full(Slot& s) {
+  if (!s.full) {
+    s.full = true;
+    s.full_since_ms = now_ms_;
+  }
 }
 
-void Hub::send_line(Slot& s, const char* frame, size_t len, uint32_t now_ms) {
+bool Hub::flush_backlog(Slot& s) {
+  while (s.bl_count) {
+    if (!ws_.send(s.id, s.backlog[s.bl_head], s.bl_len[s.bl_head])) return false;
+    s.bl_head = (uint8_t)((s.bl_head + 1) % kBacklogFrames);
+    s.bl_count--;
+  }
+  return true;
+}
+
+bool Hub::send_control(Slot& s, const char* frame, size_t len) {
+  if (s.bl_count == 0 && ws_.send(s.id, frame, len)) return true;
+  // Control messages are never dropped: they wait in the backlog, in order; a client whose
+  // backlog is full too is stalled.
+  if (len > kBacklogBytes || s.bl_count == kBacklogFrames) {
+    if (s.used) evict(s, 4001, nullptr, "send queue full");
+    return false;
+  }
+  uint8_t at = (uint8_t)((s.bl_head + s.bl_count) % kBacklogFrames);
+  memcpy(s.backlog[at], frame, len);
+  s.bl_len[at] = (uint16_t)len;
+  s.bl_count++;
+  mark_full(s);
+  return true;
+}
+
+bool Hub::send_dropped_warn(Slot& s) {
   if (s.dropped) {
     char warn[128];
     char text[64];
@@ -42,12 +67,22 @@ void Hub::send_line(Slot& s, const char* frame, size_t len, uint32_t now_ms) {
     tn += strlen(rest);
     w.str("type", "warn").str("code", "dropped").num("count", s.dropped).str("text", text, tn);
     size_t wl = w.finish();
-    if (!ws_.send(s.id, warn, wl)) {
-      s.dropped++;
-      stats_.dropped++;
-      return;
-    }
+    if (!ws_.send(s.id, warn, wl)) return false;
     s.dropped = 0;
+  }
+  return true;
+}
+
+void Hub::send_line(Slot& s, const char* frame, size_t len, uint32_t now_ms) {
+  if (!flush_backlog(s)) {
+    s.dropped++;
+    stats_.dropped++;
+    return;
+  }
+  if (!send_dropped_warn(s)) {
+    s.dropped++;
+    stats_.dropped++;
+    return;
   }
   if (ws_.send(s.id, frame, len)) {
     s.full = false;
@@ -55,10 +90,7 @@ void Hub::send_line(Slot& s, const char* frame, size_t len, uint32_t now_ms) {
   }
   s.dropped++;
   stats_.dropped++;
-  if (!s.full) {
-    s.full = true;
-    s.full_since_ms = now_ms;
-  }
+  mark_full(s);
 }
 
 void Hub::broadcast(const char* frame, size_t len) {
@@ -96,6 +128,7 @@ void Hub::send_hello(Slot& s) {
 }
 
 bool Hub::on_connect(uint32_t id, uint32_t now_ms) {
+  now_ms_ = now_ms;
   Slot* free_slot = nullptr;
   for (Slot& s : slots_)
     if (!s.used) { free_slot = &s; break; }
@@ -123,6 +156,7 @@ bool Hub::on_connect(uint32_t id, uint32_t now_ms) {
 }
 
 void Hub::on_disconnect(uint32_t id, uint32_t now_ms) {
+  now_ms_ = now_ms;
   Slot* s = find(id);
   if (!s) return;  // refused or already evicted
   s->used = false;
@@ -171,6 +205,7 @@ void Hub::reject(Slot& s, Reject r, const char* text, const char* frame, size_t 
 }
 
 void Hub::on_binary(uint32_t id, uint32_t now_ms) {
+  now_ms_ = now_ms;
   Slot* s = find(id);
   if (!s) return;
   s->last_rx_ms = now_ms;
@@ -179,6 +214,7 @@ void Hub::on_binary(uint32_t id, uint32_t now_ms) {
 
 void Hub::on_partial(uint32_t id, bool binary, const char* first, size_t first_len,
                      uint64_t total_len, uint32_t now_ms) {
+  now_ms_ = now_ms;
   Slot* s = find(id);
   if (!s) return;
   s->last_rx_ms = now_ms;
@@ -191,6 +227,7 @@ void Hub::on_partial(uint32_t id, bool binary, const char* first, size_t first_l
 }
 
 void Hub::on_text(uint32_t id, const char* f, size_t len, uint32_t now_ms) {
+  now_ms_ = now_ms;
   Slot* sp = find(id);
   if (!sp) return;
   Slot& s = *sp;

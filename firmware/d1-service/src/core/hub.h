@@ -74,9 +74,16 @@ class Hub {
     uint32_t dropped = 0;
     bool full = false;
     uint32_t full_since_ms = 0;
+    uint8_t bl_head = 0;
+    uint8_t bl_count = 0;
+    uint16_t bl_len[kBacklogFrames] = {0};
+    char backlog[kBacklogFrames][kBacklogBytes];
   };
 
   Slot* find(uint32_t id);
+  void mark_full(Slot& s);
+  bool flush_backlog(Slot& s);  // true when the backlog is empty
+  bool send_dropped_warn(Slot& s);  // true when nothing (more) needs saying
   bool send_control(Slot& s, const char* frame, size_t len);
   void send_line(Slot& s, const char* frame, size_t len, uint32_t now_ms);
   void broadcast(const char* frame, size_t len);
@@ -129,6 +136,7 @@ class Hub {
   uint32_t last_link_ms_ = 0;
 
   HubStats stats_;
+  uint32_t now_ms_ = 0;  // of the current entry point, for timers started deep inside
   char out_[kOutFrameMax];
 };
 

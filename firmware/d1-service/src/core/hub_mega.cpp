@@ -157,6 +157,7 @@ void Hub::mega_line(const uint8_t* l, size_t len, bool cut, uint32_t now_ms) {
 }
 
 void Hub::on_mega_bytes(const uint8_t* data, size_t n, uint32_t now_ms) {
+  now_ms_ = now_ms;
   if (n == 0) return;
   last_rx_ms_ = now_ms;
   unanswered_ = false;
@@ -172,6 +173,7 @@ void Hub::on_mega_bytes(const uint8_t* data, size_t n, uint32_t now_ms) {
 }
 
 void Hub::tick(uint32_t now_ms) {
+  now_ms_ = now_ms;
   // Mega link: a one-second noise window; silence after being asked.
   if (noise_window_started_ && now_ms - noise_window_ms_ >= 1000) {
     bool noisy = asm_.noise() > kNoisyBytesPerS;
@@ -187,6 +189,8 @@ void Hub::tick(uint32_t now_ms) {
   if (ping_due) { last_ping_ms_ = now_ms; ping_id_++; }
   for (Slot& s : slots_) {
     if (!s.used) continue;
+    // A drained queue ends the stall clock: backlog out, then the dropped count.
+    if (s.full && flush_backlog(s) && send_dropped_warn(s)) s.full = false;
     if (now_ms - s.last_rx_ms >= kTimeoutMs) {
       evict(s, 4000, "timeout", "nothing received for 15000 ms");
     } else if (s.full && now_ms - s.full_since_ms >= kStallMs) {
