@@ -33,6 +33,7 @@ class AsyncTransport : public WsTransport {
 
 SerialPort g_serial_port;
 AsyncTransport g_transport;
+bool g_ota_started = false;
 
 void start_ap(uint32_t now_ms) {
   WiFi.mode(WIFI_AP);
@@ -68,8 +69,7 @@ void service_setup() {
   g_wifi.begin(g_settings.sta_ssid[0] != 0, millis());
   web_begin();
   ArduinoOTA.setHostname(g_settings.ap_ssid);
-  ArduinoOTA.setPassword(g_settings.ota_pass);
-  ArduinoOTA.begin(true);
+  ArduinoOTA.setPassword(g_settings.ota_pass);  // validated >= 8 chars: OTA is never open
 }
 
 void service_loop() {
@@ -94,7 +94,11 @@ void service_loop() {
   g_hub.tick(now);
   digitalWrite(kLedPin, g_wifi.led_on(now) ? LOW : HIGH);
   g_ws.cleanupClients(kMaxClients + 1);  // the hub refuses the extra one with bye full
-  ArduinoOTA.handle();
+  if (g_wifi.up() && !g_ota_started) {
+    ArduinoOTA.begin(true);  // once an interface is up (mDNS needs one)
+    g_ota_started = true;
+  }
+  if (g_ota_started) ArduinoOTA.handle();
   if (g_restart_at_ms && (int32_t)(now - g_restart_at_ms) >= 0) ESP.restart();
 }
 
