@@ -64,14 +64,14 @@ def run(args) -> int:
     if not np.all(within_limits(np.concatenate([traj, np.zeros((len(traj), 1))], 1), arm)):
         raise InputError("the trajectory leaves the joint limits")
     locator = make_locator(args)
-    planner = DynamicPlanner(traj, arm, resolution_mm=args.resolution, samples=args.samples,
-                             reaction_time_s=args.reaction_time, clearance_mm=args.clearance)
 
     def emit(rec):
         sys.stdout.write(json.dumps(rec) + "\n")
         sys.stdout.flush()
 
     with open_source(args.camera, args.video, args.images, args.fps) as source:
+        planner = DynamicPlanner(traj, arm, resolution_mm=args.resolution, samples=args.samples,
+                                 reaction_time_s=args.reaction_time, clearance_mm=args.clearance)
         sink = AnnotatedSink(args.save_annotated, source.fps, args.show) if (args.save_annotated or args.show) else None
         try:
             with client.connect(args.port) as robot:

@@ -52,6 +52,12 @@ class AnnotatedSink:
     def __init__(self, target, fps=10.0, show=False):
         self.target, self.fps, self.show = (Path(target) if target else None), float(fps), bool(show)
         self.writer, self.count = None, 0
+        if self.show:
+            try:
+                cv2.namedWindow("redarm vision")
+            except cv2.error:
+                raise InputError("--show needs an OpenCV build with a GUI (this one is headless); "
+                                 "use --save-annotated DIR instead") from None
         if self.target is not None and self.target.suffix.lower() not in (".avi", ".mp4", ".mkv"):
             try:
                 self.target.mkdir(parents=True, exist_ok=True)
@@ -76,9 +82,7 @@ class AnnotatedSink:
                 cv2.imshow("redarm vision", image)
                 cv2.waitKey(1)
             except cv2.error:
-                self.show = False  # opencv-python-headless has no windows: keep saving, stop showing
-                raise InputError("--show needs an OpenCV build with a GUI (this one is headless); "
-                                 "use --save-annotated DIR instead")
+                self.show = False  # the window went away (display closed): keep saving
         self.count += 1
 
     def close(self):

@@ -105,3 +105,11 @@ def test_unreadable_video_and_empty_folder(cli, tmp_path):
     (tmp_path / "empty").mkdir()
     code, _, _, err = cli("vision", "track", "--images", tmp_path / "empty", "--calib", "thesis")
     assert code == 2 and "no images" in err
+
+
+def test_show_without_a_gui_says_so(cli, tmp_path):
+    cv2.imwrite(str(tmp_path / "a.png"), render(close_camera(), [Square(300, 0)]))
+    code, _, out, err = cli("vision", "track", "--images", tmp_path, "--calib", "thesis", "--show")
+    if code == 0:
+        pytest.skip("this OpenCV has a GUI")
+    assert code == 2 and "--show needs" in err and out == ""
