@@ -308,3 +308,25 @@ TEST(D1Hub, ResettingMegaMidLineAndVanishingClient) {
   EXPECT_TRUE(r.hub.on_connect(2, r.now));  // and a new one is served
   EXPECT_EQ(r.hub.controller(), 2u);
 }
+
+TEST(D1Hub, HelloHasEveryFieldOfWebsocketMdAndMegaHearsLeaves) {
+  Rig r;
+  r.hub.set_wifi_up(true, r.now);
+  r.hub.on_connect(1, r.now);
+  const std::string hello = r.ws.frames[1][0];
+  for (const char* key : {"type", "proto", "version", "bridge", "client", "role", "controller", "clients",
+                          "max_clients", "line_max", "seq", "mega", "mega_text", "ping_ms", "timeout_ms",
+                          "status_ms", "pin", "status"}) {
+    EXPECT_NE(hello.find(std::string("\"") + key + "\":"), std::string::npos) << key;
+  }
+  EXPECT_NE(hello.find("\"proto\":\"redarm-ws\",\"version\":1"), std::string::npos);
+  EXPECT_NE(hello.find("\"status_ms\":200"), std::string::npos);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S2 C1\n"), std::string::npos);
+  r.hub.on_disconnect(1, r.now);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S1 C0\n"), std::string::npos);  // at once, not after 5 s
+  r.hub.set_wifi_up(false, r.now);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S0 C0\n"), std::string::npos);
+}
