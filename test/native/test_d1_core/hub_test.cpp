@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/hub.h"
+#include "core/json_lite.h"
 #include "fakes.h"
 
 using namespace redarm::d1;
@@ -329,4 +330,17 @@ TEST(D1Hub, HelloHasEveryFieldOfWebsocketMdAndMegaHearsLeaves) {
   r.hub.set_wifi_up(false, r.now);
   r.hub.tick(r.now);
   EXPECT_NE(r.uart.out.find("M2700 S0 C0\n"), std::string::npos);
+}
+
+TEST(D1Hub, HelloStaysValidJsonWithTheWorstStatusLine) {
+  Rig r;
+  std::string status = "@status " + std::string(300, '\x01') + "\n";  // cut at 256, all escaped
+  r.mega(status);
+  r.hub.on_connect(1, r.now);
+  const std::string hello = r.ws.frames[1][0];
+  EXPECT_TRUE(json_is_object(hello.data(), hello.size())) << hello.size();
+  EXPECT_NE(hello.find("\"status\":\"@status \\\\x01"), std::string::npos);
+  EXPECT_TRUE(r.hub.on_connect(1, r.now));  // a repeated connect event: no second slot
+  EXPECT_EQ(r.hub.clients(), 1u);
+  EXPECT_EQ(r.ws.closed.count(1), 0u);
 }

@@ -122,17 +122,20 @@ void Hub::send_hello(Slot& s) {
                                                   : "no line from the Mega yet, or none for 3 s");
   j.num("ping_ms", kPingMs).num("timeout_ms", kTimeoutMs).num("status_ms", kStatusMs)
       .boolean("pin", pin_[0] != 0);
+  JsonOut rest = j;  // the part before status, to retry without it
   if (status_seen_) j.str("status", last_status_); else j.null("status");
   size_t n = j.finish();
+  if (n == 0) n = rest.null("status").finish();  // a status that does not fit is left out
   send_control(s, out_, n);
 }
 
 bool Hub::on_connect(uint32_t id, uint32_t now_ms) {
   now_ms_ = now_ms;
+  if (find(id)) return true;  // already known (a repeated event): nothing to do
   Slot* free_slot = nullptr;
   for (Slot& s : slots_)
     if (!s.used) { free_slot = &s; break; }
-  if (!free_slot || find(id)) {
+  if (!free_slot) {
     static const char kBye[] =
         "{\"type\":\"bye\",\"code\":\"full\",\"text\":\"client cap reached; try again later\"}";
     ws_.send(id, kBye, sizeof kBye - 1);
