@@ -10,7 +10,6 @@ void service_loop();
 
 // esp/web.cpp: HTTP routes (the UI from LittleFS, the fallback page, POST /settings) and /ws.
 void web_begin();
-// esp/settings_store.cpp: /settings.txt on LittleFS.
 }  // namespace esp
 }  // namespace d1
 }  // namespace redarm
