@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/hub.h"
+#include "core/json_lite.h"
 #include "fakes.h"
 
 using namespace redarm::d1;
@@ -307,4 +308,39 @@ TEST(D1Hub, ResettingMegaMidLineAndVanishingClient) {
   EXPECT_EQ(r.hub.clients(), 0u);
   EXPECT_TRUE(r.hub.on_connect(2, r.now));  // and a new one is served
   EXPECT_EQ(r.hub.controller(), 2u);
+}
+
+TEST(D1Hub, HelloHasEveryFieldOfWebsocketMdAndMegaHearsLeaves) {
+  Rig r;
+  r.hub.set_wifi_up(true, r.now);
+  r.hub.on_connect(1, r.now);
+  const std::string hello = r.ws.frames[1][0];
+  for (const char* key : {"type", "proto", "version", "bridge", "client", "role", "controller", "clients",
+                          "max_clients", "line_max", "seq", "mega", "mega_text", "ping_ms", "timeout_ms",
+                          "status_ms", "pin", "status"}) {
+    EXPECT_NE(hello.find(std::string("\"") + key + "\":"), std::string::npos) << key;
+  }
+  EXPECT_NE(hello.find("\"proto\":\"redarm-ws\",\"version\":1"), std::string::npos);
+  EXPECT_NE(hello.find("\"status_ms\":200"), std::string::npos);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S2 C1\n"), std::string::npos);
+  r.hub.on_disconnect(1, r.now);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S1 C0\n"), std::string::npos);  // at once, not after 5 s
+  r.hub.set_wifi_up(false, r.now);
+  r.hub.tick(r.now);
+  EXPECT_NE(r.uart.out.find("M2700 S0 C0\n"), std::string::npos);
+}
+
+TEST(D1Hub, HelloStaysValidJsonWithTheWorstStatusLine) {
+  Rig r;
+  std::string status = "@status " + std::string(300, '\x01') + "\n";  // cut at 256, all escaped
+  r.mega(status);
+  r.hub.on_connect(1, r.now);
+  const std::string hello = r.ws.frames[1][0];
+  EXPECT_TRUE(json_is_object(hello.data(), hello.size())) << hello.size();
+  EXPECT_NE(hello.find("\"status\":\"@status \\\\x01"), std::string::npos);
+  EXPECT_TRUE(r.hub.on_connect(1, r.now));  // a repeated connect event: no second slot
+  EXPECT_EQ(r.hub.clients(), 1u);
+  EXPECT_EQ(r.ws.closed.count(1), 0u);
 }
