@@ -28,6 +28,8 @@ def register(sub):
                    help="obstacle margin per mm/s of its speed (default 0.2 s)")
     p.add_argument("--clearance", type=float, default=5.0, metavar="MM", help="fixed margin (default 5 mm)")
     p.add_argument("--max-obstacles", type=int, default=6, help="more regions: frame not trusted (default 6)")
+    p.add_argument("--hold-missed", type=int, default=5, metavar="FRAMES",
+                   help="an obstacle no longer seen still blocks for this many frames (the arm may hide it; default 5)")
     p.add_argument("--show", action="store_true", help="show the annotated view (needs an OpenCV with a GUI)")
     p.add_argument("--save-annotated", metavar="DIR|FILE", help="PNGs into DIR, or a video FILE")
     p.add_argument("--json", action="store_true", help="end with the summary as JSON")
@@ -59,6 +61,8 @@ def run(args) -> int:
     from ..vision.sources import open_source
     from ..vision.tracking import Tracker
 
+    if args.hold_missed < 0 or args.max_obstacles < 1:
+        raise InputError("--hold-missed must be >= 0 and --max-obstacles >= 1")
     arm = default_arm()
     traj = load_trajectory(args.trajectory, args.points)
     if not np.all(within_limits(np.concatenate([traj, np.zeros((len(traj), 1))], 1), arm)):
@@ -75,8 +79,8 @@ def run(args) -> int:
         sink = AnnotatedSink(args.save_annotated, source.fps, args.show) if (args.save_annotated or args.show) else None
         try:
             with client.connect(args.port) as robot:
-                loop = FollowLoop(planner, locator, Tracker(), robot, FollowConfig(max_obstacles=args.max_obstacles),
-                                  sink=sink, emit=emit)
+                loop = FollowLoop(planner, locator, Tracker(max_missed=args.hold_missed), robot,
+                                  FollowConfig(max_obstacles=args.max_obstacles), sink=sink, emit=emit)
                 loop.start()
                 summary = loop.run(source)
         finally:

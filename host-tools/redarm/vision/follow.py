@@ -80,6 +80,11 @@ class FollowLoop:
             raise
         except RedarmError as exc:
             self._stop(str(exc))
+        except Exception:  # a bug of ours: the arm must not keep moving blind while it unwinds
+            try:
+                self.robot.stop()
+            finally:
+                raise
         if not self.planner.at_goal:
             self._stop(f"{source.name} ended after {self.frames} frames, before the goal: the loop can no longer see")
         return self.summary()
