@@ -82,3 +82,10 @@ def test_file_round_trip_and_bad_files(tmp_path):
         load_calibration(tmp_path / "missing.json")
     with pytest.raises(InputError, match="calibration is needed"):
         load_calibration(None)
+
+
+def test_the_rendered_thesis_camera_is_the_thesis_calibration():
+    """The test camera `thesis_camera()` lands the four table points on the published image points,
+    so detection tests on it run through exactly `--calib thesis`."""
+    from redarm.vision.render import thesis_camera
+    assert np.allclose(thesis_camera().image_points(), THESIS_IMAGE_PX, atol=1e-6)
