@@ -111,7 +111,10 @@ Err cmd_M122(Ctx& c) {
   o.pstr(RA_PSTR("memory static:")).u32(board::ram_static()).pstr(RA_PSTR(" free:")).u32(board::ram_free_now());
   o.pstr(RA_PSTR(" stack_margin:")).u32(board::stack_never_used()).pstr(RA_PSTR(" loop_max_us:")).u32(k.loop_max_us);
   o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1);
-  o.pstr(RA_PSTR(" segment_ik_max_us:")).u32(k.exec.take_ik_max_us()).end();
+  o.pstr(RA_PSTR(" segment_ik_max_us:")).u32(k.exec.take_ik_max_us());
+  o.pstr(RA_PSTR(" line_to_jog_us:")).u32(k.line_to_jog_us);
+  o.pstr(RA_PSTR(" jog_call_us:")).u32(k.jog_call_us).pstr(RA_PSTR(" parse_us:")).u32(k.parse_us);
+  o.pstr(RA_PSTR(" handler_us:")).u32(k.handler_us).end();
   uint32_t now = board::millis_now();
   if (now != k.loop_since_ms) {
     o.pstr(RA_PSTR("loop passes_per_s:")).u32(k.loop_count * 1000u / (now - k.loop_since_ms)).end();

@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/kernel.h"
 #include "board/pgm.h"
+#include "board/clock.h"
 #include "board/serial.h"
 #include "protocol/gcode.h"
 #include "protocol/line_assembler.h"
@@ -144,7 +145,9 @@ void run(uint8_t port, PortState& p) {
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
+  uint32_t t_fn = board::micros_now();
   Err e = d.fn(c);
+  kernel().handler_us = board::micros_now() - t_fn;
   p.first_call = false;
   if (e == kAgain) return;
   finish(port, p, e, c.ok_started);
@@ -152,6 +155,7 @@ void run(uint8_t port, PortState& p) {
 
 void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t now_ms) {
   ++p.stats.lines;
+  kernel().line_end_us = board::micros_now();
   if (ev != LineAssembler::kLine) {
     reply_error(port, p,
                 ev == LineAssembler::kTooLong ? Err::line_too_long
@@ -162,6 +166,7 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   strcpy(text, p.lines.text());  // NUL-terminated by the assembler at the line end
   ParsedLine& L = p.parsed;
   Err perr = parse_line(text, &L, type_letters_for);
+  kernel().parse_us = board::micros_now() - kernel().line_end_us;
   // Framing first: a damaged numbered line is resent, whatever else is wrong with it.
   if (L.numbered && !p.stats.numbered) {
     p.stats.numbered = true;

@@ -40,6 +40,11 @@ struct Kernel {
   uint32_t loop_max_us;  // longest loop pass since the last M122
   uint32_t loop_count;   // passes since the last M122
   uint32_t loop_since_ms;
+  uint32_t line_end_us;   // when the last line was taken from its port
+  uint32_t line_to_jog_us;  // from that to the first jog it caused (M122)
+  uint32_t jog_call_us;     // time spent in the bus driver's move() for that jog
+  uint32_t parse_us;        // the last line's parse
+  uint32_t handler_us;      // the last handler call
 };
 
 Kernel& kernel();

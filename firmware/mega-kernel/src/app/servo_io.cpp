@@ -1,6 +1,8 @@
 // HerkuleX bus glue: byte link over the board's bus UART, calibration, polling policy.
 #include "app/servo_io.h"
 
+#include "app/kernel.h"
+
 #include "board/clock.h"
 #include "board/serial.h"
 #include "kinematics/kinematics.h"
@@ -29,7 +31,16 @@ class BoardLink : public herkulex::ByteLink {
 class BusSink : public motion::JointSink {
  public:
   proto::Err move(const float joint_deg[4], float duration_ms) override {
-    return hx_to_err(bus().move(joint_deg, duration_ms, board::micros_now()));
+    uint32_t t0 = board::micros_now();
+    proto::Err e = hx_to_err(bus().move(joint_deg, duration_ms, t0));
+    Kernel& k = kernel();
+    if (k.line_end_us) {
+      // From the line's end to the bus driver, and the driver's own move() call.
+      k.line_to_jog_us = t0 - k.line_end_us;
+      k.jog_call_us = board::micros_now() - t0;
+      k.line_end_us = 0;
+    }
+    return e;
   }
   void stop() override { bus().stop(board::micros_now()); }
 };
