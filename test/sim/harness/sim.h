@@ -47,6 +47,8 @@ struct Options {
   const char* link_usb = nullptr; // optional symlinks to the ptys
   const char* link_wifi = nullptr;
   const char* servo_ids = "1,2,3,4";
+  const char* arm = nullptr;      // config/arm.json for the FT90M calibration
+  const char* eeprom = nullptr;   // EEPROM image loaded at start, saved at exit
   const char* profile = nullptr;  // "NAME=0xADDR,..." functions to time (byte addresses)
   double stop_after_s = 0;        // simulated seconds, 0 = run until killed
   bool halt_stays = false;
@@ -122,6 +124,9 @@ void log_line(const char* fmt, ...) __attribute__((format(printf, 1, 2)));  // s
 }  // namespace vr
 
 namespace vr {
+// options.cpp: 0 to run, 1 to exit 0 (--help), 2 on a usage error
+int parse_args(int argc, char** argv, Options& o);
+bool check_elf(const char* path, char* err, int errlen);
 // main.cpp
 void request_reset(const char* cause);
 void request_quit();
