@@ -89,3 +89,22 @@ def test_the_rendered_thesis_camera_is_the_thesis_calibration():
     so detection tests on it run through exactly `--calib thesis`."""
     from redarm.vision.render import thesis_camera
     assert np.allclose(thesis_camera().image_points(), THESIS_IMAGE_PX, atol=1e-6)
+
+
+def test_rendered_thesis_scene_through_calib_thesis(cli, tmp_path):
+    """The whole chain on the thesis's camera: an obstacle rendered at each published table position,
+    found by `redarm vision locate --calib thesis`, lands within 3 mm of that position, and its
+    top-view pixel within 1.5 px of eq. 4.4-4.5's inverse (so the published top-view points differ
+    from ours by the published residuals above, not by anything the camera chain adds)."""
+    import cv2
+
+    from redarm.vision.render import Look, Square, render, thesis_camera
+    cal = thesis_calibration()
+    for k, ((xm, ym), published_px) in enumerate(PUBLISHED):
+        img = tmp_path / f"p{k}.png"
+        cv2.imwrite(str(img), render(thesis_camera(), [Square(xm * 1000, ym * 1000, 31)], Look(noise_sigma=4, seed=k)))
+        code, doc, _, err = cli("vision", "locate", img, "--calib", "thesis", "--json")
+        assert code == 0, err
+        (o,) = doc["obstacles"]
+        assert np.hypot(o["x_mm"] - xm * 1000, o["y_mm"] - ym * 1000) < 3.0
+        assert np.hypot(*(np.array(o["top_px"]) - cal.world_to_top([(xm * 1000, ym * 1000)])[0])) < 1.5
