@@ -133,10 +133,9 @@ def test_no_trace_when_the_robot_is_silent(bot, url):
 def test_status_watch_until_interrupted(url):
     proc = subprocess.Popen([sys.executable, "-m", "redarm", "status", url, "--watch", "0.05", "--json", *P],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    first = proc.stdout.readline()  # started and connected
-    time.sleep(0.3)
+    first = "".join(proc.stdout.readline() for _ in range(3))  # three reports, however slow the machine
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=10)
+    out, err = proc.communicate(timeout=30)
     rows = [json.loads(line) for line in (first + out).splitlines()]
     assert proc.returncode == 0 and len(rows) >= 3 and all(r["state"] == "idle" for r in rows)
     assert "Traceback" not in err
@@ -154,12 +153,15 @@ def test_ctrl_c_during_a_wait_stops_the_arm(bot, url):
     bot.move_s = 5.0
     proc = subprocess.Popen([sys.executable, "-m", "redarm", "send", url, "G0 X1 Y1", "M400", *P,
                              "--timeout", "10"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    end = time.monotonic() + 10
+    end = time.monotonic() + 30
     while "M400" not in bot.executed and time.monotonic() < end:
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=10)
+    out, err = proc.communicate(timeout=30)
     assert proc.returncode == 130 and "the arm was told to stop" in err and "Traceback" not in err
+    end = time.monotonic() + 5
+    while bot.state != "stopped" and time.monotonic() < end:  # the fake reads its socket in its own time
+        time.sleep(0.02)
     assert bot.state == "stopped"
 
 

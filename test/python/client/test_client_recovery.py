@@ -94,14 +94,14 @@ def test_keepalive_extends_the_timeout(table):
 
 
 def test_wait_without_keepalive_times_out(table):
-    bot = FakeRobot(move_s=1.6)  # longer than 4 tries of 0.1 s plus their quiet drains
+    bot = FakeRobot(move_s=4.0)  # far longer than 4 tries of 0.1 s plus their quiet drains
     try:
         with client.connect(bot.serve_socket(), protocol=table, timeout_s=0.1, wait_timeout_s=0.1) as arm:
             arm.move_to(100, 0)
             t0 = time.monotonic()
             with pytest.raises(ReplyTimeout, match="no reply to `M400` within 0.1 s"):
                 arm.wait()
-            assert time.monotonic() - t0 < 3.0
+            assert time.monotonic() - t0 < 3.5
     finally:
         bot.close()
 

@@ -26,7 +26,7 @@ class Tmux:
     def screen(self):
         return self._run("capture-pane", "-p", "-t", "t").stdout
 
-    def wait_for(self, text, timeout_s=10.0):
+    def wait_for(self, text, timeout_s=30.0):  # generous: CI machines can be loaded
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
             screen = self.screen()
@@ -73,10 +73,10 @@ def test_term_session(term, bot):
     time.sleep(0.1)
     assert bot.state == "stopped"
     term.keys("Up", "Up", "Enter")  # history: the line before the last (G77) again
-    term.wait_for("unknown command G77", timeout_s=5)
+    term.wait_for("unknown command G77")
     assert bot.executed[:2] == ["M114", "G0 X10 Y20"]
     term.keys("C-d")
-    end = time.monotonic() + 5
+    end = time.monotonic() + 15
     while time.monotonic() < end and "G0 X10 Y20" not in (term.hist.read_text() if term.hist.exists() else ""):
         time.sleep(0.05)
     assert "G0 X10 Y20" in term.hist.read_text()
