@@ -52,6 +52,12 @@ class AnnotatedSink:
     def __init__(self, target, fps=10.0, show=False):
         self.target, self.fps, self.show = (Path(target) if target else None), float(fps), bool(show)
         self.writer, self.count = None, 0
+        if self.show:
+            try:
+                cv2.namedWindow("redarm vision")
+            except cv2.error:
+                raise InputError("--show needs an OpenCV build with a GUI (this one is headless); "
+                                 "use --save-annotated DIR instead") from None
         if self.target is not None and self.target.suffix.lower() not in (".avi", ".mp4", ".mkv"):
             try:
                 self.target.mkdir(parents=True, exist_ok=True)
@@ -68,16 +74,15 @@ class AnnotatedSink:
                     if not self.writer.isOpened():
                         raise InputError(f"cannot write a video to {self.target}")
                 self.writer.write(image)
-            elif not cv2.imwrite(str(self.target / f"frame_{self.count:05d}.png"), image):
+            elif not cv2.imwrite(str(self.target / f"frame_{self.count:05d}.png"), image,
+                                 [cv2.IMWRITE_PNG_COMPRESSION, 1]):
                 raise InputError(f"cannot write into {self.target}")
         if self.show:
             try:
                 cv2.imshow("redarm vision", image)
                 cv2.waitKey(1)
             except cv2.error:
-                self.show = False  # opencv-python-headless has no windows: keep saving, stop showing
-                raise InputError("--show needs an OpenCV build with a GUI (this one is headless); "
-                                 "use --save-annotated DIR instead")
+                self.show = False  # the window went away (display closed): keep saving
         self.count += 1
 
     def close(self):
