@@ -316,7 +316,8 @@ def print_table(r):
     for label, t in r.get("line_turnaround", {}).items():
         rows.append((f"line turnaround {label}", f"{t['min_us']:.0f} us (max {t['max_us']:.0f}), "
                      f"{t['chars']} chars, last byte in to first reply byte out"))
-    for key, label in (("stream_burst", "all at once"), ("stream_window64", "64-byte window")):
+    for key, label in (("stream_burst", "all at once"),
+                       ("stream_window64", "64-byte window (host round trips count)")):
         a = r.get(key)
         if a and "accepted_fraction_of_line_rate" in a:
             rows.append((f"stream acceptance, {label}",
