@@ -233,7 +233,12 @@ bool dispatch_port(uint8_t port, uint32_t now_ms) {
     int16_t c = board::serial_read((board::Port)port);
     if (c < 0) break;
     LineAssembler::Event ev = p.lines.feed((uint8_t)c);
-    if (ev != LineAssembler::kNone) handle_line(port, p, ev, now_ms);
+    if (ev != LineAssembler::kNone) {
+      uint8_t queued = kernel().queue.count();
+      handle_line(port, p, ev, now_ms);
+      // A move for an idle executor: end the pass so its jog goes out before the next line.
+      if (kernel().queue.count() > queued && !kernel().exec.active()) break;
+    }
   }
   return p.pending || p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
 }

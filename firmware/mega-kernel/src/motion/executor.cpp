@@ -55,13 +55,18 @@ void Executor::start(const Block& b, uint32_t at_us) {
   if (b.flags & kBlkGrip) to_.grip_pct = b.grip_pct;
   if (b.kind == BlockKind::Joint && (b.flags & kBlkJoints)) {
     for (uint8_t j = 0; j < 4; ++j) to_.q.rad[j] = b.a[j];
-    pieces_ = (uint16_t)ceilf(b.duration_ms / kMaxPieceMs);
-    if (pieces_ < 1) pieces_ = 1;
-    piece_ms_ = b.duration_ms / pieces_;
     piece_ = 1;
-    kin::Joints first;
-    lerp_joints(from_.q, to_.q, 1.0f / pieces_, &first);
-    send(first, piece_ms_);
+    if (b.duration_ms <= kMaxPieceMs) {  // the usual case: one jog, no arithmetic
+      pieces_ = 1;
+      piece_ms_ = b.duration_ms;
+      send(to_.q, piece_ms_);
+    } else {
+      pieces_ = (uint16_t)ceilf(b.duration_ms / kMaxPieceMs);
+      piece_ms_ = b.duration_ms / pieces_;
+      kin::Joints first;
+      lerp_joints(from_.q, to_.q, 1.0f / pieces_, &first);
+      send(first, piece_ms_);
+    }
   } else if (b.kind == BlockKind::Line) {
     line_from_ = kin::forward(kin::default_arm(), from_.q);
     segs_ = (uint16_t)(b.duration_ms / kSegmentMs + 0.5f);

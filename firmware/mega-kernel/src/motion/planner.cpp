@@ -29,15 +29,20 @@ float wrap_pi(float a) {
   return a;
 }
 
+// The slowest joint's time: the largest d/v found by cross-multiplying, then one division
+// (float division costs ~500 cycles on the AVR, and this is on the G0 latency path).
 float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const float* lim_deg_s,
                              float factor) {
-  float t = 0;
+  float best_d = 0, best_v = 1;
   for (uint8_t j = 0; j < 4; ++j) {
-    float d = fabsf(rad_to_deg(b.rad[j] - a.rad[j]));
-    float v = lim_deg_s[j] * factor;
-    if (v > 0 && d / v * 1000.0f > t) t = d / v * 1000.0f;
+    float d = fabsf(b.rad[j] - a.rad[j]);
+    float v = lim_deg_s[j];
+    if (v > 0 && d * best_v > best_d * v) {
+      best_d = d;
+      best_v = v;
+    }
   }
-  return t;
+  return rad_to_deg(best_d) * 1000.0f / (best_v * factor);
 }
 
 kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
