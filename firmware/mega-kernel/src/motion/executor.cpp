@@ -69,7 +69,7 @@ void Executor::start(const Block& b, uint32_t at_us) {
     }
   } else if (b.kind == BlockKind::Line) {
     line_from_ = kin::forward(kin::default_arm(), from_.q);
-    segs_ = (uint16_t)(b.duration_ms / kSegmentMs + 0.5f);
+    segs_ = (uint16_t)ceilf(b.duration_ms / kSegmentMs);  // segments of 11.2 ms or less
     if (segs_ < 1) segs_ = 1;
     seg_ = 0;
     seg_prev_ = seg_next_ = from_.q;
