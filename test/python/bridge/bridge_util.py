@@ -1,4 +1,5 @@
 """Helpers for the bridge tests (imported by name; conftest.py only holds fixtures)."""
+import time
 from pathlib import Path
 
 from redarm.bridge import BridgeThread, Policy
@@ -13,3 +14,13 @@ def make_bridge(port, **policy):
     base.update(policy)
     return BridgeThread(port, "127.0.0.1", 0, policy=Policy(**base),
                         static=StaticFiles(protocol_json=FAKE_PROTOCOL))
+
+
+def wait_for(pred, timeout=10.0):
+    """Poll pred until it holds or the timeout passes; returns whether it held."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(0.01)
+    return False

@@ -10,20 +10,11 @@ from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 from wsclient import WsClient
 
-from bridge_util import make_bridge
+from bridge_util import make_bridge, wait_for
 from fake_mega import FakeMega
 from redarm.bridge import serial_link
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
-
-
-def wait_for(pred, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return False
 
 
 def still_serves(url, mega):

@@ -2,19 +2,10 @@
 import time
 
 import pytest
-from bridge_util import make_bridge
+from bridge_util import make_bridge, wait_for
 from wsclient import WsClient
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
-
-
-def wait_for(pred, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return False
 
 
 def test_hello_line_and_reply_with_seq(bridge, mega):
@@ -90,7 +81,7 @@ def test_controller_leaving_frees_control_and_reconnect_resumes_seq(bridge, mega
 
 
 def test_client_cap_closes_with_1013(mega):
-    from bridge_util import make_bridge
+    from bridge_util import make_bridge, wait_for
     from websockets.exceptions import ConnectionClosed
 
     br = make_bridge(mega.path, max_clients=2)
@@ -115,7 +106,7 @@ def test_client_cap_closes_with_1013(mega):
 
 
 def test_pin_guards_take_over(mega):
-    from bridge_util import make_bridge
+    from bridge_util import make_bridge, wait_for
 
     br = make_bridge(mega.path, pin="4711")
     try:
@@ -134,7 +125,7 @@ def test_pin_guards_take_over(mega):
 
 
 def test_app_ping_and_idle_eviction(mega):
-    from bridge_util import make_bridge
+    from bridge_util import make_bridge, wait_for
     from websockets.exceptions import ConnectionClosed
     from websockets.sync.client import connect
 
