@@ -89,13 +89,21 @@ class Bridge:
     def _evicted(self, client):
         ws = self.sockets.get(client.id)
         if ws is not None:
-            code, bye, text = client.closing
-            asyncio.get_running_loop().create_task(self._close(ws, code, bye, text))
+            self._start_close(ws, *client.closing)
+
+    def _start_close(self, ws, code: int, bye: str, text: str):
+        # One close per socket, with the first reason decided; later callers wait for it, so
+        # the handler never returns first (aiohttp would then close with a plain 1000).
+        task = getattr(ws, "_redarm_close_task", None)
+        if task is None:
+            task = asyncio.get_running_loop().create_task(self._do_close(ws, code, bye, text))
+            ws._redarm_close_task = task
+        return task
 
     async def _close(self, ws, code: int, bye: str, text: str):
-        if getattr(ws, "_redarm_closing", False):
-            return  # one close per socket, with the first reason decided
-        ws._redarm_closing = True
+        await asyncio.shield(self._start_close(ws, code, bye, text))
+
+    async def _do_close(self, ws, code: int, bye: str, text: str):
         try:
             await asyncio.wait_for(ws.send_str(control("bye", code=bye, text=text)), 0.5)
         except (asyncio.TimeoutError, ConnectionError, RuntimeError, aiohttp.ClientError):
