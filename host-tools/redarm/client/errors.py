@@ -2,6 +2,13 @@
 from ..errors import InputError, RedarmError
 
 
+def _where(source, lineno) -> str:
+    """The `FILE:LINE: ` (or `line N: `) prefix of a message about one line of a stream."""
+    if source and lineno:
+        return f"{source}:{lineno}: "
+    return f"line {lineno}: " if lineno else ""
+
+
 class PortError(RedarmError):
     """The port cannot be opened (missing device, refused socket, busy, no permission)."""
 
@@ -33,7 +40,7 @@ class RobotError(RedarmError):
         self.line = line
         self.lineno = lineno
         self.source = source
-        where = f"{source}:{lineno}: " if source and lineno else (f"line {lineno}: " if lineno else "")
+        where = _where(source, lineno)
         what = f" (`{line}`)" if line else ""
         super().__init__(f"{where}robot error {code} {name}: {text}{what}")
 
@@ -51,7 +58,7 @@ class CommandInvalid(InputError):
         self.line = line
         self.lineno = lineno
         self.source = source
-        where = f"{source}:{lineno}: " if source and lineno else (f"line {lineno}: " if lineno else "")
+        where = _where(source, lineno)
         what = f" in `{line}`" if line else ""
         super().__init__(f"{where}{reason}{what}")
 
