@@ -116,6 +116,49 @@ def stream_run(port, trace, lines, window_bytes):
     return out
 
 
+def line_end_cycle(events):
+    """Cycle of the stop bit of the first newline the MCU received in events."""
+    rx = [e for e in events if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "rx"]
+    stream = [(e["cyc"] + round(i * FRAME_S * CPU_HZ), b) for e in rx
+              for i, b in enumerate(bytes.fromhex(e["hex"]))]
+    return next(c for c, b in stream if b == 0x0A) + round(FRAME_S * CPU_HZ)
+
+
+def poll_in_flight(events, at_cyc):
+    """True when a status read (RAM_READ) went out on the bus less than its reply's time before at_cyc."""
+    stream = [(c, b) for c, b in bus_tx_bytes(events) if c < at_cyc]
+    raw = bytes(b for _, b in stream)
+    reads = [stream[i][0] for i, cmd in packets(raw) if cmd == 0x04]
+    return bool(reads) and at_cyc - reads[-1] < round(0.006 * CPU_HZ)
+
+
+def joint_g0_latency(port, trace, samples=16):
+    """Joint-space G0 from a holding arm that has been idle long enough for the idle status poll
+    to run: newline's stop bit to the S_JOG's first byte. The idle times vary so the line ends
+    at different phases of the poll."""
+    lat, in_flight = [], 0
+    for k in range(samples):
+        line = "G0 A20 B-30 C10 D0" if k % 2 == 0 else "G0 A0 B0 C0 D0"
+        time.sleep(0.12 + 0.037 * (k % 7))
+        trace.poll()
+        mark = len(trace.events)
+        port.send(line)
+        wait_reply(port)
+        port.send("M400")
+        wait_reply(port)
+        trace.poll()
+        ev = trace.events[mark:]
+        done = line_end_cycle(ev)
+        jogs = sjog_times(trace.events[max(0, mark - 400):], done)
+        if jogs:
+            lat.append((jogs[0] - done) / CPU_HZ)
+            in_flight += poll_in_flight(trace.events[max(0, mark - 400):], done)
+    if not lat:
+        return None
+    return {"min": min(lat) * 1e3, "max": max(lat) * 1e3, "mean": sum(lat) / len(lat) * 1e3,
+            "n": len(lat), "poll_in_flight": in_flight}
+
+
 def measure_speed(sim, port, busy, seconds=3.0):
     a = sim.control("stats")
     t_end = time.monotonic() + seconds
@@ -238,6 +281,7 @@ def main():
                 lat.append((jogs[0] - done) / CPU_HZ)
         result["g0_to_sjog_ms"] = {"min": min(lat) * 1e3, "max": max(lat) * 1e3,
                                    "mean": sum(lat) / len(lat) * 1e3, "n": len(lat)} if lat else None
+        result["g0_joint_to_sjog_ms"] = joint_g0_latency(usb, trace)
         # G1 segment rate on a long line
         usb.send("G0 X180 Y-80")
         wait_reply(usb)
@@ -309,6 +353,9 @@ def print_table(r):
     g = r.get("g0_to_sjog_ms")
     rows.append(("G0 last byte -> S_JOG first byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
                  if g else "no S_JOG seen"))
+    g = r.get("g0_joint_to_sjog_ms")
+    rows.append(("G0 joint-space last byte -> S_JOG", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f}, "
+                 f"{g['n']} samples, {g['poll_in_flight']} with a poll in flight)" if g else "no S_JOG seen"))
     s = r.get("g1_segments", {})
     rows.append(("G1 segment rate", f"{s['rate_hz']:.1f} Hz (median {s['median_period_ms']:.2f} ms, max "
                  f"{s['max_period_ms']:.2f} ms, {s['count']} S_JOG)" if "rate_hz" in s else

@@ -26,19 +26,24 @@ Err move(Ctx& c, bool linear) {
   m.feed_per_min = w.get_or('F', k.feed_per_min);
   m.speed_factor = k.speed_factor;
   m.type_override = w.has('T') ? (uint8_t)w.get('T') : motion::kNoOverride;
-  float rel = k.relative ? 1.0f : 0.0f;
-  if (w.has('X')) { m.has |= motion::kHasX; m.x_mm = w.get('X') + rel * tool.x_mm; }
-  if (w.has('Y')) { m.has |= motion::kHasY; m.y_mm = w.get('Y') + rel * tool.y_mm; }
+  // Offsets only in relative mode: each float operation is ~5-10 us on the AVR, and this is
+  // on the path from a G0's newline to its jog.
+  const bool rel = k.relative;
+  auto at = [&](char letter, float offset) {
+    const float v = w.value[letter - 'A'];
+    return rel ? v + offset : v;
+  };
+  if (w.has('X')) { m.has |= motion::kHasX; m.x_mm = at('X', tool.x_mm); }
+  if (w.has('Y')) { m.has |= motion::kHasY; m.y_mm = at('Y', tool.y_mm); }
   if (w.has('R')) {
     m.has |= motion::kHasR;
-    m.r_deg = w.get('R') + rel * motion::rad_to_deg(tool.phi_rad);
+    m.r_deg = at('R', rel ? motion::rad_to_deg(tool.phi_rad) : 0.0f);
   }
-  if (w.has('Z')) { m.has |= motion::kHasZ; m.z_mm = w.get('Z') + rel * base.z_mm; }
-  const char kJointWords[4] = {'A', 'B', 'C', 'D'};
+  if (w.has('Z')) { m.has |= motion::kHasZ; m.z_mm = at('Z', base.z_mm); }
   for (uint8_t j = 0; j < 4; ++j) {
-    if (!w.has(kJointWords[j])) continue;
+    if (!((w.present >> j) & 1)) continue;  // A..D are bits 0..3
     m.has |= (uint16_t)(motion::kHasA << j);
-    m.joint_deg[j] = w.get(kJointWords[j]) + rel * motion::rad_to_deg(base.q.rad[j]);
+    m.joint_deg[j] = at((char)('A' + j), rel ? motion::rad_to_deg(base.q.rad[j]) : 0.0f);
   }
   Err e = k.planner.plan_move(m, k.type_policy, speed_limits(), k.check_mode, &k.queue);
   if (e == Err::Ok && w.has('F')) k.feed_per_min = w.get('F');

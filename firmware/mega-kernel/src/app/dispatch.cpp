@@ -147,6 +147,7 @@ void run(uint8_t port, PortState& p) {
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
   uint32_t t_fn = board::micros_now();
   Err e = d.fn(c);
+  if (e == Err::Ok && (d.flags & kQueued)) kick_motion();
   kernel().handler_us = board::micros_now() - t_fn;
   p.first_call = false;
   if (e == kAgain) return;
@@ -189,8 +190,11 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   if (L.letter == 0) return reply_ok(port, p, false);  // empty line or comment
   if (!find(L.letter, L.number, &p.def)) return reply_error(port, p, Err::unknown_command);
   if (L.words.present & ~p.def.words) return reply_error(port, p, Err::bad_word);
-  for (uint8_t i = 0; i < 26; ++i) {
-    if (((p.def.int_words & L.words.present) >> i) & 1) {
+  // Walk only the present integer words, one shift per letter (a variable 32-bit shift per
+  // letter cost ~200 us per line on the AVR).
+  uint32_t ints = p.def.int_words & L.words.present;
+  for (uint8_t i = 0; ints; ++i, ints >>= 1) {
+    if (ints & 1) {
       float v = L.words.value[i];
       if (v != floorf(v)) return reply_error(port, p, Err::bad_value);
     }

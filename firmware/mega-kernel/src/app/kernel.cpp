@@ -95,8 +95,14 @@ State state() {
 
 motion::SpeedLimits speed_limits() {
   const settings::Settings& s = settings::current();
-  motion::SpeedLimits l;
-  for (uint8_t j = 0; j < 4; ++j) l.joint_deg_s[j] = s.max_speed_deg_s[j];
+  // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
+  // the speed settings change.
+  static motion::SpeedLimits l = {};
+  if (memcmp(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s)) != 0 ||
+      l.joint_ms_per_rad[0] == 0.0f) {
+    memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
+    motion::fill_joint_rates(&l);
+  }
   l.z_mm_s = s.z_speed_mm_s;
   l.grip_pct_s = 200.0f;  // the FT90M's 0.125 s/60 deg: full travel in about half a second
   return l;
@@ -121,6 +127,12 @@ void latch_fault(uint8_t joint, const char* name) {
   strncpy(k.fault_name, name, sizeof(k.fault_name) - 1);
   k.fault_name[sizeof(k.fault_name) - 1] = 0;
   dispatch_abort_waiting();
+}
+
+void kick_motion() {
+  Kernel& k = the_kernel;
+  if (k.exec.active() || k.queue.empty()) return;
+  k.exec.update(board::micros_now(), &k.queue);
 }
 
 void begin() {

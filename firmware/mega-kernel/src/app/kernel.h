@@ -52,6 +52,9 @@ State state();
 motion::SpeedLimits speed_limits();
 
 void begin();  // setup(): board, settings, bus, banner
+// An idle executor starts the queue's next block now, so a move's jog goes out before its
+// reply is written (the G0 newline-to-jog latency).
+void kick_motion();
 void step();   // loop(): one pass
 
 // Actions shared by commands and real-time bytes.

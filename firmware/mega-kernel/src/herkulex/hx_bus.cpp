@@ -63,7 +63,9 @@ Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(
   tx_free_us_ = 0;
   waiting_ = false;
   unit_ = kUnitNone;
-  wait_joint_ = wait_cmd_ = wait_addr_ = failures_ = 0;
+  wait_joint_ = wait_cmd_ = wait_addr_ = wait_len_ = failures_ = 0;
+  memset(lo_f_, 0, sizeof(lo_f_));
+  memset(hi_f_, 0, sizeof(hi_f_));
   saw_bad_checksum_ = saw_bad_reply_ = false;
   sent_us_ = timeout_us_ = 0;
   jog_pending_ = stop_pending_ = false;
@@ -107,6 +109,7 @@ HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const 
     servo_[i].min_count = joints[i].min_count;
     servo_[i].max_count = joints[i].max_count;
     servo_[i].count = kCenterCount;
+    refresh_bounds(i);
   }
   return HxError::Ok;
 }
@@ -116,7 +119,13 @@ void Bus::set_calibration(uint8_t joint, const JointCal& cal) {
   cal_[joint] = cal;
   servo_[joint].min_count = cal.min_count;
   servo_[joint].max_count = cal.max_count;
+  refresh_bounds(joint);
   ready_ = false;  // the range must be intersected with the servo's again
+}
+
+void Bus::refresh_bounds(uint8_t joint) {
+  lo_f_[joint] = (float)servo_[joint].min_count;
+  hi_f_[joint] = (float)servo_[joint].max_count + 1.0f;
 }
 
 // Wire time of `bytes` at the configured baud, 10 bits each. The per-byte time is kept in
@@ -137,6 +146,7 @@ void Bus::send(Unit unit, uint8_t joint, uint8_t reply_len, uint32_t now_us) {
   wait_joint_ = joint;
   wait_cmd_ = tx_[4];
   wait_addr_ = tx_[7];
+  wait_len_ = tx_[8];
   sent_us_ = now_us;
   timeout_us_ = wire_us(size) + wire_us(reply_len) + cfg_.reply_margin_us;
 }
@@ -149,7 +159,7 @@ void Bus::update(uint32_t now_us) {
     ++stats_.timeouts;
     fail_attempt(now_us);
   }
-  if (!waiting_ || stop_pending_) start_next(now_us);
+  if (!waiting_ || stop_pending_ || jog_pending_) start_next(now_us);
 }
 
 void Bus::drain_rx(uint32_t now_us) {
@@ -184,7 +194,7 @@ void Bus::handle_packet(const Packet& p, uint32_t now_us) {
   }
   if (!waiting_ || a.id != cal_[wait_joint_].id || (uint8_t)a.request != wait_cmd_) return;
   const bool read = a.request == Cmd::RamRead || a.request == Cmd::EepRead;
-  if (read && (a.addr != wait_addr_ || a.len != tx_[8])) return;  // a late ACK of another read
+  if (read && (a.addr != wait_addr_ || a.len != wait_len_)) return;  // a late ACK of another read
   waiting_ = false;
   ++stats_.replies;
   ServoState& s = servo_[wait_joint_];
@@ -269,16 +279,16 @@ bool Bus::take_fault(Fault* out) {
   return false;
 }
 
-// Hot path of every move (4 calls): multiplications only, no float division (~500 cycles on
-// the AVR each), and one float -> integer conversion.
+// Hot path of every move (4 calls): no float division (~500 cycles on the AVR each), bounds
+// precomputed as floats, one float -> integer conversion. NaN and huge angles fail the bounds.
 bool Bus::joint_to_count(uint8_t joint, float joint_deg, uint16_t* count) const {
-  if (joint >= count_ || !(joint_deg > -1000.0f && joint_deg < 1000.0f)) return false;  // NaN too
+  if (joint >= count_) return false;
   const JointCal& c = cal_[joint];
   const float servo_deg = c.direction < 0 ? c.zero_deg - joint_deg : c.zero_deg + joint_deg;
   const float f = servo_deg * (1.0f / kDegPerCount) + ((float)kCenterCount + 0.5f);
   // f = exact count + 0.5: within half a count of the range counts as on it (clamped).
-  const uint16_t lo = servo_[joint].min_count, hi = servo_[joint].max_count;
-  if (!(f >= (float)lo && f <= (float)hi + 1.0f)) return false;
+  if (!(f >= lo_f_[joint] && f <= hi_f_[joint])) return false;
+  const uint16_t hi = servo_[joint].max_count;
   uint16_t n = (uint16_t)f;  // truncating f rounds the exact count
   *count = n > hi ? hi : n;
   return true;

@@ -170,11 +170,16 @@ class Bus {
   void send_jog(uint32_t now_us);
   void latch(uint8_t joint, HxError e);
   uint32_t wire_us(uint8_t bytes) const;
+  void refresh_bounds(uint8_t joint);  // after servo_[joint].min/max_count change
 
   ByteLink* link_;
   BusConfig cfg_;
   JointCal cal_[kMaxServos];
   ServoState servo_[kMaxServos];
+  // The effective range as floats (min, max + 1), so move() converts no integers (~5 us each
+  // on the AVR, eight per jog).
+  float lo_f_[kMaxServos];
+  float hi_f_[kMaxServos];
   uint8_t count_;
   uint16_t byte_us_q8_;  // one byte's wire time in 1/256 us
   BusStats stats_;
@@ -190,6 +195,7 @@ class Bus {
   uint8_t wait_joint_;
   uint8_t wait_cmd_;
   uint8_t wait_addr_;
+  uint8_t wait_len_;  // a read's length: tx_ may hold a jog sent while the reply is awaited
   uint8_t failures_;  // failed attempts of the current unit
   bool saw_bad_checksum_;
   bool saw_bad_reply_;

@@ -40,6 +40,7 @@ HxError Bus::start_init(uint32_t now_us) {
     servo_[i].min_count = cal_[i].min_count;
     servo_[i].max_count = cal_[i].max_count;
     servo_[i].seen = false;
+    refresh_bounds(i);
   }
   return start_op(kOpInit, now_us);
 }
@@ -160,11 +161,15 @@ void Bus::start_next(uint32_t now_us) {
     send_jog(now_us);
     return;
   }
-  if (waiting_ || !reached(now_us, tx_free_us_)) return;
-  if (jog_pending_) {
+  if (!reached(now_us, tx_free_us_)) return;
+  // The bus is full duplex (the servos' TX lines are not the MCU's): a jog goes out while a
+  // status poll's reply is still on its way in, instead of waiting up to a reply time (or a
+  // timeout). A jog cannot be pending during a sequence (move() refuses then).
+  if (jog_pending_ && (!waiting_ || unit_ == kUnitPoll)) {
     send_jog(now_us);
     return;
   }
+  if (waiting_) return;
   if (op_ != kOpNone && op_request(now_us)) return;
   if (clear_pending_) {
     for (uint8_t j = 0; j < count_; ++j) {
@@ -256,6 +261,7 @@ void Bus::op_reply(const Ack& a) {
       const uint16_t hi = (uint16_t)(get_le16(a.bytes + 2) & 0x3FF);
       if (lo > s.min_count) s.min_count = lo;
       if (hi < s.max_count) s.max_count = hi;
+      refresh_bounds(j);
       if (s.min_count >= s.max_count) {
         latch(j, HxError::OutOfRange);
         op_next_joint(HxError::OutOfRange);

@@ -29,20 +29,17 @@ float wrap_pi(float a) {
   return a;
 }
 
-// The slowest joint's time: the largest d/v found by cross-multiplying, then one division
-// (float division costs ~500 cycles on the AVR, and this is on the G0 latency path).
-float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const float* lim_deg_s,
+// The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
+// a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
+// on the G0 latency path).
+float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const float* ms_per_rad,
                              float factor) {
-  float best_d = 0, best_v = 1;
+  float worst = 0;
   for (uint8_t j = 0; j < 4; ++j) {
-    float d = fabsf(b.rad[j] - a.rad[j]);
-    float v = lim_deg_s[j];
-    if (v > 0 && d * best_v > best_d * v) {
-      best_d = d;
-      best_v = v;
-    }
+    float t = fabsf(b.rad[j] - a.rad[j]) * ms_per_rad[j];
+    if (t > worst) worst = t;
   }
-  return rad_to_deg(best_d) * 1000.0f / (best_v * factor);
+  return factor == 1.0f ? worst : worst / factor;
 }
 
 kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
@@ -54,6 +51,13 @@ kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
 float clamp_factor(float f) { return (f > 0.01f && f <= 1.0f) ? f : 1.0f; }
 
 }  // namespace
+
+void fill_joint_rates(SpeedLimits* lim) {
+  for (uint8_t j = 0; j < 4; ++j) {
+    const float v = lim->joint_deg_s[j];
+    lim->joint_ms_per_rad[j] = v > 0 ? rad_to_deg(1000.0f) / v : 0.0f;  // ms/s x deg/rad / deg/s
+  }
+}
 
 float deg_to_rad(float deg) { return deg * (kPi / 180.0f); }
 float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
@@ -122,7 +126,7 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
                                  has_phi ? wrap_pi(start.phi_rad + dphi * s) : start.phi_rad,
                                  cur, prev, &q);
     if (st != kin::IkStatus::Ok) return ik_error(st);
-    float t = fabs_max_delta_time_ms(prev, q, lim.joint_deg_s, factor);
+    float t = fabs_max_delta_time_ms(prev, q, lim.joint_ms_per_rad, factor);
     if (t > worst_ms) worst_ms = t;
     prev = q;
     board::watchdog_kick();  // each IK is bounded; several in a row may not be
@@ -180,7 +184,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     b.flags |= kBlkGrip;
   }
   if (b.kind == BlockKind::Joint) {
-    dur = fabs_max_delta_time_ms(pose_.q, target.q, lim.joint_deg_s, factor);
+    dur = fabs_max_delta_time_ms(pose_.q, target.q, lim.joint_ms_per_rad, factor);
     if (m.linear && (m.has & kHasJoints)) {
       float lead_deg = 0;
       for (uint8_t j = 0; j < 4; ++j) {

@@ -43,9 +43,12 @@ struct PlanPose {
 // Joints, Z and gripper durations use these (from settings): deg/s and mm/s.
 struct SpeedLimits {
   float joint_deg_s[4];
+  float joint_ms_per_rad[4];  // 1000 / rad_s, 0 when unlimited: fill_joint_rates() sets it
   float z_mm_s;
   float grip_pct_s;
 };
+// joint_ms_per_rad from joint_deg_s (four divisions: callers cache the result).
+void fill_joint_rates(SpeedLimits* lim);
 
 class Planner {
  public:

@@ -16,8 +16,30 @@ inline const char* skip_spaces(const char* p) {
   return p;
 }
 
+// 10^n for n <= 9 is exact in float: one correctly rounded division turns the digits into the
+// value, as strtof would, instead of one division (and one rounding) per decimal digit.
+inline float pow10_exact(int8_t n) {
+  uint32_t p = 1;
+  while (n-- > 0) p *= 10;
+  return (float)p;
+}
+
+// bit (letter - 'A') without a 32-bit shift by a variable count (a loop of up to 25 steps on
+// the AVR): only the byte that holds the bit is shifted.
+inline uint32_t letter_bit(uint8_t index) {
+  union {
+    uint32_t word;
+    uint8_t bytes[4];
+  } u;
+  u.word = 0;
+  u.bytes[index >> 3] = (uint8_t)(1u << (index & 7));  // AVR and x86 are little-endian
+  return u.word;
+}
+
 // [+-]digits[.digits]: no exponent, no inf/nan; false when nothing numeric was read.
-bool parse_number(const char** pp, float* out, bool* integral) {
+// `big` (optional): the magnitude exceeds kMaxAbsValue, found on the digits, not by float
+// comparisons (~5 us each on the AVR).
+bool parse_number(const char** pp, float* out, bool* integral, bool* big = nullptr) {
   const char* p = *pp;
   bool neg = false;
   if (*p == '+' || *p == '-') neg = (*p++ == '-');
@@ -35,6 +57,8 @@ bool parse_number(const char** pp, float* out, bool* integral) {
     }
     ++p;
   }
+  const uint32_t int_part = mant;
+  const bool int_overflow = exp10 > 0;
   *integral = true;
   if (*p == '.') {
     ++p;
@@ -53,8 +77,12 @@ bool parse_number(const char** pp, float* out, bool* integral) {
   }
   if (!any) return false;
   float v = (float)mant;
+  if (exp10 < 0) v = v / pow10_exact((int8_t)-exp10);
   while (exp10 > 0) { v *= 10.0f; --exp10; }
-  while (exp10 < 0) { v /= 10.0f; ++exp10; }
+  if (big) {
+    const uint32_t kMax = (uint32_t)kMaxAbsValue;
+    *big = int_overflow || int_part > kMax || (int_part == kMax && !*integral);
+  }
   *out = neg ? -v : v;
   *pp = p;
   return true;
@@ -83,11 +111,20 @@ bool parse_type_word(const char* text, uint8_t len, uint8_t* out) {
 }
 
 Err parse_line(char* line, ParsedLine* out, TypeLettersFor type_letters) {
-  memset(out, 0, sizeof(*out));
-  // Stage 1: comment, checksum, line number.
-  char* semi = strchr(line, ';');
-  if (semi) *semi = 0;
-  char* star = strrchr(line, '*');
+  out->letter = 0;
+  out->number = 0;
+  out->numbered = out->has_checksum = out->checksum_ok = false;
+  out->line_number = 0;
+  out->words.present = 0;  // values are written only for present letters (see Words)
+  // Stage 1: comment, checksum, line number; one pass finds the ';' and the last '*' before it.
+  char* star = nullptr;
+  for (char* c = line; *c; ++c) {
+    if (*c == ';') {
+      *c = 0;
+      break;
+    }
+    if (*c == '*') star = c;
+  }
   if (star) {
     const char* q = star + 1;
     float cs;
@@ -132,7 +169,7 @@ Err parse_line(char* line, ParsedLine* out, TypeLettersFor type_letters) {
     if (*p == 0) break;
     char w = upper(*p++);
     if (w < 'A' || w > 'Z') return Err::syntax;
-    uint32_t bit = (uint32_t)1 << (w - 'A');
+    uint32_t bit = letter_bit((uint8_t)(w - 'A'));
     if (out->words.present & bit) return Err::duplicate_word;
     p = skip_spaces(p);
     float v;
@@ -142,10 +179,10 @@ Err parse_line(char* line, ParsedLine* out, TypeLettersFor type_letters) {
       uint8_t t;
       if (!parse_type_word(start, (uint8_t)(p - start), &t)) return Err::bad_value;
       v = t;
-    } else if (!parse_number(&p, &v, &integral)) {
-      return Err::syntax;
-    } else if (v > kMaxAbsValue || v < -kMaxAbsValue) {
-      return Err::bad_value;
+    } else {
+      bool big;
+      if (!parse_number(&p, &v, &integral, &big)) return Err::syntax;
+      if (big) return Err::bad_value;
     }
     out->words.present |= bit;
     out->words.value[w - 'A'] = v;

@@ -11,11 +11,13 @@ namespace proto {
 // Values of a word of type "type".
 enum TypeWord : uint8_t { kTypeRR = 0, kTypeRL, kTypeLR, kTypeLL, kTypeAny, kTypeKeep };
 
+// A value is only written when its letter is present (clearing all 26 costs ~30 us on the
+// AVR, on every line): get() reads 0 for an absent letter.
 struct Words {
   uint32_t present;  // bit (letter - 'A')
   float value[26];
   bool has(char letter) const { return (present >> (letter - 'A')) & 1; }
-  float get(char letter) const { return value[letter - 'A']; }
+  float get(char letter) const { return has(letter) ? value[letter - 'A'] : 0.0f; }
   float get_or(char letter, float fallback) const { return has(letter) ? get(letter) : fallback; }
 };
 
