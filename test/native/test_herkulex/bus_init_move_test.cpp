@@ -187,6 +187,27 @@ TEST_F(BusFixture, JogWaitsForThePollInFlightThenGoesOut) {
   EXPECT_GE(link.frames.size(), before + 1);
 }
 
+// The bus is full duplex: a jog does not wait for the reply of a status poll (nor for its
+// timeout), and the poll's reply is still taken afterwards.
+TEST_F(BusFixture, JogPreemptsTheAwaitedPollReply) {
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  run(0.01);
+  const size_t polls = count_frames(2, 0x04);
+  ASSERT_TRUE(run_until([&] { return count_frames(2, 0x04) > polls; }, 0.05));  // request out
+  const uint32_t replies = bus.stats().replies;
+  const double t_cmd = t;
+  const float q[4] = {10, -10, 10, -10};
+  ASSERT_EQ(bus.move(q, 500, us()), HxError::Ok);
+  ASSERT_TRUE(run_until([&] { return count_frames(kBroadcastId, 0x06) == 1; }, 0.01));
+  // The jog's 24 bytes take 2.04 ms on the wire; waiting for the 19-byte reply would add ~1.8 ms.
+  EXPECT_LT(t - t_cmd, 0.0023);
+  EXPECT_EQ(bus.stats().replies, replies + 1);  // the reply arrived while the jog went out
+  run(0.05);
+  EXPECT_EQ(bus.stats().timeouts, 0u);
+  EXPECT_FALSE(bus.faulted());
+}
+
 TEST_F(BusFixture, DriverClockWrapDoesNotTimeOut) {
   t0_us = 0xFFFFFFFFu - 150000u;  // the 32-bit microsecond clock wraps 0.15 s in
   init_torque_on();

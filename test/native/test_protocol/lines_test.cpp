@@ -167,3 +167,24 @@ TEST(Parser, NumbersAreExact) {
   EXPECT_FLOAT_EQ(p.words.get('Z'), 3.0f);
   EXPECT_FLOAT_EQ(p.words.get('A'), 0.25f);
 }
+
+// Decimals are the nearest float to what was written (one rounding, as strtof), magnitudes
+// are checked on the digits, and an absent letter reads 0 (values are not cleared per line).
+TEST(Parser, DecimalsRoundOnceAndMagnitudesAreChecked) {
+  ParsedLine L;
+  ASSERT_EQ(parse("G1 X123.456 Y-45.678 Z3.14159 R0.123456", &L), Err::Ok);
+  EXPECT_EQ(L.words.get('X'), 123.456f);
+  EXPECT_EQ(L.words.get('Y'), -45.678f);
+  EXPECT_EQ(L.words.get('Z'), 3.14159f);
+  EXPECT_EQ(L.words.get('R'), 0.123456f);
+  ASSERT_EQ(parse("G0 A10000000 B-10000000.0", &L), Err::Ok);
+  EXPECT_EQ(L.words.get('A'), 1.0e7f);
+  EXPECT_EQ(parse("G0 A10000000.5", &L), Err::bad_value);
+  EXPECT_EQ(parse("G0 A-10000001", &L), Err::bad_value);
+  EXPECT_EQ(parse("G0 A1234567890123", &L), Err::bad_value);
+  ASSERT_EQ(parse("G0 A5 B6", &L), Err::Ok);
+  ASSERT_EQ(parse("G0 C7", &L), Err::Ok);  // same ParsedLine: A and B are gone
+  EXPECT_FALSE(L.words.has('A'));
+  EXPECT_EQ(L.words.get('A'), 0.0f);
+  EXPECT_EQ(L.words.get('C'), 7.0f);
+}

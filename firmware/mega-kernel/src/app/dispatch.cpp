@@ -217,7 +217,18 @@ void dispatch_begin() {
   }
 }
 
+// The work of dispatch_port, kept out of line: an idle port (most passes) then costs a few
+// checks instead of this function's prologue (~23 us per port and pass on the AVR).
+__attribute__((noinline)) bool dispatch_work(uint8_t port, uint32_t now_ms);
+
 bool dispatch_port(uint8_t port, uint32_t now_ms) {
+  PortState& p = ports[port];
+  // An overflow always comes with bytes in the ring (the overrun byte itself is kept).
+  if (!p.pending && board::serial_rx_used((board::Port)port) == 0) return p.lines.length() > 0;
+  return dispatch_work(port, now_ms);
+}
+
+bool dispatch_work(uint8_t port, uint32_t now_ms) {
   PortState& p = ports[port];
   if (p.pending) {
     run(port, p);

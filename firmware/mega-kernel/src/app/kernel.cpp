@@ -24,6 +24,7 @@ namespace {
 
 Kernel the_kernel;
 uint32_t heartbeat_ms;
+bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
 
 void report_runtime_error(proto::Err e, uint8_t port) {
@@ -60,15 +61,15 @@ void apply_pwm() {
 
 void update_leds(uint32_t now_ms) {
   Kernel& k = the_kernel;
-  bool blink = (now_ms / 500) & 1;
+  if (now_ms - heartbeat_ms >= 500) {
+    heartbeat_ms = now_ms;
+    blink = !blink;
+    board::led_set(board::kLedHeartbeat, !board::led_get(board::kLedHeartbeat));
+  }
   board::led_set(board::kLedMotors, k.torque_on);
   board::led_set(board::kLedFault, k.faulted || (k.stopped && blink));
   bool wifi_fresh = k.wifi_seen_ms && now_ms - k.wifi_seen_ms < kWifiTimeoutMs;
   board::led_set(board::kLedWifi, wifi_fresh && (k.wifi_state == 2 || (k.wifi_state == 1 && blink)));
-  if (now_ms - heartbeat_ms >= 500) {
-    heartbeat_ms = now_ms;
-    board::led_set(board::kLedHeartbeat, !board::led_get(board::kLedHeartbeat));
-  }
 }
 
 }  // namespace
