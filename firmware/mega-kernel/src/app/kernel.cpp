@@ -194,7 +194,7 @@ void step() {
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
-  servo_update(now_us, k.exec.active(), pending);
+  servo_update(now_us, k.exec.active(), pending, k.exec.active() ? k.exec.next_due_us() : 0);
   take_faults();
   apply_pwm();
   update_leds(now_ms);

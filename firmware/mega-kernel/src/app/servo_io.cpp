@@ -53,6 +53,9 @@ herkulex::Bus the_bus;
 // while a command line is arriving, so a G0's jog never waits behind a poll transaction.
 constexpr uint32_t kPollMovingUs = 20000;
 constexpr uint32_t kPollIdleUs = 100000;
+// A poll request (9 bytes, 0.77 ms, then the 200 us gap) started this close to a due jog would
+// delay it: the poll waits for the pass after the jog instead.
+constexpr uint32_t kPollQuietUs = 1200;
 
 uint16_t count_of(float servo_deg) {
   float c = servo_deg / herkulex::kDegPerCount + herkulex::kCenterCount;
@@ -102,8 +105,9 @@ void servo_begin(uint32_t now_us) {
   the_bus.start_init(now_us);
 }
 
-void servo_update(uint32_t now_us, bool moving, bool input_pending) {
-  the_bus.set_poll_period_us(input_pending ? 0 : (moving ? kPollMovingUs : kPollIdleUs));
+void servo_update(uint32_t now_us, bool moving, bool input_pending, uint32_t jog_due_us) {
+  const bool jog_soon = jog_due_us && (int32_t)(jog_due_us - now_us) < (int32_t)kPollQuietUs;
+  the_bus.set_poll_period_us(input_pending || jog_soon ? 0 : (moving ? kPollMovingUs : kPollIdleUs));
   the_bus.update(now_us);
 }
 

@@ -11,7 +11,8 @@ namespace redarm {
 namespace app {
 
 void servo_begin(uint32_t now_us);  // calibration from settings, then the init sequence
-void servo_update(uint32_t now_us, bool moving, bool input_pending);
+// jog_due_us: when the executor sends its next jog (0 = none expected).
+void servo_update(uint32_t now_us, bool moving, bool input_pending, uint32_t jog_due_us);
 herkulex::Bus& bus();
 motion::JointSink& joint_sink();
 // Joint angles (deg) last measured by every servo, when all four have answered.

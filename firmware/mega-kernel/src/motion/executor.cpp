@@ -49,6 +49,8 @@ void Executor::start(const Block& b, uint32_t at_us) {
   cur_ = b;
   active_ = true;
   start_us_ = at_us;
+  next_due_us_ = at_us + (uint32_t)(b.duration_ms * 1000.0f);
+  inv_duration_ms_ = b.duration_ms > 0 ? 1.0f / b.duration_ms : 0.0f;
   from_ = now_;
   to_ = now_;
   if (b.flags & kBlkZ) to_.z_mm = b.z_mm;
@@ -71,7 +73,10 @@ void Executor::start(const Block& b, uint32_t at_us) {
     line_from_ = kin::forward(kin::default_arm(), from_.q);
     segs_ = (uint16_t)ceilf(b.duration_ms / kSegmentMs);  // segments of 11.2 ms or less
     if (segs_ < 1) segs_ = 1;
+    seg_dt_ms_ = b.duration_ms / segs_;
+    inv_seg_dt_ms_ = seg_dt_ms_ > 0 ? 1.0f / seg_dt_ms_ : 0.0f;
     seg_ = 0;
+    ahead_seg_ = 0;
     seg_prev_ = seg_next_ = from_.q;
     seg_count_ = 0;
     seg_first_us_ = at_us;
@@ -80,8 +85,8 @@ void Executor::start(const Block& b, uint32_t at_us) {
 
 // Joint block: position estimate is linear in time (the servo's own profile is close to it).
 bool Executor::step_joint(uint32_t t_us) {
-  float t_ms = t_us / 1000.0f;
-  float f = cur_.duration_ms > 0 ? t_ms / cur_.duration_ms : 1.0f;
+  float t_ms = t_us * 0.001f;
+  float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
   if ((cur_.flags & kBlkJoints) && piece_ < pieces_ && t_ms >= piece_ * piece_ms_) {
     ++piece_;
@@ -95,27 +100,39 @@ bool Executor::step_joint(uint32_t t_us) {
   return f >= 1.0f;
 }
 
+kin::IkStatus Executor::segment_ik(uint16_t k, const kin::Joints& prev, kin::Joints* out) {
+  float s = (float)k / segs_;
+  bool has_phi = (cur_.flags & kBlkHasPhi) != 0;
+  float phi = has_phi ? line_from_.phi_rad + wrap(cur_.a[2] - line_from_.phi_rad) * s
+                      : line_from_.phi_rad;
+  uint32_t t_ik = board::micros_now();
+  kin::IkStatus st = line_step(lerp(line_from_.x_mm, cur_.a[0], s),
+                               lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
+                               (kin::SolutionType)cur_.type, prev, out);
+  t_ik = board::micros_now() - t_ik;
+  if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
+  return st;
+}
+
 // Line block: segment k is sent at (k-1) * dt and reached at k * dt, with IK at its point.
 bool Executor::step_line(uint32_t t_us) {
-  float dt_ms = cur_.duration_ms / segs_;
-  float t_ms = t_us / 1000.0f;
+  const float dt_ms = seg_dt_ms_;
+  float t_ms = t_us * 0.001f;
   // One segment per pass at most: when late (a slow IK, a long reply), jump to the segment
   // due now rather than sending every missed one, which would only make us later still.
   if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
-    uint16_t due = (uint16_t)(t_ms / dt_ms) + 1;
-    seg_ = due > segs_ ? segs_ : due;
-    float s = (float)seg_ / segs_;
-    bool has_phi = (cur_.flags & kBlkHasPhi) != 0;
-    float phi = has_phi ? line_from_.phi_rad + wrap(cur_.a[2] - line_from_.phi_rad) * s
-                        : line_from_.phi_rad;
-    uint32_t t_ik = board::micros_now();
+    uint16_t due = (uint16_t)(t_ms * inv_seg_dt_ms_) + 1;
+    if (due > segs_) due = segs_;
     kin::Joints q;
-    kin::IkStatus st = line_step(lerp(line_from_.x_mm, cur_.a[0], s),
-                                 lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
-                                 (kin::SolutionType)cur_.type, seg_next_, &q);
-    t_ik = board::micros_now() - t_ik;
-    if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
-    if (st != kin::IkStatus::Ok) {
+    kin::IkStatus st;
+    if (ahead_seg_ == due) {
+      q = ahead_q_;
+      st = ahead_st_;
+    } else {
+      st = segment_ik(due, seg_next_, &q);
+    }
+    seg_ = due;
+    if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
       err_ = ik_error(st);
       err_port_ = cur_.port;
       return true;
@@ -126,12 +143,20 @@ bool Executor::step_line(uint32_t t_us) {
     ++seg_count_;
     seg_last_us_ = start_us_ + t_us;
     if (seg_ == segs_) to_.q = seg_next_;
+    ahead_seg_ = 0;
+    if (seg_ < segs_) {
+      next_due_us_ = start_us_ + (uint32_t)(seg_ * dt_ms * 1000.0f);
+      ahead_st_ = segment_ik((uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
+      ahead_seg_ = (uint16_t)(seg_ + 1);
+    } else {
+      next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
+    }
   }
-  float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) / dt_ms : 1.0f;
+  float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) * inv_seg_dt_ms_ : 1.0f;
   if (f_seg > 1.0f) f_seg = 1.0f;
   if (f_seg < 0.0f) f_seg = 0.0f;
   lerp_joints(seg_prev_, seg_next_, f_seg, &now_.q);
-  float f = cur_.duration_ms > 0 ? t_ms / cur_.duration_ms : 1.0f;
+  float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
   now_.z_mm = lerp(from_.z_mm, to_.z_mm, f);
   now_.grip_pct = lerp(from_.grip_pct, to_.grip_pct, f);

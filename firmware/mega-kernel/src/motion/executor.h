@@ -1,6 +1,6 @@
 // The executor: runs the queue in real time. Joint moves go out as one synchronised S_JOG
 // (split into pieces of at most 2844.8 ms, the servo's longest playtime); lines are cut into
-// 11.2 ms segments with IK at each; Z and gripper are ramped alongside.
+// segments of at most 11 ms with IK at each, one segment ahead; Z and gripper alongside.
 #pragma once
 
 #include <stdint.h>
@@ -23,7 +23,9 @@ class JointSink {
   ~JointSink() {}
 };
 
-constexpr float kSegmentMs = 11.2f;       // the DRS-0101 control period
+// A line's segments: a little under the DRS-0101's 11.2 ms control period, so the servos get
+// a new target at least every period (>= 89.3 Hz) even when a send is a loop pass late.
+constexpr float kSegmentMs = 11.0f;
 constexpr float kMaxPieceMs = 2844.8f;    // 254 ticks of 11.2 ms
 
 class Executor {
@@ -35,6 +37,9 @@ class Executor {
   // Abort: the servos hold, the queue is cleared, the present pose is the estimate.
   void stop(Queue* q);
   bool active() const { return active_; }
+  // When the next jog is due (board clock), while active: the next line segment or the end of
+  // the block (where a queued block starts). The bus holds its polls back just before it.
+  uint32_t next_due_us() const { return next_due_us_; }
   const PlanPose& now() const { return now_; }
   uint32_t blocks_done() const { return blocks_done_; }
   // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
@@ -51,6 +56,8 @@ class Executor {
   void start(const Block& b, uint32_t at_us);
   bool step_joint(uint32_t t_us);
   bool step_line(uint32_t t_us);
+  // IK of line segment k (1..segs_) from the joints of the one before.
+  kin::IkStatus segment_ik(uint16_t k, const kin::Joints& prev, kin::Joints* out);
   void fail(proto::Err e, Queue* q);
   void send(const kin::Joints& q, float ms);
 
@@ -63,12 +70,22 @@ class Executor {
   kin::Joints seg_prev_, seg_next_;
   uint16_t pieces_, piece_;   // joint: pieces sent so far
   uint16_t segs_, seg_;       // line: segments sent so far
+  // The next segment, solved right after the previous one was sent: when it falls due only
+  // the jog remains to be sent, so its time does not depend on a ~1.6 ms IK in that pass.
+  uint16_t ahead_seg_;        // 0: none
+  kin::IkStatus ahead_st_;
+  kin::Joints ahead_q_;
   float piece_ms_;
   uint32_t blocks_done_;
   proto::Err err_;
   uint8_t err_port_;
   uint32_t seg_count_, seg_first_us_, seg_last_us_;
   uint32_t ik_max_us_ = 0;
+  uint32_t next_due_us_ = 0;
+  // Per block, so a pass multiplies instead of dividing (four float divisions, ~130 us on the
+  // AVR, made every pass's length and so the segments' send times jitter by that much).
+  float inv_duration_ms_ = 0;  // 0 when the block has no duration
+  float seg_dt_ms_ = 0, inv_seg_dt_ms_ = 0;
 };
 
 }  // namespace motion

@@ -42,7 +42,7 @@
     "each within its M203 limit times M220. An unreachable target is an error and nothing "  \
     "moves.")                                                                                \
   X(G, 1, kQueued | kTorque, RA_W_POSE, "linear move: the tool follows the straight line",    \
-    "Cartesian: interpolated on board every 11.2 ms with IK at each point, at F mm/min "     \
+    "Cartesian: interpolated on board every 11 ms or less with IK at each point, at F mm/min "     \
     "(capped by the joint speed limits); the solution type never changes along a line: a "   \
     "line that needs a change is refused (error:14) before anything moves. Joint space: "    \
     "like G0 at F deg/min for the joint that moves most.")                                   \

@@ -1,0 +1,57 @@
+"""Cycle-exact timing of the kernel on the virtual robot: G0 newline-to-jog latency, G1 rate."""
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "test" / "sim" / "bench"))
+
+import bench_firmware as bench  # noqa: E402  (the bench's trace helpers: one way to read the bus)
+
+CPU_HZ = bench.CPU_HZ
+
+
+def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
+    """A joint-space G0 from a holding arm, idle long enough for the idle status poll to run:
+    the newline's stop bit to the S_JOG's first byte, the issue's bound with margin."""
+    robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    lat = []
+    for k in range(8):
+        time.sleep(0.1 + 0.03 * k)  # different phases of the 100 ms idle poll
+        robot.trace.poll()
+        mark = len(robot.trace.events)
+        robot.ok("G0 A20 B-30 C10 D0" if k % 2 == 0 else "G0 A0 B0 C0 D0")
+        robot.wait_idle()
+        robot.trace.poll()
+        ev = robot.trace.events[max(0, mark - 400):]
+        done = bench.line_end_cycle(robot.trace.events[mark:])
+        jogs = bench.sjog_times(ev, done)
+        assert jogs, "no S_JOG after the G0"
+        lat.append((jogs[0] - done) / CPU_HZ * 1e3)
+    print(f"joint G0 newline -> S_JOG: min {min(lat):.3f} mean {sum(lat) / len(lat):.3f} "
+          f"max {max(lat):.3f} ms")
+    # measured on this kernel: about 1.2 ms (it was 1.7 to 2.0 ms before the jog went out ahead
+    # of the reply and the parse, planner and bus conversions lost their float divisions)
+    assert max(lat) < 1.5, lat
+
+
+def test_g1_segments_come_faster_than_the_servo_period(robot):
+    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.5 ms apart."""
+    robot.ok("M17")
+    robot.ok("G0 X180 Y-80")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G1 X260 Y90 F3000")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bench.sjog_times(robot.trace.events, start)
+    assert len(jogs) > 100
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))  # after the first
+    median = gaps[len(gaps) // 2]
+    print(f"G1: {len(jogs)} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
+          f"max {gaps[-1]:.2f} ms")
+    # measured: median 10.94 ms, max 11.35 ms (before: median 11.22-11.27 ms, max 11.5 ms)
+    assert 1e3 / median >= 89.3 + 1.0, median
+    assert gaps[-1] < 11.5, gaps[-1]
