@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "board/native/fake_board.h"
+#include "settings/seq_clear.h"
 #include "settings/sequences.h"
 #include "settings/settings.h"
 
@@ -82,4 +83,77 @@ TEST(Sequences, FillsTheStoreThenClearsAndCompacts) {
   EXPECT_EQ(seq::count(1), 1);
   seq::clear(seq::kSequences);
   EXPECT_EQ(seq::used(), 0);
+}
+
+// Clearing one sequence a step at a time: each step writes at most one EEPROM byte and none
+// while a write is pending (so the kernel's loop never waits on the EEPROM), the other
+// sequences keep their points in order, and a reset at any step leaves a readable log.
+TEST(Sequences, ClearOfOneSequenceIsIncrementalAndKeepsTheOthersInOrder) {
+  fake::reset_all();
+  seq::begin();
+  const uint16_t kPoints = 60;
+  for (uint16_t i = 0; i < kPoints; ++i) {
+    seq::Point p = {{0.01f * i, -0.01f * i, 0.0f, 0.0f}, 10, (float)(i % 100), i % 2 == 0};
+    ASSERT_TRUE(seq::append(i % 3 == 1 ? 1 : 0, p));
+  }
+  const uint16_t keep = seq::count(0);
+  ASSERT_TRUE(seq::clear_begin(1));
+  EXPECT_FALSE(seq::clear_begin(2));  // one at a time
+  fake::set_eeprom_ready(false);
+  const uint32_t before = fake::eeprom_writes();
+  for (int i = 0; i < 50; ++i) seq::clear_step();  // a write pending: nothing is written
+  EXPECT_EQ(fake::eeprom_writes(), before);
+  fake::set_eeprom_ready(true);
+  uint32_t steps = 0, torn_header_steps = 0;
+  for (;;) {
+    const uint32_t w = fake::eeprom_writes();
+    const bool done = seq::clear_step();
+    ASSERT_LE(fake::eeprom_writes() - w, 1u) << "step " << steps;
+    ++steps;
+    // What a reset now would find: points of sequence 0 never lost, never out of order.
+    uint8_t image[4096];
+    memcpy(image, fake::eeprom(), sizeof(image));
+    const uint16_t used_now = seq::used();
+    seq::begin();
+    if (!seq::header_was_valid()) {
+      // Only while the new count and CRC are written (the header is not written atomically,
+      // as on every append): the last few steps.
+      ++torn_header_steps;
+    } else {
+      uint16_t cursor = 0, n = 0;
+      seq::Point q;
+      float last_a = -1.0f;
+      while (seq::next(0, &cursor, &q)) {
+        EXPECT_GE(q.joint_rad[0], last_a - 1e-6f) << "step " << steps;
+        last_a = q.joint_rad[0];
+        ++n;
+      }
+      EXPECT_GE(n, keep) << "step " << steps;
+      EXPECT_LE(n, keep + 1) << "step " << steps;  // at most one point twice, mid-move
+      EXPECT_TRUE(torn_header_steps == 0 || done) << "valid after torn, step " << steps;
+    }
+    memcpy(fake::eeprom(), image, sizeof(image));
+    seq::set_used(used_now);
+    if (done) break;
+    ASSERT_LT(steps, 20000u);
+  }
+  EXPECT_FALSE(seq::clearing());
+  EXPECT_LE(torn_header_steps, 4u);  // count and CRC bytes
+  EXPECT_GT(steps, 100u);            // many small steps, not one long one
+  EXPECT_EQ(fake::eeprom_writes_while_busy(), 0u);
+  EXPECT_EQ(seq::count(1), 0);
+  EXPECT_EQ(seq::count(0), keep);
+  EXPECT_EQ(seq::used(), keep);
+  seq::begin();
+  EXPECT_TRUE(seq::header_was_valid());
+  EXPECT_EQ(seq::count(0), keep);
+  uint16_t cursor = 0, i = 0;
+  seq::Point q;
+  for (uint16_t k = 0; k < kPoints; ++k) {
+    if (k % 3 == 1) continue;
+    ASSERT_TRUE(seq::next(0, &cursor, &q));
+    EXPECT_NEAR(q.joint_rad[0], 0.01f * k, 1e-3f) << "point " << i;
+    EXPECT_EQ(q.linear, k % 2 == 0);
+    ++i;
+  }
 }

@@ -2,6 +2,8 @@
 #include "app/commands.h"
 #include "board/pgm.h"
 #include "app/kernel.h"
+#include "app/servo_io.h"
+#include "board/clock.h"
 #include "motion/ft90m.h"
 
 namespace redarm {
@@ -133,9 +135,23 @@ Err cmd_M2232(Ctx& c) {
   return servo_move(c, 1, true, v == 1 ? 0.0f : 100.0f);
 }
 
-Err cmd_M400(Ctx&) {
+// Waits for the queue, then for a status read of every servo requested after that, so an
+// M114 that follows reports where the servos ended (MA..MD), not where a poll during the
+// motion saw them. scratch[0]: when the motion was seen done (board us, 0 = not yet).
+constexpr uint32_t kFreshWaitMaxUs = 200000;  // a servo that stopped answering: do not hang
+// The servos' playtime is the move's duration rounded to 11.2 ms ticks: up to half a tick
+// longer than the executor's.
+constexpr uint32_t kSettleUs = 5600;
+
+Err cmd_M400(Ctx& c) {
   Kernel& k = kernel();
-  return (k.exec.active() || !k.queue.empty()) ? kAgain : Err::Ok;
+  if (k.exec.active() || !k.queue.empty()) return kAgain;
+  const uint32_t now = board::micros_now();
+  if (!c.scratch[0]) c.scratch[0] = (now + kSettleUs) | 1u;  // 0 means "not yet"
+  const uint32_t since = c.scratch[0];
+  if (servo_fresh_since(since) || (int32_t)(now - since) > (int32_t)kFreshWaitMaxUs) return Err::Ok;
+  k.want_fresh = true;
+  return kAgain;
 }
 
 Err cmd_M2300(Ctx& c) {

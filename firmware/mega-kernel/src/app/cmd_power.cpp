@@ -78,6 +78,7 @@ Err torque_machine(Ctx& c, herkulex::Torque t) {
 }  // namespace
 
 Err cmd_M17(Ctx& c) {
+  if (c.first_call) cancel_brake();
   Err e = torque_machine(c, herkulex::Torque::On);
   if (e != Err::Ok) return e;
   resync_pose();
@@ -86,6 +87,7 @@ Err cmd_M17(Ctx& c) {
 }
 
 Err cmd_M18(Ctx& c) {
+  if (c.first_call) cancel_brake();
   Err e = torque_machine(c, herkulex::Torque::Free);
   if (e != Err::Ok) return e;
   kernel().torque_on = false;
@@ -101,6 +103,7 @@ Err cmd_M999(Ctx& c) {
   Kernel& k = kernel();
   uint32_t now = board::micros_now();
   if (c.first_call && !k.stopped && !k.faulted) return Err::Ok;
+  if (c.first_call) cancel_brake();
   if (c.scratch[0] == kStart) {
     if (bus().busy()) return kAgain;
     if (!bus().ready()) return begin_step(c, kInit, bus().start_init(now));

@@ -3,6 +3,7 @@
 #include "board/pgm.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"
+#include "settings/seq_clear.h"
 #include "settings/sequences.h"
 
 namespace redarm {
@@ -30,6 +31,7 @@ void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
 }  // namespace
 
 Err cmd_M2410(Ctx& c) {
+  if (seq::clearing()) return kAgain;  // the log is being compacted (M2413 on a port)
   uint8_t s;
   Err e = sequence_word(c.w, &s);
   if (e != Err::Ok) return e;
@@ -56,6 +58,7 @@ Err cmd_M2410(Ctx& c) {
 }
 
 Err cmd_M2411(Ctx& c) {
+  if (seq::clearing()) return kAgain;
   if (!c.w.has('S')) {
     for (uint8_t s = 0; s < seq::kSequences; ++s) {
       c.out.pstr(RA_PSTR("seq S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s)).end();
@@ -75,6 +78,7 @@ Err cmd_M2411(Ctx& c) {
 // scratch: [0] log cursor, [1] loops left, [2] points queued.
 Err cmd_M2412(Ctx& c) {
   Kernel& k = kernel();
+  if (seq::clearing()) return kAgain;
   uint8_t s;
   Err e = sequence_word(c.w, &s);
   if (e != Err::Ok) return e;
@@ -120,14 +124,25 @@ Err cmd_M2412(Ctx& c) {
   return kAgain;
 }
 
+// One sequence: the kernel loop compacts the log a step per pass (it can take seconds of
+// EEPROM writes), so real-time bytes, the other port and motion keep running; an aborted
+// M2413 still finishes its clear. scratch[0]: 1 once this port's clear has begun.
 Err cmd_M2413(Ctx& c) {
   uint8_t s = seq::kSequences;
   if (c.w.has('S')) {
     Err e = sequence_word(c.w, &s);
     if (e != Err::Ok) return e;
   }
-  seq::clear(s);
-  return Err::Ok;
+  if (!c.scratch[0]) {
+    if (seq::clearing()) return kAgain;  // the other port's clear first
+    if (s >= seq::kSequences) {
+      seq::clear(s);  // all: one header write
+      return Err::Ok;
+    }
+    seq::clear_begin(s);
+    c.scratch[0] = 1;
+  }
+  return seq::clearing() ? kAgain : Err::Ok;
 }
 
 }  // namespace app

@@ -240,7 +240,8 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
         o.pstr(RA_PSTR("@busy port:")).str(port == board::kPortUsb ? "usb" : "wifi").pstr(RA_PSTR(" cmd:"));
         o.ch(p.def.letter).u32(p.def.number).end();
       }
-      return true;
+      // A waiting command (M400 during a move...) is not input: polls go on meanwhile.
+      return p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
     }
   }
   for (uint8_t i = 0; i < kBytesPerPass && !p.pending; ++i) {
@@ -255,7 +256,7 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
       if (kernel().queue.count() > queued && !kernel().exec.active()) break;
     }
   }
-  return p.pending || p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
+  return p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
 }
 
 void dispatch_abort_waiting() {

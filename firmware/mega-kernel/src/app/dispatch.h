@@ -10,7 +10,8 @@ namespace app {
 
 void dispatch_begin();
 // Reads what a port has received and runs (or keeps waiting) its command. Returns true when
-// the port still has a line partly received or unread bytes (polls are held back then).
+// the port still has a line partly received or unread bytes (idle polls are held back then;
+// a command that waits does not count).
 bool dispatch_port(uint8_t port, uint32_t now_ms);
 // A stop aborts the waiting commands (they get error:26).
 void dispatch_abort_waiting();

@@ -15,6 +15,7 @@
 #include "board/system.h"
 #include "motion/ft90m.h"
 #include "protocol/out.h"
+#include "settings/seq_clear.h"
 #include "settings/sequences.h"
 #include "settings/settings.h"
 
@@ -26,6 +27,37 @@ Kernel the_kernel;
 uint32_t heartbeat_ms;
 bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
+// M112's brake is retried until every servo reads Brake back: quickly at first (a servo that
+// missed it, a sequence that pre-empted it), then once a second for as long as it is stopped.
+constexpr uint16_t kBrakeFastTries = 10;
+constexpr uint32_t kBrakeFastMs = 100;
+constexpr uint32_t kBrakeSlowMs = 1000;
+
+// Checks the last Brake sequence it started; starts the next one when due. Ends once one has
+// read Brake back from every servo.
+void brake_service(uint32_t now_ms) {
+  Kernel& k = the_kernel;
+  if (!k.brake_attempts) return;
+  herkulex::Bus& b = bus();
+  if (b.busy()) return;  // ours (or another command's sequence) is still running
+  if (k.brake_running) {
+    k.brake_running = false;
+    if (b.result() == herkulex::HxError::Ok) {
+      k.brake_attempts = 0;
+      return;
+    }
+    if (k.brake_attempts == 1) {  // the first did not verify: say so once
+      proto::Out(proto::kToBoth).pstr(RA_PSTR("@warn brake:retrying result:"))
+          .str(herkulex::error_name(b.result())).end();
+    }
+  }
+  const uint32_t every = k.brake_attempts < kBrakeFastTries ? kBrakeFastMs : kBrakeSlowMs;
+  if (now_ms - k.brake_last_ms < every) return;
+  if (b.set_torque(herkulex::Torque::Brake, board::micros_now()) != herkulex::HxError::Ok) return;
+  k.brake_running = true;
+  k.brake_last_ms = now_ms;
+  if (k.brake_attempts < 0xFFFF) ++k.brake_attempts;
+}
 
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
@@ -115,8 +147,19 @@ void stop_motion(const char* reason, bool brake) {
   k.planner.reset(k.exec.now());
   k.stopped = true;
   dispatch_abort_waiting();
-  if (brake) bus().set_torque(herkulex::Torque::Brake, board::micros_now());
+  if (brake) {
+    // Now, pre-empting any sequence; brake_service() repeats it until it is verified.
+    k.brake_attempts = 1;
+    k.brake_running = bus().set_torque(herkulex::Torque::Brake, board::micros_now()) ==
+                      herkulex::HxError::Ok;
+    k.brake_last_ms = board::millis_now();
+  }
   proto::Out(proto::kToBoth).pstr(RA_PSTR("@stop reason:")).str(reason).end();
+}
+
+void cancel_brake() {
+  the_kernel.brake_attempts = 0;
+  the_kernel.brake_running = false;
 }
 
 void latch_fault(uint8_t joint, const char* name) {
@@ -156,6 +199,7 @@ void begin() {
   strcpy(k.fault_name, "none");
   k.queue.clear();
   k.loop_max_us = 0;
+  k.want_fresh = false;
   motion::PlanPose home = {};
   home.z_mm = motion::z_home_mm();
   home.grip_pct = motion::grip_home_pct();
@@ -194,8 +238,13 @@ void step() {
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
-  servo_update(now_us, k.exec.active(), pending, k.exec.active() ? k.exec.next_due_us() : 0);
+  PollNeeds needs = {k.exec.active(), pending, k.want_fresh,
+                     k.exec.active() ? k.exec.next_due_us() : 0};
+  k.want_fresh = false;
+  servo_update(now_us, needs);
   take_faults();
+  brake_service(now_ms);
+  if (seq::clearing()) seq::clear_step();  // M2413 S<n>: one EEPROM byte at most per pass
   apply_pwm();
   update_leds(now_ms);
   if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms) {

@@ -50,9 +50,11 @@ BusSink sink;
 herkulex::Bus the_bus;
 
 // Polling: often while moving (faults stop motion quickly), slowly when idle, and not at all
-// while a command line is arriving, so a G0's jog never waits behind a poll transaction.
+// while a command line is arriving for an idle arm, so a G0's jog never waits behind a poll
+// request; back to back while M400 waits for reads from after the motion's end.
 constexpr uint32_t kPollMovingUs = 20000;
 constexpr uint32_t kPollIdleUs = 100000;
+constexpr uint32_t kPollFreshUs = 1;
 // A poll request (9 bytes, 0.77 ms, then the 200 us gap) started this close to a due jog would
 // delay it: the poll waits for the pass after the jog instead.
 constexpr uint32_t kPollQuietUs = 1200;
@@ -105,10 +107,29 @@ void servo_begin(uint32_t now_us) {
   the_bus.start_init(now_us);
 }
 
-void servo_update(uint32_t now_us, bool moving, bool input_pending, uint32_t jog_due_us) {
-  const bool jog_soon = jog_due_us && (int32_t)(jog_due_us - now_us) < (int32_t)kPollQuietUs;
-  the_bus.set_poll_period_us(input_pending || jog_soon ? 0 : (moving ? kPollMovingUs : kPollIdleUs));
+void servo_update(uint32_t now_us, const PollNeeds& n) {
+  uint32_t period;
+  if (n.moving) {
+    const bool jog_soon = n.jog_due_us && (int32_t)(n.jog_due_us - now_us) < (int32_t)kPollQuietUs;
+    period = jog_soon ? 0 : kPollMovingUs;
+  } else if (n.want_fresh) {
+    period = kPollFreshUs;
+  } else {
+    period = n.input_pending ? 0 : kPollIdleUs;
+  }
+  the_bus.set_poll_period_us(period);
   the_bus.update(now_us);
+}
+
+bool servo_fresh_since(uint32_t t_us) {
+  if (!the_bus.ready()) return true;
+  for (uint8_t j = 0; j < the_bus.count(); ++j) {
+    const herkulex::ServoState& s = the_bus.servo(j);
+    // Servos that stopped answering are not polled until cleared: nothing fresh will come.
+    if (s.fault == HxError::NoReply || s.fault == HxError::BadChecksum) continue;
+    if ((int32_t)(s.asked_us - t_us) < 0) return false;
+  }
+  return true;
 }
 
 bool servo_measured(float joint_deg[4]) {

@@ -11,8 +11,17 @@ namespace redarm {
 namespace app {
 
 void servo_begin(uint32_t now_us);  // calibration from settings, then the init sequence
-// jog_due_us: when the executor sends its next jog (0 = none expected).
-void servo_update(uint32_t now_us, bool moving, bool input_pending, uint32_t jog_due_us);
+// What decides the status polling of one pass.
+struct PollNeeds {
+  bool moving;         // the executor runs: poll often (faults stop motion quickly)
+  bool input_pending;  // a line is arriving for an idle arm: no poll ahead of its jog
+  bool want_fresh;     // M400 waits for reads made after the motion ended: back to back
+  uint32_t jog_due_us; // when the executor sends its next jog (0 = none expected)
+};
+void servo_update(uint32_t now_us, const PollNeeds& needs);
+// Every servo that answers has been read by a request sent at or after t_us (or the bus is
+// not initialised, so there is nothing to wait for).
+bool servo_fresh_since(uint32_t t_us);
 herkulex::Bus& bus();
 motion::JointSink& joint_sink();
 // Joint angles (deg) last measured by every servo, when all four have answered.

@@ -199,6 +199,7 @@ void Bus::handle_packet(const Packet& p, uint32_t now_us) {
   ++stats_.replies;
   ServoState& s = servo_[wait_joint_];
   s.updated_us = now_us;
+  s.asked_us = sent_us_;
   s.seen = true;
   if (a.request == Cmd::RamRead && a.addr == ram::kTorqueControl && a.len >= 8) {
     s.torque = a.bytes[0];

@@ -78,6 +78,7 @@ struct ServoState {
   uint16_t min_count;       // effective range (kernel's JointCal intersected with the servo's)
   uint16_t max_count;
   uint32_t updated_us;      // when the last good ACK arrived
+  uint32_t asked_us;        // when its request was sent (what it measured is from after this)
   bool seen;                // at least one good ACK since init
   HxError fault;            // latched until clear(); Ok when none
 };

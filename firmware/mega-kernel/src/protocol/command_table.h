@@ -125,7 +125,8 @@
   X(M, 2412, kWaits | kTorque, "S:int::sequence 0..7|L:int::repeat count (default 1)",       \
     "play a sequence", "Queues its points as moves; the ok comes once the last is queued.")  \
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
-    "")                                                                                      \
+    "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
+    "(up to seconds); real-time bytes and the other port stay live, the ok comes when done.") \
   X(M, 2510, kSync | kSettings, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""),              \
     "joint servo IDs", "Distinct IDs; takes effect at once (the bus is re-initialised: motors "  \
     "off, send M17).")                  \

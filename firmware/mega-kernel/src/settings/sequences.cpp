@@ -1,10 +1,13 @@
 // Sequence log in EEPROM: header {magic, count, crc}, then packed points in recording order.
 #include "settings/sequences.h"
 
+#include <string.h>
+
 #include "board/eeprom.h"
 #include "board/system.h"
 #include "kinematics/kinematics.h"
 #include "motion/ft90m.h"
+#include "settings/seq_clear.h"
 #include "settings/settings.h"
 
 namespace redarm {
@@ -20,6 +23,7 @@ struct Header {
   uint16_t crc;
 };
 Header header;
+static_assert(sizeof(Header) == kHeaderBytes, "header layout");
 bool valid_at_boot;
 
 void write_header() {
@@ -107,25 +111,24 @@ bool next(uint8_t s, uint16_t* cursor, Point* p) {
   return false;
 }
 
+void header_image(uint16_t count, uint8_t out[kHeaderBytes]) {
+  Header h;
+  h.magic = kMagic;
+  h.count = count;
+  h.crc = settings::crc16((const uint8_t*)&h, 4);
+  memcpy(out, &h, sizeof(h));
+}
+
+void set_used(uint16_t count) { header.count = count; }
+
 void clear(uint8_t s) {
   if (s >= kSequences) {
     header.count = 0;
     write_header();
     return;
   }
-  uint16_t out = 0;
-  for (uint16_t in = 0; in < header.count; ++in) {
-    uint8_t raw[kPointBytes];
-    board::eeprom_read(kPointsAddr + in * kPointBytes, raw, kPointBytes);
-    uint8_t which;
-    Point p;
-    if (!decode(raw, &which, &p) || which == s) continue;
-    if (out != in) board::eeprom_update(kPointsAddr + out * kPointBytes, raw, kPointBytes);
-    ++out;
-    board::watchdog_kick();  // a full compaction rewrites up to 4 KB: about 13 s
-  }
-  header.count = out;
-  write_header();
+  if (!clear_begin(s)) return;
+  while (!clear_step()) board::watchdog_kick();
 }
 
 }  // namespace seq

@@ -31,8 +31,15 @@ uint16_t count(uint8_t seq);
 bool append(uint8_t seq, const Point& p);  // false when the store is full
 // Iterates the points of `seq`: start with *cursor = 0; false at the end.
 bool next(uint8_t seq, uint16_t* cursor, Point* p);
-void clear(uint8_t seq);  // kSequences = all
+// kSequences = all (one header write); one sequence: the incremental clear of seq_clear.h
+// run to its end (blocking: for tests and tools; the kernel steps it from its loop).
+void clear(uint8_t seq);
 bool header_was_valid();
+
+// For seq_clear: the header's bytes for a new count, and adopting it once written.
+constexpr uint8_t kHeaderBytes = 6;
+void header_image(uint16_t count, uint8_t out[kHeaderBytes]);
+void set_used(uint16_t count);
 
 }  // namespace seq
 }  // namespace redarm

@@ -13,6 +13,8 @@ void eeprom_read(uint16_t addr, void* out, uint16_t n) {
   eeprom_read_block(out, (const void*)addr, n);
 }
 
+bool eeprom_ready() { return eeprom_is_ready(); }
+
 void eeprom_update(uint16_t addr, const void* data, uint16_t n) {
   const uint8_t* p = (const uint8_t*)data;
   for (uint16_t i = 0; i < n && (uint32_t)addr + i < kEepromSize; ++i) {

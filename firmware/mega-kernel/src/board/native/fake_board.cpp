@@ -29,6 +29,9 @@ struct FakePort {
 FakePort ports[3];
 uint32_t now_us;
 uint8_t eeprom_mem[board::kEepromSize];
+uint32_t eeprom_byte_writes, eeprom_waited_writes;
+bool eeprom_is_ready = true;
+uint32_t eeprom_write_us, eeprom_busy_until_us;  // the chip's write time, when set
 bool led_state[board::kLedCount];
 uint16_t pwm_width[2];
 bool wdt_on;
@@ -53,6 +56,9 @@ void reset_all() {
   for (FakePort& p : ports) p.at_boundary = true;
   now_us = 0;
   memset(eeprom_mem, 0xFF, sizeof(eeprom_mem));
+  eeprom_byte_writes = eeprom_waited_writes = 0;
+  eeprom_is_ready = true;
+  eeprom_write_us = eeprom_busy_until_us = 0;
   memset(led_state, 0, sizeof(led_state));
   memset(pwm_width, 0, sizeof(pwm_width));
   wdt_on = false;
@@ -102,6 +108,10 @@ int16_t tx_pop(board::Port port) {
 void set_micros(uint32_t us) { now_us = us; }
 void advance_us(uint32_t us) { now_us += us; }
 uint8_t* eeprom() { return eeprom_mem; }
+uint32_t eeprom_writes() { return eeprom_byte_writes; }
+uint32_t eeprom_writes_while_busy() { return eeprom_waited_writes; }
+void set_eeprom_ready(bool ready) { eeprom_is_ready = ready; }
+void set_eeprom_write_us(uint32_t us) { eeprom_write_us = us; }
 bool led(board::Led l) { return led_state[l]; }
 uint16_t pwm_us(board::PwmChannel ch) { return pwm_width[ch]; }
 bool watchdog_running() { return wdt_on; }
@@ -158,7 +168,23 @@ void eeprom_read(uint16_t addr, void* out, uint16_t n) {
 void eeprom_update(uint16_t addr, const void* data, uint16_t n) {
   if (addr >= kEepromSize) return;
   if (n > kEepromSize - addr) n = (uint16_t)(kEepromSize - addr);
-  memcpy(eeprom_mem + addr, data, n);
+  const uint8_t* p = (const uint8_t*)data;
+  for (uint16_t i = 0; i < n; ++i) {
+    if (eeprom_mem[addr + i] == p[i]) continue;
+    eeprom_mem[addr + i] = p[i];
+    ++eeprom_byte_writes;
+    if (!eeprom_ready()) {
+      ++eeprom_waited_writes;  // the AVR waits here for the previous write to finish
+      if (eeprom_write_us) now_us = eeprom_busy_until_us;
+    }
+    if (eeprom_write_us) eeprom_busy_until_us = now_us + eeprom_write_us;
+  }
+}
+bool eeprom_ready() {
+  if (!eeprom_is_ready) return false;
+  if (!eeprom_write_us || (int32_t)(now_us - eeprom_busy_until_us) >= 0) return true;
+  ++now_us;  // asking takes time too, so a loop that polls this one reaches the end of a write
+  return false;
 }
 
 void pwm_begin() {}

@@ -28,6 +28,12 @@ void set_micros(uint32_t us);
 void advance_us(uint32_t us);
 
 uint8_t* eeprom();
+uint32_t eeprom_writes();             // changed bytes written since reset_all()
+uint32_t eeprom_writes_while_busy();  // of those, written while eeprom_ready() was false
+void set_eeprom_ready(bool ready);    // what eeprom_ready() answers (true after reset_all())
+// Model the chip's byte write time (0 = instant, the default): a write while one is in
+// progress moves the clock to its end, as the AVR's busy wait would.
+void set_eeprom_write_us(uint32_t us);
 bool led(board::Led l);
 uint16_t pwm_us(board::PwmChannel ch);
 bool watchdog_running();

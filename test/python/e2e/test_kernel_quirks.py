@@ -1,0 +1,91 @@
+"""Kernel behaviours that used to be wrong: fresh measured joints after M400, polls (and so fault
+detection) while M400 waits, M112's brake reaching a servo that missed it. (The sequence clear
+that blocked the loop is tested natively, test_protocol_kernel: simavr writes EEPROM bytes
+at once, where the chip takes 3.4 ms.)"""
+import time
+
+
+
+def tokens(line):
+    return dict(t.split(":", 1) for t in line.split() if ":" in t)
+
+
+def m114(robot):
+    r = robot.ok("M114")
+    return tokens(" ".join(r.data + [r.final]))
+
+
+def test_m114_after_m400_reports_where_the_servos_ended(robot):
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    for target in ([60, -45, 30, -20], [-30, 40, -50, 25], [0, 0, 0, 0]):
+        robot.ok("G0 A%d B%d C%d D%d" % tuple(target))
+        robot.ok("M400")  # at once: the servos are still on their way when it arrives
+        t = m114(robot)
+        measured = [float(t["M" + k]) for k in "ABCD"]
+        # half a servo count (0.325 deg) of quantisation, and the model's own settling
+        assert all(abs(m - q) <= 0.5 for m, q in zip(measured, target)), (target, measured)
+
+
+def test_a_fault_during_a_move_is_caught_while_m400_waits(robot):
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("M220 S10")  # 30 deg/s: the move below takes 2 s
+    try:
+        robot.ok("G0 A-30 B-30 C-30 D-30")
+        robot.wait_idle()
+        robot.ok("G0 A30 B30 C30 D30")
+        robot.usb.send("M400")
+        time.sleep(0.2)
+        robot.sim.control("servo 1 overload")
+        reply = robot.reply(robot.usb, timeout_s=20)
+        # The status polls go on while M400 waits, so the overload stops the move and the
+        # waiting M400 gets an error instead of an ok at the end of the move.
+        assert reply.code in (17, 26), reply
+        fault = [e for e in robot.events if e[1].startswith("@fault")]
+        assert fault, robot.events
+    finally:
+        robot.sim.control("servo 1 clear")
+        robot.ok("M999")
+        robot.ok("M220 S100")
+
+
+def brake_writes(events, servo_id, after_t_s):
+    """RAM_WRITE torque = Brake (0x40) packets to servo_id sent after after_t_s."""
+    stream = []
+    for e in events:
+        if e["kind"] == "uart" and e["port"] == "bus" and e["dir"] == "tx" and e["t_s"] > after_t_s:
+            stream += list(bytes.fromhex(e["hex"]))
+    n, i = 0, 0
+    while i + 10 <= len(stream):
+        if stream[i:i + 2] == [0xFF, 0xFF] and stream[i + 2] == 10 and stream[i + 3] == servo_id \
+                and stream[i + 4] == 0x03 and stream[i + 7:i + 10] == [0x34, 0x01, 0x40]:
+            n += 1
+            i += 10
+        else:
+            i += 1
+    return n
+
+
+def test_m112_brake_reaches_a_servo_that_missed_it(robot):
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    robot.sim.control("servo 3 disconnect on")  # a loose cable: it hears nothing
+    robot.ok("M112")
+    time.sleep(0.4)
+    t_back = robot.sim.control("servo 3 disconnect off")["t_s"]
+    deadline = time.monotonic() + 10
+    n = 0
+    while time.monotonic() < deadline and n == 0:
+        time.sleep(0.2)
+        robot.trace.poll()
+        n = brake_writes(robot.trace.events, 3, t_back)
+    assert n >= 1, "no Brake sent to servo 3 once it could hear again"
+    r = robot.ok("M122")
+    servo3 = next(l for l in r.data if l.startswith("servo joint:3"))
+    assert "torque:0x40" in servo3, servo3  # read back as braked
+    robot.ok("M999")
