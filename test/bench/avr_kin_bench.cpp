@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "kinematics/ik_fast.h"
 #include "kinematics/kinematics.h"
 
 using namespace redarm::kin;
@@ -183,6 +184,60 @@ int main() {
   s = stat();
   for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = a + i; }));
   report("add (and int to float)", s);
+
+  // The fixed-point selector the kernel uses for Cartesian targets, and its parts.
+  volatile uint16_t ang = 12345;
+  volatile int32_t iy = 123456, ix = -654321;
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = fx::sincos_q15((fx::Bam)(ang + 999 * i)).c; }));
+  report("fx sincos", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = fx::atan2_bam(iy * i, ix + i); }));
+  report("fx atan2", s);
+  s = stat();
+  for (int i = 0; i < 8; ++i) s.add(timed([&] { g_sink = fx::sqrt_u32((uint32_t)(iy * (i + 1))); }));
+  report("fx sqrt", s);
+  {
+    const fast::FxArm& fa = fast::prepared_arm(arm);
+    fast::Target t = {};
+    t.wx = 200 * 64;
+    t.wy = 50 * 64;
+    t.allowed = kAllTypes;
+    fast::Cand out[2];
+    s = stat();
+    for (int i = 0; i < 16; ++i) {
+      s.add(timed([&] { g_sink = fast::evaluate(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, false, out); }));
+    }
+    report("fast evaluate, one elbow", s);
+    s = stat();
+    for (int i = 0; i < 16; ++i) {
+      s.add(timed([&] { g_sink = fast::evaluate(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, true, out); }));
+    }
+    report("fast evaluate, one elbow, precise", s);
+  }
+  {
+    g_lcg = 5;
+    Stat ev = stat();
+    s = stat();
+    const uint32_t fb = fast_ik_stats().fallbacks;
+    for (int i = 0; i < 60; ++i) {
+      const Joints cur = random_joints(arm);
+      const Pose p = forward(arm, random_joints(arm));
+      const IkRequest req = {p.x_mm, p.y_mm, false, 0.0f, kAllTypes};
+      const TypeMask prefer = type_bit(classify(cur));
+      const uint32_t before = fast_ik_stats().fallbacks;
+      const uint32_t c = timed([&] { g_sink = solve_nearest_fast(arm, req, cur, prefer).q.rad[0]; });
+      if (fast_ik_stats().fallbacks == before) {
+        s.add(c);
+        ev.add(fast_ik_stats().last_evals);
+      }
+    }
+    report("solve_nearest_fast far target (no fallback)", s);
+    report("  its evaluations", ev);
+    print("  fallbacks: ");
+    print_num((int32_t)(fast_ik_stats().fallbacks - fb));
+    print(" of 60\n");
+  }
 
   s = stat();
   for (int i = 0; i < 16; ++i) {

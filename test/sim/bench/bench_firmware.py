@@ -24,7 +24,7 @@ from e2e.simlink import Port  # noqa: E402
 CPU_HZ = 16_000_000
 FRAME_S = 10 / 117647.0  # one 8N1 frame at 115200 with U2X (UBRR 16)
 # What to time by entry/return when the kernel has no markers, found in `avr-nm -C`.
-PROBES = {"fk": "redarm::kin::forward(", "ik": "redarm::kin::solve_nearest(",
+PROBES = {"fk": "redarm::kin::forward(", "ik": "redarm::kin::solve_nearest_fast(",
           "ik_enumeration": "redarm::kin::solve_sampled(", "parse_line": "redarm::proto::parse_line(",
           "dispatch_line": "redarm::app::dispatch_line("}
 MARKERS = {1: "fk", 2: "ik", 3: "ik_enumeration", 4: "parse_line", 5: "dispatch_line"}

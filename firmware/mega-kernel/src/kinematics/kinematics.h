@@ -133,6 +133,26 @@ struct IkResult {
 // On failure q is `current` unchanged (theta4 clamped) and status says why.
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
 
+// The same selection by a bounded fixed-point search, for the kernel's Cartesian targets
+// (ik_fast*.cpp; about 1 ms on the ATmega2560 where solve_nearest takes up to 100): psi held,
+// the breakpoints where theta2 or theta4 stay put, a grid over the psi arcs where the arm
+// reaches (closed form) within the theta4 window and the |dpsi| bound, golden section about
+// the best, then one precise solve of it (binary angles, within 1e-4 rad). Near the least
+// sum, not certified: tested against solve_nearest_global. Among `allowed`, solutions of
+// `prefer` types win when any exists (0: no preference); before it gives the preferred
+// types up it asks solve_nearest (slow), so the type changes only when it must. When it
+// finds nothing it returns solve_nearest's result, so reachability is never lost.
+IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
+                            TypeMask prefer = 0);
+// What solve_nearest_fast did (for tests and benchmarks; not reentrant).
+struct FastIkStats {
+  uint32_t calls;
+  uint32_t fallbacks;   // calls that ended in solve_nearest
+  uint32_t exact_type_checks;  // calls that asked solve_nearest whether the type can be kept
+  uint16_t last_evals;  // evaluations of the last call's search
+};
+FastIkStats& fast_ik_stats();
+
 // The same selection with the global path only (no fast local path): for tests and callers
 // that want the exact least sum |dtheta| whatever it costs.
 IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current);

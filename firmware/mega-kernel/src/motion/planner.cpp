@@ -86,13 +86,9 @@ Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, u
   const kin::ArmModel& arm = kin::default_arm();
   kin::SolutionType cur = type();
   kin::IkRequest req = {x_mm, y_mm, has_phi, wrap_pi(phi_rad), allowed_for(policy, cur)};
-  if (policy == kPolicyAny) req.allowed = kin::type_bit(cur);  // the current type first
-  kin::IkResult r = kin::solve_nearest(arm, req, pose_.q);
-  if (r.status != kin::IkStatus::Ok && policy == kPolicyAny &&
-      r.status != kin::IkStatus::Unreachable && r.status != kin::IkStatus::InvalidInput) {
-    req.allowed = kin::kAllTypes;
-    r = kin::solve_nearest(arm, req, pose_.q);
-  }
+  // Any type, the current one first (kept whenever it is feasible at all).
+  const kin::TypeMask prefer = policy == kPolicyAny ? kin::type_bit(cur) : 0;
+  kin::IkResult r = kin::solve_nearest_fast(arm, req, pose_.q, prefer);
   if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);

@@ -1,0 +1,239 @@
+// Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h).
+// Written for the AVR: products of at most 16 x 16 bits and shifts by whole bytes where it
+// counts (-Os turns other constant shifts of 32-bit values into loops).
+#pragma GCC optimize("O2")
+#include "kinematics/fx_math.h"
+
+#include "kinematics/fx_tables.h"
+
+namespace redarm {
+namespace kin {
+namespace fx {
+
+namespace {
+
+// x >> 15 of a product that fits 31 bits, by a shift left and whole bytes.
+inline uint16_t shr15(uint32_t x) { return (uint16_t)((x << 1) >> 16); }
+
+// Entry i of a rising table plus frac/256 of its step (steps below 2^16).
+inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
+  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
+  return (uint16_t)(a + (uint16_t)(((uint32_t)(uint16_t)(b - a) * frac) >> 8));
+}
+
+// The same for a table that may fall (steps of either sign, below 2^15).
+inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
+  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
+  return (uint16_t)(a + (int16_t)(((int32_t)(int16_t)(b - a) * frac) >> 8));
+}
+
+// sin of x in [0, quarter] (x in 1/65536 turn), Q15; the table's steps are below 256.
+inline int16_t quarter_sin(uint16_t x) {
+  if (x >= 0x4000) return 32767;  // the table's last entry has no successor
+  const uint8_t i = (uint8_t)(x >> 6), frac = (uint8_t)(x & 63);
+  const uint16_t a = ra_pgm_word(kSinQ15 + i), b = ra_pgm_word(kSinQ15 + i + 1);
+  return (int16_t)(a + (uint16_t)((uint16_t)((uint8_t)(b - a) * frac) >> 6));
+}
+
+}  // namespace
+
+Bam bam_of_rad(float rad) { return (Bam)(int32_t)(rad * kBamPerRad + (rad >= 0 ? 0.5f : -0.5f)); }
+
+SinCos sincos_q15(Bam a) {
+  const uint16_t x = a & 0x3FFF;
+  const int16_t s = quarter_sin(x);
+  const int16_t c = quarter_sin((uint16_t)(0x4000 - x));
+  SinCos r;
+  switch ((uint8_t)(a >> 8) >> 6) {
+    case 0: r.c = c; r.s = s; break;
+    case 1: r.c = (int16_t)-s; r.s = c; break;
+    case 2: r.c = (int16_t)-c; r.s = (int16_t)-s; break;
+    default: r.c = s; r.s = (int16_t)-c; break;
+  }
+  return r;
+}
+
+namespace {
+
+// atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
+inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
+  // 2^31 / ax from the table: its steps are at most 256, the fraction has 7 bits.
+  const uint8_t i = (uint8_t)(ax >> 7), frac7 = (uint8_t)(ax & 0x7F);
+  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
+  const uint16_t r = (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));
+  const uint32_t t = (uint32_t)ay * r;  // ay / ax in Q31
+  if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
+  const uint16_t q16 = shr15(t);        // Q16
+  return lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
+}
+
+}  // namespace
+
+Bam atan2_bam(int32_t y, int32_t x) {
+  uint32_t ax = x < 0 ? (uint32_t)0 - (uint32_t)x : (uint32_t)x;
+  uint32_t ay = y < 0 ? (uint32_t)0 - (uint32_t)y : (uint32_t)y;
+  if (ax == 0 && ay == 0) return 0;
+  const bool swap = ay > ax;
+  if (swap) {
+    const uint32_t t = ax;
+    ax = ay;
+    ay = t;
+  }
+  // ax into [2^15, 2^16), ay along (only the ratio counts).
+  uint16_t ax16, ay16;
+  if (ax >= 0x10000u) {
+    while (ax >= 0x1000000u) {
+      ax >>= 8;
+      ay >>= 8;
+    }
+    while (ax >= 0x10000u) {
+      ax >>= 1;
+      ay >>= 1;
+    }
+    ax16 = (uint16_t)ax;
+    ay16 = (uint16_t)ay;
+  } else {
+    ax16 = (uint16_t)ax;
+    ay16 = (uint16_t)ay;
+    if (ax16 < 0x80u) {
+      ax16 = (uint16_t)(ax16 << 8);
+      ay16 = (uint16_t)(ay16 << 8);
+    }
+    while (ax16 < 0x8000u) {
+      ax16 = (uint16_t)(ax16 << 1);
+      ay16 = (uint16_t)(ay16 << 1);
+    }
+  }
+  const uint16_t quarter_bam = atan_ratio(ax16, ay16);
+  Bam a = (Bam)((quarter_bam + 2u) >> 2);
+  if (swap) a = (Bam)(kBamQuarter - a);
+  if (x < 0) a = (Bam)(kBamHalf - a);
+  if (y < 0) a = (Bam)(0u - a);
+  return a;
+}
+
+uint32_t sqrt_u32(uint32_t x) {
+  if (x == 0) return 0;
+  uint8_t half_shift = 0;  // x was shifted left by 2 * half_shift
+  while (x < 0x00400000u) {
+    x <<= 8;
+    half_shift += 4;
+  }
+  while (x < 0x40000000u) {
+    x <<= 2;
+    ++half_shift;
+  }
+  const uint8_t top = (uint8_t)(x >> 24);  // 64..255
+  const uint16_t lo = ra_pgm_word(kSqrtTop + top - 64);
+  const uint32_t hi = top == 255 ? 65536u : ra_pgm_word(kSqrtTop + top - 63);  // 2^16 is no uint16
+  const uint32_t s = lo + (uint16_t)(((hi - lo) * (uint16_t)(x >> 8)) >> 16);
+  if (half_shift >= 17) return 0;
+  return half_shift ? (s + (1u << (half_shift - 1))) >> half_shift : s;
+}
+
+bool two_link_table_matches(float l1_mm, float l2_mm) {
+  return l1_mm == kTwoLinkL1Mm && l2_mm == kTwoLinkL2Mm;
+}
+
+bool two_link_table(int32_t r2_q12, Bam* theta2_abs, Bam* beta) {
+  if (r2_q12 < kTwoLinkR2Lo || r2_q12 > kTwoLinkR2Hi) return false;
+  const uint32_t v = (uint32_t)(r2_q12 - kTwoLinkR2Lo);
+  const uint16_t cell = (uint16_t)((uint16_t)(v >> 16) >> 2);  // v >> 18, by bytes
+  // The first and last 8 cells: the square-root ends, where interpolation is coarse.
+  if (cell < 8 || cell >= kTwoLinkCells - 8) return false;
+  const uint8_t frac = (uint8_t)((uint16_t)(v >> 8) >> 2);  // bits 10..17
+  *theta2_abs = lerp8_signed(kTwoLinkTheta2, cell, frac);
+  *beta = lerp8_signed(kTwoLinkBeta, cell, frac);
+  return true;
+}
+
+void two_link_coarse(int32_t r2_q12, Bam* theta2_abs, Bam* beta) {
+  uint32_t v = r2_q12 > kTwoLinkR2Lo ? (uint32_t)(r2_q12 - kTwoLinkR2Lo) : 0;
+  v += 1uL << 17;  // the nearest entry
+  uint16_t cell = (uint16_t)((uint16_t)(v >> 16) >> 2);
+  if (cell > kTwoLinkCells) cell = kTwoLinkCells;
+  *theta2_abs = ra_pgm_word(kTwoLinkTheta2 + cell);
+  *beta = ra_pgm_word(kTwoLinkBeta + cell);
+}
+
+SinCos sincos_coarse(Bam a) {
+  const uint16_t x = a & 0x3FFF;
+  const uint16_t i = (uint16_t)((x + 32) >> 6);  // the nearest entry, 0..256
+  const int16_t s = (int16_t)ra_pgm_word(kSinQ15 + i), c = (int16_t)ra_pgm_word(kSinQ15 + 256 - i);
+  SinCos r;
+  switch ((uint8_t)(a >> 8) >> 6) {
+    case 0: r.c = c; r.s = s; break;
+    case 1: r.c = (int16_t)-s; r.s = c; break;
+    case 2: r.c = (int16_t)-c; r.s = (int16_t)-s; break;
+    default: r.c = s; r.s = (int16_t)-c; break;
+  }
+  return r;
+}
+
+Bam atan2_coarse(int16_t y, int16_t x) {
+  uint16_t ax = x < 0 ? (uint16_t)(0 - (uint16_t)x) : (uint16_t)x;
+  uint16_t ay = y < 0 ? (uint16_t)(0 - (uint16_t)y) : (uint16_t)y;
+  if (ax == 0 && ay == 0) return 0;
+  const bool swap = ay > ax;
+  if (swap) {
+    const uint16_t t = ax;
+    ax = ay;
+    ay = t;
+  }
+  if (ax < 0x80u) {
+    ax = (uint16_t)(ax << 8);
+    ay = (uint16_t)(ay << 8);
+  }
+  while (ax < 0x8000u) {
+    ax = (uint16_t)(ax << 1);
+    ay = (uint16_t)(ay << 1);
+  }
+  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)(ax >> 7));  // 2^31 / ax within 1/256
+  const uint32_t t = (uint32_t)ay * r;                            // ay / ax in Q31
+  uint16_t quarter_bam;
+  if (t >= 0x7FFF8000u) {
+    quarter_bam = 32768u;
+  } else {
+    const uint16_t q16 = shr15(t);
+    quarter_bam = lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
+  }
+  Bam a = (Bam)((quarter_bam + 2u) >> 2);
+  if (swap) a = (Bam)(kBamQuarter - a);
+  if (x < 0) a = (Bam)(kBamHalf - a);
+  if (y < 0) a = (Bam)(0u - a);
+  return a;
+}
+
+int16_t ratio_q15(int32_t num, int32_t den) {
+  uint32_t d = (uint32_t)den;
+  int32_t n = num;
+  while (d >= 0x1000000u) {
+    d >>= 8;
+    n >>= 8;
+  }
+  while (d >= 0x10000u) {
+    d >>= 1;
+    n >>= 1;
+  }
+  while (d < 0x8000u) {
+    d <<= 1;
+    n <<= 1;
+  }
+  const uint16_t d16 = (uint16_t)d;
+  const uint8_t i = (uint8_t)(d16 >> 7), frac7 = (uint8_t)(d16 & 0x7F);
+  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
+  const uint16_t r = (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));  // 2^31 / d
+  const uint16_t an = (uint16_t)(n < 0 ? -n : n);
+  uint32_t k = ((uint32_t)an * r) >> 16;  // |n| / d in Q15
+  if (k > 32767u) k = 32767u;
+  return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
+}
+
+Bam acos_coarse(int16_t k_q15) {
+  const uint16_t u = (uint16_t)(k_q15 + 32768);  // 0..65535 for k in [-1, 1)
+  return lerp8_signed(kAcosQ15, (uint16_t)(u >> 7), (uint8_t)(u << 1));
+}
+
+}  // namespace fx
+}  // namespace kin
+}  // namespace redarm

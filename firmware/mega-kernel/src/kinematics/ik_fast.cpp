@@ -1,0 +1,344 @@
+// The fixed-point selector: least sum |dtheta| by a bounded search of psi over the arcs the
+// Speed over size here: on the AVR -Os turns every constant shift into a loop.
+#pragma GCC optimize("O2")
+// arm can reach (held psi, breakpoints, a grid, golden section), then one precise solve; the
+// float selector (solve_nearest) only when this finds nothing.
+#include "kinematics/ik_fast.h"
+
+#include <string.h>
+
+#include "kinematics/ik_select.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+namespace {
+
+constexpr uint8_t kGridPoints = 10;  // psi samples spread over the reachable arcs
+constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
+constexpr uint8_t kGoldenSteps = 6;  // refinement evaluations about the best sample
+constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
+constexpr uint8_t kMaxPieces = 8;
+
+struct Best {
+  Cand c[kKeep];
+  uint8_t n;
+  void offer(const Cand& x) {
+    uint8_t i = n < kKeep ? n++ : kKeep;
+    if (i == kKeep) {
+      if (x.cost >= c[kKeep - 1].cost) return;
+      i = kKeep - 1;
+    }
+    for (; i > 0 && c[i - 1].cost > x.cost; --i) c[i] = c[i - 1];
+    c[i] = x;
+  }
+};
+
+struct Search {
+  const FxArm* a;
+  Target t;
+  TypeMask prefer;  // types that win over the others when any is found
+  Best pref, other;
+  uint16_t evals;
+  uint32_t last[2];  // of the last eval(), per elbow: cost, or violation when by_violation
+  bool by_violation;
+  // The infeasible sample that looks best (least miss_score), for the sliver search.
+  uint32_t miss_score;
+  Bam miss_psi;
+  uint8_t miss_elbow;
+  uint16_t miss_step;
+
+  void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
+    Cand out[2];
+    ++evals;
+    evaluate(*a, t, psi, elbows, false, out);
+    for (uint8_t e = 0; e < 2; ++e) {
+      last[e] = by_violation ? out[e].violation : out[e].cost;
+      if (out[e].cost == kNoCost) {
+        if (out[e].violation != kNoCost && out[e].miss_score < miss_score && step) {
+          miss_score = out[e].miss_score;
+          miss_psi = psi;
+          miss_elbow = e;
+          miss_step = step;
+        }
+        continue;
+      }
+      if ((prefer >> out[e].type) & 1) pref.offer(out[e]);
+      else other.offer(out[e]);
+    }
+  }
+  // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
+  void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
+    const uint8_t e = elbow == 1 ? 0 : 1;
+    uint16_t lo = 0, hi = len;
+    uint16_t x1 = (uint16_t)(((uint32_t)len * 25033u) >> 16), x2 = (uint16_t)(len - x1);
+    eval((Bam)(from + x1), elbow);
+    uint32_t f1 = last[e];
+    eval((Bam)(from + x2), elbow);
+    uint32_t f2 = last[e];
+    for (uint8_t k = 2; k < steps && hi - lo > 2; ++k) {
+      if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = (uint16_t)(lo + (((uint32_t)(hi - lo) * 25033u) >> 16));
+        eval((Bam)(from + x1), elbow);
+        f1 = last[e];
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = (uint16_t)(hi - (((uint32_t)(hi - lo) * 25033u) >> 16));
+        eval((Bam)(from + x2), elbow);
+        f2 = last[e];
+      }
+    }
+  }
+};
+
+uint8_t elbows_of(TypeMask m) {
+  return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
+}
+
+// Binary angles of the last result: the kernel passes it back as the next current pose, and
+// converting floats costs more on the AVR than the compare.
+struct BamCache {
+  float rad[kJointCount];
+  Bam bam[kJointCount];
+  bool valid;
+};
+BamCache g_cache;
+
+void current_bam(const Joints& q, Bam out[kJointCount]) {
+  if (g_cache.valid && memcmp(g_cache.rad, q.rad, sizeof(q.rad)) == 0) {
+    memcpy(out, g_cache.bam, sizeof(g_cache.bam));
+    return;
+  }
+  for (int i = 0; i < kJointCount; ++i) out[i] = fx::bam_of_rad(q.rad[i]);
+}
+
+// The request in fixed point; false (the float selector takes over and says why) on bad
+// input or a wrist out of reach.
+bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
+                    const Joints& current, Target* t) {
+  using detail::finite_f;
+  if (!finite_f(req.x_mm) || !finite_f(req.y_mm) || (req.has_phi && !finite_f(req.phi_rad)) ||
+      !(req.allowed & kAllTypes) || (req.allowed & ~kAllTypes))
+    return false;
+  for (int i = 0; i < kJointCount; ++i) {
+    if (!finite_f(current.rad[i])) return false;
+  }
+  float wx = req.x_mm, wy = req.y_mm;
+  if (req.has_phi && arm.link_mm[3] != 0.0f) {
+    detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
+  }
+  wx *= 64.0f;
+  wy *= 64.0f;
+  const float lim = (float)a.reach_q6 + 64.0f;
+  if (!(wx > -lim && wx < lim && wy > -lim && wy < lim)) return false;
+  t->wx = (int16_t)(int32_t)wx;
+  t->wy = (int16_t)(int32_t)wy;
+  t->w2_q12 = (int32_t)t->wx * t->wx + (int32_t)t->wy * t->wy;
+  if (t->w2_q12 > (a.reach_q6 + 64) * (a.reach_q6 + 64)) return false;
+  t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
+  t->psi_w = fx::atan2_coarse(t->wy, t->wx);
+  current_bam(current, t->cur);
+  // theta4 is kept (clamped into its limits) when no phi is asked for, as solve_nearest does.
+  if ((int16_t)t->cur[3] < a.lo[3]) t->cur[3] = (Bam)a.lo[3];
+  if ((int16_t)t->cur[3] > a.hi[3]) t->cur[3] = (Bam)a.hi[3];
+  t->psi_cur = (Bam)(t->cur[0] + t->cur[1] + t->cur[2]);
+  t->has_phi = req.has_phi;
+  t->phi = req.has_phi ? fx::bam_of_rad(req.phi_rad) : 0;
+  t->allowed = req.allowed;
+  return true;
+}
+
+// The pieces of psi to sample: the elbows' reach arcs within the theta4 window and within
+// `bound` of the current psi (no solution farther away can beat one already found).
+uint8_t pieces(const Search& s, uint8_t elbows, uint16_t bound, Arc* out, uint8_t* out_elbows) {
+  const FxArm& a = *s.a;
+  Arc window = {0, kWholeCircle};
+  if (s.t.has_phi && !(a.free_mask & 8)) {
+    window.from = (Bam)(s.t.phi - (Bam)a.hi[3]);
+    window.len = (uint16_t)(a.hi[3] - a.lo[3]);
+  }
+  Arc near = {0, kWholeCircle};
+  if (bound < fx::kBamHalf) {
+    near.from = (Bam)(s.t.psi_cur - bound);
+    near.len = (uint16_t)(2u * bound);
+  }
+  const bool same = a.r2_lo[0] == a.r2_lo[1] && a.r2_hi[0] == a.r2_hi[1];
+  uint8_t n = 0;
+  for (uint8_t e = 0; e < 2; ++e) {
+    if (!((elbows >> e) & 1) || (same && e == 1 && (elbows & 1))) continue;
+    const uint8_t mask = same ? elbows : (uint8_t)(1u << e);
+    Arc reach[2], w[2], fin[2];
+    const uint8_t nr = reach_arcs(a, s.t, a.r2_lo[e], a.r2_hi[e], reach);
+    for (uint8_t i = 0; i < nr; ++i) {
+      const uint8_t nw = intersect(reach[i], window, w);
+      for (uint8_t j = 0; j < nw; ++j) {
+        const uint8_t nf = intersect(w[j], near, fin);
+        for (uint8_t k = 0; k < nf && n < kMaxPieces; ++k) {
+          out[n] = fin[k];
+          out_elbows[n++] = mask;
+        }
+      }
+    }
+  }
+  return n;
+}
+
+void search(Search& s, uint8_t elbows, uint8_t grid_points) {
+  const FxArm& a = *s.a;
+  Target& t = s.t;
+  // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one
+  // joint stays put: theta4 (psi = phi - theta4) and theta2 (|P2| as now).
+  Bam held = t.psi_cur;
+  if (t.has_phi && !(a.free_mask & 8)) {
+    const int16_t t4 = (int16_t)(Bam)(t.phi - held);
+    if (t4 > a.hi[3]) held = (Bam)(t.phi - (Bam)a.hi[3]);
+    if (t4 < a.lo[3]) held = (Bam)(t.phi - (Bam)a.lo[3]);
+  }
+  s.eval(held, elbows);
+  if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
+  const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
+  Bam bp[2];
+  const int32_t r2_now = a.l1l2_sq + (a.two_l1l2 >> 15) * c2.c;
+  for (uint8_t i = psi_at_r2(a, t, r2_now, bp); i-- > 0;) s.eval(bp[i], elbows);
+  // The grid over what is left to search.
+  const uint16_t bound = s.pref.n ? (s.pref.c[0].cost < fx::kBamHalf ? (uint16_t)s.pref.c[0].cost
+                                                                      : fx::kBamHalf)
+                                  : fx::kBamHalf;
+  Arc pc[kMaxPieces];
+  uint8_t pe[kMaxPieces];
+  const uint8_t np = pieces(s, elbows, bound, pc, pe);
+  uint32_t total = 0;
+  for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
+  if (total == 0) return;
+  uint16_t best_step = 0;
+  Bam best_psi = 0;
+  uint8_t best_elbow = 0;
+  uint32_t best_cost = kNoCost;
+  for (uint8_t i = 0; i < np; ++i) {
+    uint8_t k = (uint8_t)(((uint32_t)pc[i].len * grid_points + total / 2) / total);
+    if (k == 0) k = 1;
+    const uint16_t step = (uint16_t)(pc[i].len / k);
+    for (uint8_t j = 0; j < k; ++j) {
+      const Bam psi = (Bam)(pc[i].from + step / 2 + (uint16_t)(step * j));
+      s.eval(psi, pe[i], step);
+      for (uint8_t e = 0; e < 2; ++e) {
+        if (s.last[e] < best_cost) {
+          best_cost = s.last[e];
+          best_psi = psi;
+          best_elbow = e;
+          best_step = step;
+        }
+      }
+    }
+  }
+  if (best_cost != kNoCost) {
+    s.golden((Bam)(best_psi - best_step), (uint16_t)(2u * best_step), (uint8_t)(1u << best_elbow),
+             kGoldenSteps);
+  }
+}
+
+// The first candidate whose precise solve keeps the limits and type.
+bool finish(const Search& s, const Best& b, Cand* out) {
+  for (uint8_t i = 0; i < b.n; ++i) {
+    Cand r[2];
+    const uint8_t e = (b.c[i].type & 2) ? 1 : 0;
+    evaluate(*s.a, s.t, b.c[i].psi, (uint8_t)(1u << e), true, r);
+    if (r[e].cost != kNoCost && ((s.t.allowed >> r[e].type) & 1) &&
+        ((s.prefer >> r[e].type) & 1) == ((s.prefer >> b.c[i].type) & 1)) {
+      *out = r[e];
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, TypeMask prefer,
+           IkResult* out) {
+  const FxArm& a = prepared_arm(arm);
+  if (!a.usable) return false;
+  Search s;
+  s.a = &a;
+  s.pref.n = s.other.n = 0;
+  s.evals = 0;
+  if (!prepare_target(a, arm, req, current, &s.t)) return false;
+  s.prefer = (prefer & req.allowed) ? (TypeMask)(prefer & req.allowed) : req.allowed;
+  // The preferred types alone first, then (only when they are not feasible at all) the others.
+  s.t.allowed = s.prefer;
+  s.by_violation = false;
+  s.miss_score = kNoCost;
+  search(s, elbows_of(s.prefer), kGridPoints);
+  // Near the edge of the workspace a type may be feasible only on a sliver of psi that the
+  // grid stepped over: when the best-looking miss could beat what was found, close in on it
+  // (golden section on the violation).
+  if (s.miss_score != kNoCost && (!s.pref.n || s.miss_score < s.pref.c[0].cost)) {
+    s.by_violation = true;
+    s.golden((Bam)(s.miss_psi - s.miss_step), (uint16_t)(2u * s.miss_step),
+             (uint8_t)(1u << s.miss_elbow), kSliverSteps);
+    s.by_violation = false;
+  }
+  if (!s.pref.n && s.prefer != req.allowed) {
+    // A type change on a sampled search's word alone could be one the exact selector would
+    // not make (a feasible sliver between samples): ask it, for the preferred types only.
+    // Slow (tens of ms on the AVR), and only where the arm is about to change type.
+    IkRequest r = req;
+    r.allowed = s.prefer;
+    *out = solve_nearest(arm, r, current);
+    if (out->status == IkStatus::Ok) {
+      ++fast_ik_stats().exact_type_checks;
+      return true;
+    }
+    ++fast_ik_stats().exact_type_checks;
+    s.t.allowed = req.allowed;
+    search(s, elbows_of(req.allowed), kGridPoints);
+  }
+  fast_ik_stats().last_evals = s.evals;
+  Cand c;
+  if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
+  for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
+  out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(s.t.cur[3]);
+  if (!req.has_phi && (int16_t)s.t.cur[3] > a.lo[3] && (int16_t)s.t.cur[3] < a.hi[3]) {
+    out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
+  }
+  // The integer limits have margins; this float check is the arm's last line of defence.
+  if (!within_limits(arm, out->q)) return false;
+  out->type = (SolutionType)c.type;
+  out->status = IkStatus::Ok;
+  memcpy(g_cache.rad, out->q.rad, sizeof(out->q.rad));
+  memcpy(g_cache.bam, c.q, sizeof(c.q));
+  if (!req.has_phi) g_cache.bam[3] = s.t.cur[3];
+  g_cache.valid = true;
+  return true;
+}
+
+}  // namespace fast
+
+FastIkStats& fast_ik_stats() {
+  static FastIkStats stats;
+  return stats;
+}
+
+IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
+                            TypeMask prefer) {
+  IkResult out;
+  ++fast_ik_stats().calls;
+  if (fast::solve(arm, req, current, prefer, &out)) return out;
+  // Nothing found by the bounded search, bad input, or an arm it cannot hold: the float
+  // selector (which says why), the preferred types first.
+  ++fast_ik_stats().fallbacks;
+  const TypeMask first = prefer & req.allowed;
+  if (first && first != req.allowed) {
+    IkRequest r = req;
+    r.allowed = first;
+    out = solve_nearest(arm, r, current);
+    if (out.status == IkStatus::Ok) return out;
+  }
+  return solve_nearest(arm, req, current);
+}
+
+}  // namespace kin
+}  // namespace redarm

@@ -1,0 +1,86 @@
+// Internals of the fixed-point selector (solve_nearest_fast): the arm and the target in
+// binary angles and 1/64 mm, one evaluation of both elbows at a psi, the feasible psi arcs.
+#pragma once
+
+#include "kinematics/fx_math.h"
+#include "kinematics/kinematics.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+using fx::Bam;
+
+constexpr uint32_t kNoCost = 0xFFFFFFFFu;
+constexpr Bam kLimitMarginBam = 3;  // stay this far inside a limit: float rounding at the edge
+// Sampling uses a coarse atan2 (2e-3 rad): its limits are this much narrower, so that every
+// sample it accepts is feasible when solved precisely (at most 0.2 deg of range unused).
+constexpr int16_t kCoarseMarginBam = 32;
+
+// The arm in fixed point (prepared once per arm; see prepared_arm).
+struct FxArm {
+  bool usable;           // lengths fit the 1/64 mm scale
+  bool table;            // the two-link table is this arm's
+  int16_t l3;            // 1/64 mm
+  int32_t l1l2_sq;       // l1^2 + l2^2, Q12
+  int32_t two_l1l2;      // 2 l1 l2, Q12
+  int16_t l1_q4, l2_q4;  // 1/16 mm
+  int32_t l3_sq;         // Q12
+  int32_t reach_q6;      // l1 + l2 + l3
+  int16_t lo[4], hi[4];  // limits as signed binary angles, margins applied
+  int16_t lo_coarse[4], hi_coarse[4];
+  uint8_t free_mask;     // joints whose range is a whole turn
+  int32_t r2_lo[2], r2_hi[2];  // per elbow (R, L): |P2|^2 within reach and theta2's limits
+};
+const FxArm& prepared_arm(const ArmModel& arm);
+
+// One request in fixed point.
+struct Target {
+  int16_t wx, wy;  // the wrist, 1/64 mm
+  Bam cur[4];
+  Bam psi_cur;
+  int32_t w2_q12;  // |W|^2
+  int32_t w_q6;    // |W|
+  Bam psi_w;       // direction of W
+  bool has_phi;
+  Bam phi;
+  TypeMask allowed;
+};
+
+// A configuration found by the search.
+struct Cand {
+  Bam q[4];
+  Bam psi;
+  uint32_t cost;       // sum |dtheta| in binary angle units; kNoCost when none
+  uint32_t violation;  // when reachable but not feasible: how far outside the limits and
+                       // the allowed theta3 sign (binary angle units), else 0 or kNoCost
+  uint32_t miss_score;  // when violated: its cost plus twice the violation
+  uint8_t type;
+};
+
+// Both elbows at psi (elbow_mask bit 0: R, bit 1: L); fills out[0..1] (cost kNoCost where
+// unreachable, out of limits or of a type not allowed). exact: the precise two-link solve
+// instead of the table. Returns how many of the two are feasible.
+uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
+                 Cand out[2]);
+
+// psi arcs (start, length) where the end of link 2 is within an elbow's |P2|^2 bounds.
+struct Arc {
+  Bam from;
+  uint16_t len;  // 0xFFFF: the whole circle
+};
+constexpr uint16_t kWholeCircle = 0xFFFF;
+// Writes at most 2 arcs; returns their count.
+uint8_t reach_arcs(const FxArm& a, const Target& t, int32_t r2_lo, int32_t r2_hi, Arc out[2]);
+// Intersection of two arcs: at most 2 pieces; returns their count.
+uint8_t intersect(const Arc& x, const Arc& y, Arc out[2]);
+// The psi where |P2|^2 = r2 (0, 1 or 2 of them).
+uint8_t psi_at_r2(const FxArm& a, const Target& t, int32_t r2, Bam out[2]);
+
+// acos(num / den) as a binary angle in [0, half], den > 0, within about 2e-3 rad (for
+// placing samples).
+Bam acos_ratio(int32_t num, int32_t den);
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm

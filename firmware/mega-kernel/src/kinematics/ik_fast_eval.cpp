@@ -1,0 +1,265 @@
+// The fixed-point selector's building blocks: the arm prepared once, one evaluation of both
+// Speed over size here: on the AVR -Os turns every constant shift into a loop.
+#pragma GCC optimize("O2")
+// elbows at a psi (table or precise two-link solve), and the psi arcs a |P2|^2 bound leaves.
+#include <string.h>
+
+#include "kinematics/ik_fast.h"
+#include "kinematics/kin_internal.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+using fx::atan2_bam;
+using fx::bam_of_rad;
+using fx::sqrt_u32;
+
+namespace {
+
+constexpr float kQ6 = 64.0f, kQ12 = 4096.0f;
+
+int32_t r2_at(const ArmModel& arm, float theta2_rad) {
+  const float l1 = arm.link_mm[0], l2 = arm.link_mm[1];
+  return (int32_t)((l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * cos(theta2_rad)) * kQ12 + 0.5f);
+}
+
+void prepare(const ArmModel& arm, FxArm* a) {
+  memset(a, 0, sizeof(*a));
+  const float l1 = arm.link_mm[0], l2 = arm.link_mm[1], l3 = arm.link_mm[2];
+  // P2 is within l1 + l2 of the base and l3 of the wrist: 1/64 mm must hold it in 16 bits,
+  // and the precise solve's products (l_q4 * 2 l1 l2 / 256) in 31.
+  if (!detail::arm_valid(arm) || (l1 + l2 + 2.0f * l3) * kQ6 > 32000.0f ||
+      (l1 + l2) * 16.0f * (2.0f * l1 * l2 * kQ12 / 256.0f) > 2.0e9f)
+    return;
+  a->l3 = (int16_t)(l3 * kQ6 + 0.5f);
+  a->l1l2_sq = (int32_t)((l1 * l1 + l2 * l2) * kQ12 + 0.5f);
+  a->two_l1l2 = (int32_t)(2.0f * l1 * l2 * kQ12 + 0.5f);
+  a->l1_q4 = (int16_t)(l1 * 16.0f + 0.5f);
+  a->l2_q4 = (int16_t)(l2 * 16.0f + 0.5f);
+  a->l3_sq = (int32_t)a->l3 * a->l3;
+  a->reach_q6 = (int32_t)((l1 + l2 + l3) * kQ6 + 0.5f);
+  const float pi = detail::kPi, margin = kLimitMarginBam * fx::kRadPerBam;
+  for (int i = 0; i < kJointCount; ++i) {
+    const float lo = arm.min_rad[i], hi = arm.max_rad[i];
+    if (hi - lo >= 2.0f * pi - 1e-4f) {
+      a->free_mask |= (uint8_t)(1u << i);
+      a->lo[i] = a->lo_coarse[i] = -32768;
+      a->hi[i] = a->hi_coarse[i] = 32767;
+      continue;
+    }
+    if (lo < -pi || hi > pi) return;  // binary angles compare within one turn only
+    a->lo[i] = (int16_t)bam_of_rad(lo + margin);
+    a->hi[i] = (int16_t)bam_of_rad(hi - margin);
+    a->lo_coarse[i] = (int16_t)(a->lo[i] + kCoarseMarginBam);
+    a->hi_coarse[i] = (int16_t)(a->hi[i] - kCoarseMarginBam);
+  }
+  // Elbow R: theta2 in [max(0, min2), max2]; L: |theta2| in [max(0, -max2), -min2]. |P2|^2
+  // falls as |theta2| grows, so the largest |theta2| gives the lower bound.
+  const float min2 = arm.min_rad[1] + margin, max2 = arm.max_rad[1] - margin;
+  const bool free2 = a->free_mask & 2;
+  a->r2_lo[0] = r2_at(arm, free2 || max2 > pi ? pi : max2);
+  a->r2_hi[0] = r2_at(arm, free2 || min2 < 0.0f ? 0.0f : min2);
+  if (!free2 && max2 < 0.0f) a->r2_lo[0] = a->r2_hi[0] + 1;  // no elbow R at all
+  a->r2_lo[1] = r2_at(arm, free2 || -min2 > pi ? pi : -min2);
+  a->r2_hi[1] = r2_at(arm, free2 || max2 > 0.0f ? 0.0f : -max2);
+  if (!free2 && min2 >= 0.0f) a->r2_lo[1] = a->r2_hi[1] + 1;
+  a->table = fx::two_link_table_matches(l1, l2);
+  a->usable = true;
+}
+
+// sqrt(x * y) with 16 significant bits whatever the sizes of x and y.
+uint32_t sqrt_product(uint32_t x, uint32_t y) {
+  uint8_t shift = 0;
+  while (x && x < 0x40000000u) {
+    x <<= 2;
+    ++shift;
+  }
+  while (y && y < 0x40000000u) {
+    y <<= 2;
+    ++shift;
+  }
+  const uint32_t p = sqrt_u32(x) * sqrt_u32(y);  // each < 2^16
+  return shift >= 32 ? 0 : p >> shift;
+}
+
+// |theta2| and beta from |P2|^2 exactly (law of cosines with the sine from the square root).
+void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
+  const int32_t d = a.two_l1l2;
+  int32_t n = r2 - a.l1l2_sq;
+  if (n > d) n = d;
+  if (n < -d) n = -d;
+  const int32_t s = (int32_t)sqrt_product((uint32_t)(d - n), (uint32_t)(d + n));  // d sin theta2
+  *t2_abs = atan2_bam(s, n);
+  const int32_t k1 = (int32_t)a.l1_q4 * (d >> 8) + (int32_t)a.l2_q4 * (n >> 8);  // d (l1 + l2 c2)
+  const int32_t k2 = (int32_t)a.l2_q4 * (s >> 8);                                // d l2 s2
+  *beta = atan2_bam(k2, k1);
+}
+
+inline int16_t shr15(int32_t x) { return (int16_t)((uint32_t)((uint32_t)x << 1) >> 16); }
+
+// How far v lies outside [lo, hi] (0 inside).
+inline uint16_t outside(int16_t v, int16_t lo, int16_t hi) {
+  if (v < lo) return (uint16_t)(lo - v);
+  if (v > hi) return (uint16_t)(v - hi);
+  return 0;
+}
+
+inline uint16_t abs_diff(Bam a, Bam b) {
+  const int16_t d = (int16_t)(Bam)(a - b);
+  return d < 0 ? (uint16_t)(0 - (uint16_t)d) : (uint16_t)d;
+}
+
+}  // namespace
+
+const FxArm& prepared_arm(const ArmModel& arm) {
+  static ArmModel cached;
+  static FxArm fx_arm;
+  static bool have = false;
+  if (!have || memcmp(&cached, &arm, sizeof(arm)) != 0) {
+    cached = arm;
+    prepare(arm, &fx_arm);
+    have = true;
+  }
+  return fx_arm;
+}
+
+uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
+                 Cand out[2]) {
+  out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
+  const fx::SinCos u = fx::sincos_q15(psi);
+  const int16_t px = (int16_t)(t.wx - shr15((int32_t)a.l3 * u.c));
+  const int16_t py = (int16_t)(t.wy - shr15((int32_t)a.l3 * u.s));
+  const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
+  uint8_t m = 0;
+  if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
+  if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
+  if (!m) return 0;
+  Bam t2, beta, ang;
+  if (exact) {
+    if (!a.table || !fx::two_link_table(r2, &t2, &beta)) precise_two_link(a, r2, &t2, &beta);
+    ang = atan2_bam(py, px);
+  } else {
+    // Sampling: the table even at its coarse ends, atan2 within 2e-3 rad; the limits are
+    // narrowed by kCoarseMarginBam so that what passes here passes the precise solve.
+    if (!a.table) precise_two_link(a, r2, &t2, &beta);
+    else if (!fx::two_link_table(r2, &t2, &beta)) fx::two_link_coarse(r2, &t2, &beta);
+    ang = fx::atan2_coarse(py, px);
+  }
+  const int16_t* lo = exact ? a.lo : a.lo_coarse;
+  const int16_t* hi = exact ? a.hi : a.hi_coarse;
+  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
+  uint16_t viol3 = 0;  // theta4 depends on psi only: the same for both elbows
+  if (t.has_phi) viol3 = outside((int16_t)q3, lo[3], hi[3]);
+  const uint16_t cost3 = abs_diff(q3, t.cur[3]);
+  uint8_t found = 0;
+  for (uint8_t e = 0; e < 2; ++e) {
+    if (!((m >> e) & 1)) continue;
+    Cand& c = out[e];
+    const Bam q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
+    const Bam q1 = e == 0 ? t2 : (Bam)(0u - t2);
+    const Bam q2 = (Bam)(psi - q0 - q1);
+    uint32_t viol = (uint32_t)viol3 + outside((int16_t)q0, lo[0], hi[0]) +
+                    outside((int16_t)q1, lo[1], hi[1]) + outside((int16_t)q2, lo[2], hi[2]);
+    const uint8_t type = (uint8_t)((e ? 2 : 0) | ((int16_t)q2 < 0 ? 1 : 0));
+    if (!((t.allowed >> type) & 1)) {
+      // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
+      viol += (int16_t)q2 < 0 ? (uint16_t)(0 - (uint16_t)q2) : (uint16_t)(q2 + 1);
+    }
+    const uint32_t cost = (uint32_t)abs_diff(q0, t.cur[0]) + abs_diff(q1, t.cur[1]) +
+                          abs_diff(q2, t.cur[2]) + cost3;
+    c.q[0] = q0;
+    c.q[1] = q1;
+    c.q[2] = q2;
+    c.q[3] = q3;
+    c.type = type;
+    c.psi = psi;
+    c.violation = viol;
+    if (viol) {
+      c.miss_score = cost + 2 * viol;  // what a feasible point close by might cost, roughly
+      continue;
+    }
+    c.cost = cost;
+    ++found;
+  }
+  return found;
+}
+
+Bam acos_ratio(int32_t num, int32_t den) {
+  if (num >= den) return 0;
+  if (num <= -den) return fx::kBamHalf;
+  return fx::acos_coarse(fx::ratio_q15(num, den));
+}
+
+uint8_t reach_arcs(const FxArm& a, const Target& t, int32_t r2_lo, int32_t r2_hi, Arc out[2]) {
+  if (r2_lo > r2_hi) return 0;
+  if (t.w_q6 == 0) {  // |P2| = l3 whatever psi
+    if (a.l3_sq < r2_lo || a.l3_sq > r2_hi) return 0;
+    out[0].from = 0;
+    out[0].len = kWholeCircle;
+    return 1;
+  }
+  // |P2|^2 = |W|^2 + l3^2 - 2 l3 |W| cos(psi - psi_W): bounds on it are bounds on |delta|.
+  const int32_t den = 2 * (int32_t)a.l3 * t.w_q6, base = t.w2_q12 + a.l3_sq;
+  const Bam d_lo = acos_ratio(base - r2_lo, den), d_hi = acos_ratio(base - r2_hi, den);
+  if (d_lo >= d_hi) return 0;
+  if (d_lo == 0 && d_hi == fx::kBamHalf) {
+    out[0].from = 0;
+    out[0].len = kWholeCircle;
+    return 1;
+  }
+  if (d_lo == 0) {
+    out[0].from = (Bam)(t.psi_w - d_hi);
+    out[0].len = (uint16_t)(2u * d_hi);
+    return 1;
+  }
+  if (d_hi == fx::kBamHalf) {
+    out[0].from = (Bam)(t.psi_w + d_lo);
+    out[0].len = (uint16_t)(2u * (fx::kBamHalf - d_lo));
+    return 1;
+  }
+  out[0].from = (Bam)(t.psi_w - d_hi);
+  out[1].from = (Bam)(t.psi_w + d_lo);
+  out[0].len = out[1].len = (uint16_t)(d_hi - d_lo);
+  return 2;
+}
+
+uint8_t psi_at_r2(const FxArm& a, const Target& t, int32_t r2, Bam out[2]) {
+  if (t.w_q6 == 0) return 0;
+  const int32_t den = 2 * (int32_t)a.l3 * t.w_q6, num = t.w2_q12 + a.l3_sq - r2;
+  if (num > den || num < -den) return 0;
+  const Bam d = acos_ratio(num, den);
+  out[0] = (Bam)(t.psi_w - d);
+  out[1] = (Bam)(t.psi_w + d);
+  return d == 0 ? 1 : 2;
+}
+
+uint8_t intersect(const Arc& x, const Arc& y, Arc out[2]) {
+  if (x.len == 0 || y.len == 0) return 0;
+  if (x.len == kWholeCircle) {
+    out[0] = y;
+    return 1;
+  }
+  if (y.len == kWholeCircle) {
+    out[0] = x;
+    return 1;
+  }
+  uint8_t n = 0;
+  const uint16_t d = (uint16_t)(y.from - x.from);  // y starts this far into x
+  if (d < x.len) {
+    out[n].from = y.from;
+    out[n].len = y.len < x.len - d ? y.len : (uint16_t)(x.len - d);
+    ++n;
+  }
+  const uint16_t d2 = (uint16_t)(x.from - y.from);  // x starts this far into y
+  if (d2 != 0 && d2 < y.len) {
+    out[n].from = x.from;
+    out[n].len = x.len < y.len - d2 ? x.len : (uint16_t)(y.len - d2);
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm

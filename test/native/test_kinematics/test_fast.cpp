@@ -1,0 +1,230 @@
+// The fixed-point selector: its functions against libm, and its choices against the exact one.
+#include <gtest/gtest.h>
+#include <stdio.h>
+
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+#include "kin_test_util.h"
+#include "kinematics/fx_math.h"
+
+using namespace kintest;
+namespace fx = redarm::kin::fx;
+
+namespace {
+
+double bam_error(fx::Bam a, double rad) {
+  double d = fx::rad_of_bam(a) - rad;
+  while (d > M_PI) d -= 2 * M_PI;
+  while (d < -M_PI) d += 2 * M_PI;
+  return fabs(d);
+}
+
+}  // namespace
+
+TEST(FastMath, SinCosOverEveryBinaryAngle) {
+  double worst = 0;
+  for (uint32_t a = 0; a < 65536; ++a) {
+    const fx::SinCos sc = fx::sincos_q15((fx::Bam)a);
+    const double r = a * 2 * M_PI / 65536.0;
+    worst = std::max(worst, fabs(sc.c / 32768.0 - cos(r)));
+    worst = std::max(worst, fabs(sc.s / 32768.0 - sin(r)));
+  }
+  EXPECT_LT(worst, 5e-5);
+}
+
+TEST(FastMath, Atan2AcrossOctantsAndMagnitudes) {
+  Rng rng(11);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int bits = 1 + (int)(rng.uniform() * 30);
+    const double scale = ldexp(1.0, bits);
+    const int32_t x = (int32_t)((rng.uniform() * 2 - 1) * scale);
+    const int32_t y = (int32_t)((rng.uniform() * 2 - 1) * scale);
+    if (x == 0 && y == 0) continue;
+    // Inputs of few bits are coarse directions: judge them against their own angle.
+    worst = std::max(worst, bam_error(fx::atan2_bam(y, x), atan2((double)y, (double)x)));
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_EQ(fx::atan2_bam(0, 0), 0);
+  EXPECT_EQ(fx::atan2_bam(0, 5), 0);
+  EXPECT_EQ(fx::atan2_bam(5, 0), fx::kBamQuarter);
+  EXPECT_EQ(fx::atan2_bam(0, -5), fx::kBamHalf);
+  EXPECT_EQ(fx::atan2_bam(-5, 0), (fx::Bam)(0u - fx::kBamQuarter));
+}
+
+TEST(FastMath, SquareRootRelativeError) {
+  Rng rng(12);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const uint32_t x = (uint32_t)(rng.uniform() * ldexp(1.0, 1 + (int)(rng.uniform() * 31)));
+    const double want = sqrt((double)x);
+    const double got = fx::sqrt_u32(x);
+    // Rounded to an integer: within half a unit plus the table's relative error.
+    worst = std::max(worst, (fabs(got - want) - 0.5) / want);
+  }
+  EXPECT_LT(worst, 4e-5);
+  EXPECT_EQ(fx::sqrt_u32(0), 0u);
+  EXPECT_NEAR((double)fx::sqrt_u32(0xFFFFFFFFu), 65536.0, 1.0);
+}
+
+namespace {
+
+struct Quality {
+  int cases = 0, fallbacks = 0, worse = 0;
+  std::vector<float> excess;
+  float worst_fk_mm = 0;
+};
+
+// Random moves from random configurations: the fast selector against the exact one, with
+// the kernel's policy (the current type when it can, else any).
+Quality compare(const ArmModel& arm, int n, bool with_phi, uint64_t seed) {
+  Rng rng(seed);
+  Quality qa;
+  for (int i = 0; i < n; ++i) {
+    const Joints cur = random_joints(arm, &rng, with_phi);
+    const Joints goal = random_joints(arm, &rng, with_phi);
+    const Pose p = forward(arm, goal);
+    IkRequest req = {p.x_mm, p.y_mm, with_phi, p.phi_rad, type_bit(classify(cur))};
+    IkResult want = solve_nearest_global(arm, req, cur);
+    if (want.status != IkStatus::Ok) {
+      req.allowed = kAllTypes;
+      want = solve_nearest_global(arm, req, cur);
+    }
+    req.allowed = kAllTypes;
+    const uint32_t fb = fast_ik_stats().fallbacks;
+    const IkResult got = solve_nearest_fast(arm, req, cur, type_bit(classify(cur)));
+    qa.fallbacks += fast_ik_stats().fallbacks != fb;
+    EXPECT_EQ(got.status, want.status);
+    if (want.status != IkStatus::Ok || got.status != IkStatus::Ok) continue;
+    ++qa.cases;
+    EXPECT_TRUE(within_limits(arm, got.q));
+    EXPECT_EQ(got.type, classify(got.q));
+    // The current type when the exact selector keeps it, too.
+    EXPECT_EQ(got.type == classify(cur), want.type == classify(cur)) << i;
+    qa.worst_fk_mm = std::max(qa.worst_fk_mm, xy_error_mm(arm, got.q, p.x_mm, p.y_mm));
+    if (with_phi) {
+      EXPECT_NEAR(wrap_angle(forward(arm, got.q).phi_rad - p.phi_rad), 0, 3e-4);
+    }
+    const float ex = joint_distance(got.q, cur) - joint_distance(want.q, cur);
+    qa.excess.push_back(ex);
+    if (ex > 0.02f + 0.02f * joint_distance(want.q, cur)) ++qa.worse;
+  }
+  std::sort(qa.excess.begin(), qa.excess.end());
+  return qa;
+}
+
+void report(const char* name, const Quality& q) {
+  const size_t n = q.excess.size();
+  printf("%s: %d cases, %d fallbacks, excess median %.4f p90 %.4f p99 %.4f max %.4f rad, "
+         "%d beyond 0.02 + 2 %%, worst FK %.4f mm\n",
+         name, q.cases, q.fallbacks, q.excess[n / 2], q.excess[n * 9 / 10], q.excess[n * 99 / 100],
+         q.excess[n - 1], q.worse, q.worst_fk_mm);
+}
+
+void expect_near_optimal(const Quality& q, int n) {
+  const size_t m = q.excess.size();
+  ASSERT_GT(m, (size_t)(n * 3 / 4));
+  // Measured (seeded, so exact): median 0.003 / 0.0006, p90 0.016 / 0.018, p99 0.20 / 0.10 rad.
+  EXPECT_LT(q.excess[m / 2], 0.01f);
+  EXPECT_LT(q.excess[m * 9 / 10], 0.05f);
+  EXPECT_LT(q.excess[m * 99 / 100], 0.4f);
+  // The "exact" selector is a search too (within about 1e-3 rad, at worst a few hundredths,
+  // of brute force): now and then this one does better.
+  EXPECT_GT(q.excess[0], -0.05f);
+  EXPECT_LT(q.worse, n / 20);
+  EXPECT_LT(q.fallbacks, n / 100);
+  EXPECT_LT(q.worst_fk_mm, 0.1f);
+}
+
+}  // namespace
+
+TEST(FastSelect, RandomMovesAgainstTheExactSelector) {
+  const Quality q = compare(default_arm(), 2000, false, 21);
+  report("no phi", q);
+  expect_near_optimal(q, 2000);
+}
+
+TEST(FastSelect, RandomMovesWithOrientation) {
+  const Quality q = compare(default_arm(), 2000, true, 22);
+  report("phi", q);
+  expect_near_optimal(q, 2000);
+}
+
+TEST(FastSelect, AnArmWithoutItsTableUsesThePreciseSolve) {
+  ArmModel arm = default_arm();
+  arm.link_mm[0] = 130.0f;  // not the generated table's l1
+  arm.link_mm[2] = 80.0f;
+  const Quality q = compare(arm, 400, false, 23);
+  report("uneven arm", q);
+  expect_near_optimal(q, 400);
+}
+
+TEST(FastSelect, OneAllowedTypeAndItsAbsence) {
+  const ArmModel& arm = default_arm();
+  Rng rng(24);
+  int ok = 0, none = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Joints cur = random_joints(arm, &rng);
+    const Pose p = forward(arm, random_joints(arm, &rng));
+    const TypeMask only = type_bit((SolutionType)(i % 4));
+    const IkRequest req = {p.x_mm, p.y_mm, false, 0.0f, only};
+    const IkResult want = solve_nearest_global(arm, req, cur);
+    const IkResult got = solve_nearest_fast(arm, req, cur);
+    ASSERT_EQ(got.status, want.status) << i;
+    if (got.status == IkStatus::Ok) {
+      ++ok;
+      EXPECT_EQ(type_bit(got.type), only);
+      EXPECT_TRUE(within_limits(arm, got.q));
+    } else {
+      ++none;
+      for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(got.q.rad[j], cur.rad[j]);  // nothing moves
+    }
+  }
+  EXPECT_GT(ok, 100);
+  EXPECT_GT(none, 20);
+}
+
+TEST(FastSelect, BadInputAndUnreachableTargetsChangeNothing) {
+  const ArmModel& arm = default_arm();
+  const Joints cur = {{0.2f, 0.4f, -0.3f, 0.1f}};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const IkRequest bad[] = {{nan, 10, false, 0, kAllTypes}, {10, inf, false, 0, kAllTypes},
+                           {200, 10, true, nan, kAllTypes}, {200, 10, false, 0, 0},
+                           {200, 10, false, 0, 0x30}};
+  for (const IkRequest& r : bad) {
+    const IkResult got = solve_nearest_fast(arm, r, cur, kAllTypes);
+    EXPECT_EQ(got.status, IkStatus::InvalidInput);
+    for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(got.q.rad[j], cur.rad[j]);
+  }
+  Joints bad_cur = cur;
+  bad_cur.rad[2] = nan;
+  EXPECT_EQ(solve_nearest_fast(arm, {200, 10, false, 0, kAllTypes}, bad_cur).status,
+            IkStatus::InvalidInput);
+  const IkResult far = solve_nearest_fast(arm, {400, 0, false, 0, kAllTypes}, cur);
+  EXPECT_EQ(far.status, IkStatus::Unreachable);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(far.q.rad[j], cur.rad[j]);
+}
+
+TEST(FastSelect, AStretchedOrFoldedStartIsHandled) {
+  // The kernel boots at all zeros: theta2 = 0, the edge of the table and of both elbows.
+  const ArmModel& arm = default_arm();
+  const Joints zero = {{0, 0, 0, 0}};
+  const float targets[][2] = {{250, 40}, {200, 100}, {260, -50}, {180, 60}, {230, 0}, {349, 1}};
+  for (const auto& t : targets) {
+    const IkRequest req = {t[0], t[1], false, 0.0f, kAllTypes};
+    const IkResult got = solve_nearest_fast(arm, req, zero, type_bit(classify(zero)));
+    IkRequest same = req;  // the type kept, as the kernel asks
+    same.allowed = type_bit(classify(zero));
+    const IkResult want = solve_nearest_global(arm, same, zero);
+    ASSERT_EQ(want.status, IkStatus::Ok);
+    EXPECT_EQ(got.type, want.type);
+    ASSERT_EQ(got.status, IkStatus::Ok) << t[0] << "," << t[1];
+    EXPECT_LT(xy_error_mm(arm, got.q, t[0], t[1]), 0.1f);
+    // The optimum hugs a joint limit here, where the cost climbs steeply (measured: within
+    // 0.1 rad of the exact selector for these six).
+    EXPECT_LT(joint_distance(got.q, zero), joint_distance(want.q, zero) + 0.12f);
+  }
+}
