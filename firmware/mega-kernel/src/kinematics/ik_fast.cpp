@@ -15,9 +15,9 @@ namespace fast {
 
 namespace {
 
-constexpr uint8_t kGridPoints = 10;  // psi samples spread over the reachable arcs
+constexpr uint8_t kGridPoints = 8;  // psi samples spread over the reachable arcs
 constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
-constexpr uint8_t kGoldenSteps = 6;  // refinement evaluations about the best sample
+constexpr uint8_t kGoldenSteps = 4;  // refinement evaluations about the best sample
 constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
 constexpr uint8_t kMaxPieces = 8;
 
@@ -299,6 +299,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   fast_ik_stats().last_evals = s.evals;
   Cand c;
   if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
+  if (polish(a, s.t, &c)) polish(a, s.t, &c);  // a second step from where the first landed
   for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
   out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(s.t.cur[3]);
   if (!req.has_phi && (int16_t)s.t.cur[3] > a.lo[3] && (int16_t)s.t.cur[3] < a.hi[3]) {

@@ -64,6 +64,10 @@ struct Cand {
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
                  Cand out[2]);
 
+// Moves a precisely solved candidate along the self-motion to the least of a linear model of
+// the joints (ik_fast_polish.cpp); true when that is feasible and cheaper (then *best is it).
+bool polish(const FxArm& a, const Target& t, Cand* best);
+
 // psi arcs (start, length) where the end of link 2 is within an elbow's |P2|^2 bounds.
 struct Arc {
   Bam from;

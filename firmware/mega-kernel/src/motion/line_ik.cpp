@@ -41,15 +41,12 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out) {
   float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
   if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
-  // Near a limit the held psi fails first: let it slide by the least that works (1..16 deg
-  // either way) before the full selector, which is much slower on the AVR.
-  const float kDeg = 3.14159265f / 180.0f;
-  for (float d = 1.0f; d <= 16.0f; d *= 2.0f) {
-    if (line_ik(x_mm, y_mm, psi + d * kDeg, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
-    if (line_ik(x_mm, y_mm, psi - d * kDeg, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
-  }
+  // Near a limit or the edge of reach the held psi fails: the least joint motion from the
+  // last segment of the same type, so psi slides just as much as it must (jumps of psi
+  // between segments would bow the path between them; the fixed-point selector keeps this
+  // within a segment's time on the AVR).
   kin::IkRequest req = {x_mm, y_mm, has_phi, phi_rad, kin::type_bit(type)};
-  kin::IkResult r = kin::solve_nearest(kin::default_arm(), req, prev);
+  kin::IkResult r = kin::solve_nearest_fast(kin::default_arm(), req, prev);
   if (r.status != kin::IkStatus::Ok) return r.status;
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);

@@ -1,0 +1,106 @@
+// The fixed-point selector's last step: the sampled best, moved along the self-motion to the
+// least sum |dtheta| of a linear model of the joints (two precise solves either side): the
+// optimum mostly lies where a joint stays put or meets its limit, which sampling only nears.
+#pragma GCC optimize("O2")
+#include "kinematics/ik_fast.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+namespace {
+
+constexpr int16_t kProbeBam = 64;    // the model's two solves, this far either side
+constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
+
+// Where along x (psi - best, in binary angle) value + rate * x / (2 kProbe) reaches target;
+// kTrustBam + 1 when never within the trusted reach in that direction.
+int16_t reach_at(int16_t value, int16_t rate, int16_t target, bool forward) {
+  const int32_t gap = (int32_t)target - value;
+  const int16_t r = forward ? rate : (int16_t)-rate;
+  if (r == 0 || (gap > 0) != (r > 0)) return kTrustBam + 1;
+  const int32_t x = gap * (2 * kProbeBam) / r;
+  return x > kTrustBam ? (int16_t)(kTrustBam + 1) : (int16_t)x;
+}
+
+}  // namespace
+
+bool polish(const FxArm& a, const Target& t, Cand* best) {
+  const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
+  Cand up[2], dn[2];
+  evaluate(a, t, (Bam)(best->psi + kProbeBam), m, true, up);
+  evaluate(a, t, (Bam)(best->psi - kProbeBam), m, true, dn);
+  // Unreachable on one side (the edge of reach): a one-sided difference; on both, no model.
+  const bool has_up = up[e].violation != kNoCost, has_dn = dn[e].violation != kNoCost;
+  if (!has_up && !has_dn) return false;
+  const Bam* hi_q = has_up ? up[e].q : best->q;
+  const Bam* lo_q = has_dn ? dn[e].q : best->q;
+  const uint8_t scale = (has_up && has_dn) ? 1 : 2;
+  const uint8_t joints = t.has_phi ? 4 : 3;
+  int16_t rate[4], q[4], d[4];
+  int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
+  for (uint8_t i = 0; i < 4; ++i) {
+    rate[i] = (int16_t)(scale * (int16_t)(Bam)(hi_q[i] - lo_q[i]));
+    q[i] = (int16_t)best->q[i];
+    d[i] = (int16_t)(Bam)(best->q[i] - t.cur[i]);
+    if (i < joints) slope += d[i] > 0 ? rate[i] : d[i] < 0 ? -rate[i] : (rate[i] < 0 ? -rate[i] : rate[i]);
+  }
+  // Downhill: toward -x when the cost rises with x. Walk the model's events in that
+  // direction: a joint reaching its current value (the slope rises by twice its rate) or a
+  // limit or theta3 = 0 (the type's edge: stop).
+  const bool forward = slope < 0;
+  int16_t stop = kTrustBam;
+  const bool r3 = !(best->type & 1);  // theta3 >= 0 wanted
+  for (uint8_t i = 0; i < joints; ++i) {
+    int16_t x = reach_at(q[i], rate[i], a.hi[i], forward);
+    if (x < stop) stop = x;
+    x = reach_at(q[i], rate[i], a.lo[i], forward);
+    if (x < stop) stop = x;
+  }
+  const int16_t x3 = reach_at(q[2], rate[2], r3 ? 0 : -1, forward);
+  if (x3 < stop) stop = x3;
+  int16_t bp[4];
+  uint8_t nb = 0;
+  for (uint8_t i = 0; i < joints; ++i) {
+    const int16_t x = reach_at(q[i], rate[i], (int16_t)t.cur[i], forward);
+    if (x > 0 && x < stop) bp[nb++] = x;
+  }
+  for (uint8_t i = 1; i < nb; ++i) {  // insertion sort of at most four
+    for (uint8_t j = i; j > 0 && bp[j - 1] > bp[j]; --j) {
+      const int16_t tmp = bp[j];
+      bp[j] = bp[j - 1];
+      bp[j - 1] = tmp;
+    }
+  }
+  int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
+  int16_t x = stop;
+  for (uint8_t k = 0; k < nb; ++k) {
+    // At joint i's breakpoint its term turns from falling to rising: the fall slows by 2 |rate|.
+    for (uint8_t i = 0; i < joints; ++i) {
+      if (reach_at(q[i], rate[i], (int16_t)t.cur[i], forward) == bp[k]) {
+        down -= 2 * (int32_t)(rate[i] < 0 ? -rate[i] : rate[i]);
+      }
+    }
+    if (down <= 0) {
+      x = bp[k];
+      break;
+    }
+  }
+  // The model is linear and a limit is a hard edge: when its step lands just outside, back
+  // off a little (the joints curve); near the edge of reach, where they curve hard, by half.
+  for (uint8_t attempt = 0; attempt < 3 && x > 1; ++attempt) {
+    Cand r[2];
+    evaluate(a, t, (Bam)(best->psi + (forward ? x : -x)), m, true, r);
+    if (r[e].cost != kNoCost && r[e].type == best->type) {
+      if (r[e].cost >= best->cost) return false;
+      *best = r[e];
+      return true;
+    }
+    x = attempt == 0 ? (int16_t)(x - 2 - (x >> 4)) : (int16_t)(x >> 1);
+  }
+  return false;
+}
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm
