@@ -24,6 +24,7 @@ namespace {
 
 Kernel the_kernel;
 uint32_t heartbeat_ms;
+bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
 
 void report_runtime_error(proto::Err e, uint8_t port) {
@@ -60,15 +61,15 @@ void apply_pwm() {
 
 void update_leds(uint32_t now_ms) {
   Kernel& k = the_kernel;
-  bool blink = (now_ms / 500) & 1;
+  if (now_ms - heartbeat_ms >= 500) {
+    heartbeat_ms = now_ms;
+    blink = !blink;
+    board::led_set(board::kLedHeartbeat, !board::led_get(board::kLedHeartbeat));
+  }
   board::led_set(board::kLedMotors, k.torque_on);
   board::led_set(board::kLedFault, k.faulted || (k.stopped && blink));
   bool wifi_fresh = k.wifi_seen_ms && now_ms - k.wifi_seen_ms < kWifiTimeoutMs;
   board::led_set(board::kLedWifi, wifi_fresh && (k.wifi_state == 2 || (k.wifi_state == 1 && blink)));
-  if (now_ms - heartbeat_ms >= 500) {
-    heartbeat_ms = now_ms;
-    board::led_set(board::kLedHeartbeat, !board::led_get(board::kLedHeartbeat));
-  }
 }
 
 }  // namespace
@@ -95,8 +96,14 @@ State state() {
 
 motion::SpeedLimits speed_limits() {
   const settings::Settings& s = settings::current();
-  motion::SpeedLimits l;
-  for (uint8_t j = 0; j < 4; ++j) l.joint_deg_s[j] = s.max_speed_deg_s[j];
+  // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
+  // the speed settings change.
+  static motion::SpeedLimits l = {};
+  if (memcmp(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s)) != 0 ||
+      l.joint_ms_per_rad[0] == 0.0f) {
+    memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
+    motion::fill_joint_rates(&l);
+  }
   l.z_mm_s = s.z_speed_mm_s;
   l.grip_pct_s = 200.0f;  // the FT90M's 0.125 s/60 deg: full travel in about half a second
   return l;
@@ -121,6 +128,12 @@ void latch_fault(uint8_t joint, const char* name) {
   strncpy(k.fault_name, name, sizeof(k.fault_name) - 1);
   k.fault_name[sizeof(k.fault_name) - 1] = 0;
   dispatch_abort_waiting();
+}
+
+void kick_motion() {
+  Kernel& k = the_kernel;
+  if (k.exec.active() || k.queue.empty()) return;
+  k.exec.update(board::micros_now(), &k.queue);
 }
 
 void begin() {
@@ -181,7 +194,7 @@ void step() {
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
-  servo_update(now_us, k.exec.active(), pending);
+  servo_update(now_us, k.exec.active(), pending, k.exec.active() ? k.exec.next_due_us() : 0);
   take_faults();
   apply_pwm();
   update_leds(now_ms);
