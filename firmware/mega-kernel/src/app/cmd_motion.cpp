@@ -42,10 +42,11 @@ Err move(Ctx& c, bool linear) {
     m.r_deg = at('R', rel ? motion::rad_to_deg(tool.phi_rad) : 0.0f);
   }
   if (w.has('Z')) { m.has |= motion::kHasZ; m.z_mm = at('Z', base.z_mm); }
-  for (uint8_t j = 0; j < 4; ++j) {
-    if (!((w.present >> j) & 1)) continue;  // A..D are bits 0..3
-    m.has |= (uint16_t)(motion::kHasA << j);
-    m.joint_deg[j] = at((char)('A' + j), rel ? motion::rad_to_deg(base.q.rad[j]) : 0.0f);
+  const uint8_t joints = (uint8_t)(w.present & 0x0F);  // A..D are bits 0..3
+  m.has |= (uint16_t)((uint16_t)joints * motion::kHasA);
+  for (uint8_t j = 0, bit = 1; j < 4; ++j, bit <<= 1) {
+    if (!(joints & bit)) continue;
+    m.joint_deg[j] = rel ? w.value[j] + motion::rad_to_deg(base.q.rad[j]) : w.value[j];
   }
   Err e = k.planner.plan_move(m, k.type_policy, speed_limits(), k.check_mode, &k.queue);
   if (e == Err::Ok && w.has('F')) k.feed_per_min = w.get('F');

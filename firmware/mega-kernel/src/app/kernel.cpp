@@ -126,7 +126,7 @@ State state() {
   return k.torque_on ? State::Holding : State::Idle;
 }
 
-motion::SpeedLimits speed_limits() {
+const motion::SpeedLimits& speed_limits() {
   const settings::Settings& s = settings::current();
   // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
   // the speed settings change.

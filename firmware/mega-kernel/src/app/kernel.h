@@ -53,7 +53,7 @@ struct Kernel {
 
 Kernel& kernel();
 State state();
-motion::SpeedLimits speed_limits();
+const motion::SpeedLimits& speed_limits();
 
 void begin();  // setup(): board, settings, bus, banner
 // An idle executor starts the queue's next block now, so a move's jog goes out before its

@@ -46,6 +46,16 @@ void Executor::send(const kin::Joints& q, float ms) {
 }
 
 void Executor::start(const Block& b, uint32_t at_us) {
+  // The usual joint move (one jog) goes out first, the bookkeeping after: this is on the path
+  // from a G0's newline to its jog.
+  const bool one_jog = b.kind == BlockKind::Joint && (b.flags & kBlkJoints) &&
+                       b.duration_ms <= kMaxPieceMs;
+  if (one_jog) {
+    kin::Joints q;
+    for (uint8_t j = 0; j < 4; ++j) q.rad[j] = b.a[j];
+    cur_.port = b.port;  // for an error of the send
+    send(q, b.duration_ms);
+  }
   cur_ = b;
   active_ = true;
   start_us_ = at_us;
@@ -58,10 +68,9 @@ void Executor::start(const Block& b, uint32_t at_us) {
   if (b.kind == BlockKind::Joint && (b.flags & kBlkJoints)) {
     for (uint8_t j = 0; j < 4; ++j) to_.q.rad[j] = b.a[j];
     piece_ = 1;
-    if (b.duration_ms <= kMaxPieceMs) {  // the usual case: one jog, no arithmetic
+    if (one_jog) {  // the usual case: one jog, sent above
       pieces_ = 1;
       piece_ms_ = b.duration_ms;
-      send(to_.q, piece_ms_);
     } else {
       pieces_ = (uint16_t)ceilf(b.duration_ms / kMaxPieceMs);
       piece_ms_ = b.duration_ms / pieces_;

@@ -32,12 +32,20 @@ float wrap_pi(float a) {
 // The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
 // a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
 // on the G0 latency path).
-float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const float* ms_per_rad,
+float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
                              float factor) {
   float worst = 0;
-  for (uint8_t j = 0; j < 4; ++j) {
-    float t = fabsf(b.rad[j] - a.rad[j]) * ms_per_rad[j];
-    if (t > worst) worst = t;
+  if (lim.joint_rates_equal) {
+    for (uint8_t j = 0; j < 4; ++j) {
+      float d = fabsf(b.rad[j] - a.rad[j]);
+      if (d > worst) worst = d;
+    }
+    worst *= lim.joint_ms_per_rad[0];
+  } else {
+    for (uint8_t j = 0; j < 4; ++j) {
+      float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
+      if (t > worst) worst = t;
+    }
   }
   return factor == 1.0f ? worst : worst / factor;
 }
@@ -57,6 +65,8 @@ void fill_joint_rates(SpeedLimits* lim) {
     const float v = lim->joint_deg_s[j];
     lim->joint_ms_per_rad[j] = v > 0 ? rad_to_deg(1000.0f) / v : 0.0f;  // ms/s x deg/rad / deg/s
   }
+  const float* r = lim->joint_ms_per_rad;
+  lim->joint_rates_equal = r[0] == r[1] && r[0] == r[2] && r[0] == r[3];
 }
 
 float deg_to_rad(float deg) { return deg * (kPi / 180.0f); }
@@ -122,7 +132,7 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
                                  has_phi ? wrap_pi(start.phi_rad + dphi * s) : start.phi_rad,
                                  cur, prev, &q);
     if (st != kin::IkStatus::Ok) return ik_error(st);
-    float t = fabs_max_delta_time_ms(prev, q, lim.joint_ms_per_rad, factor);
+    float t = fabs_max_delta_time_ms(prev, q, lim, factor);
     if (t > worst_ms) worst_ms = t;
     prev = q;
     board::watchdog_kick();  // each IK is bounded; several in a row may not be
@@ -180,7 +190,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     b.flags |= kBlkGrip;
   }
   if (b.kind == BlockKind::Joint) {
-    dur = fabs_max_delta_time_ms(pose_.q, target.q, lim.joint_ms_per_rad, factor);
+    dur = fabs_max_delta_time_ms(pose_.q, target.q, lim, factor);
     if (m.linear && (m.has & kHasJoints)) {
       float lead_deg = 0;
       for (uint8_t j = 0; j < 4; ++j) {

@@ -44,6 +44,7 @@ struct PlanPose {
 struct SpeedLimits {
   float joint_deg_s[4];
   float joint_ms_per_rad[4];  // 1000 / rad_s, 0 when unlimited: fill_joint_rates() sets it
+  bool joint_rates_equal;     // all four the same (the default): one multiplication per move
   float z_mm_s;
   float grip_pct_s;
 };

@@ -152,13 +152,22 @@ Err parse_line(char* line, ParsedLine* out, TypeLettersFor type_letters) {
   if (*p == 0) return Err::Ok;  // empty (or comment/number only)
 
   // Stage 2: the command code.
+  // The code's digits as an integer (no float conversion and comparisons: ~25 us on the AVR);
+  // "G1.0" and the like are still accepted as integral, "G1.5" is a syntax error.
   char letter = upper(*p++);
-  float code;
-  bool integral;
-  if ((letter != 'G' && letter != 'M') || !parse_number(&p, &code, &integral) || !integral ||
-      code < 0 || code > 65535) {
-    return letter == 'G' || letter == 'M' ? Err::syntax : Err::unknown_command;
+  if (letter != 'G' && letter != 'M') return Err::unknown_command;
+  uint32_t code = 0;
+  if (!is_digit(*p)) return Err::syntax;
+  while (is_digit(*p)) {
+    code = code * 10 + (uint32_t)(*p++ - '0');
+    if (code > 65535) return Err::syntax;
   }
+  if (*p == '.') {
+    ++p;
+    while (*p == '0') ++p;
+    if (is_digit(*p)) return Err::syntax;
+  }
+  bool integral;
   out->letter = letter;
   out->number = (uint16_t)code;
   uint32_t types = type_letters ? type_letters(letter, out->number) : 0;

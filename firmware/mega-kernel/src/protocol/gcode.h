@@ -16,7 +16,9 @@ enum TypeWord : uint8_t { kTypeRR = 0, kTypeRL, kTypeLR, kTypeLL, kTypeAny, kTyp
 struct Words {
   uint32_t present;  // bit (letter - 'A')
   float value[26];
-  bool has(char letter) const { return (present >> (letter - 'A')) & 1; }
+  // A mask test, not a shift of `present`: with a constant letter it folds to one AND (a
+  // 32-bit shift by a constant is a loop of up to 25 steps on the AVR at -Os).
+  bool has(char letter) const { return (present & ((uint32_t)1 << (letter - 'A'))) != 0; }
   float get(char letter) const { return has(letter) ? value[letter - 'A'] : 0.0f; }
   float get_or(char letter, float fallback) const { return has(letter) ? get(letter) : fallback; }
 };
