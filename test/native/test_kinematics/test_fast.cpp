@@ -228,3 +228,38 @@ TEST(FastSelect, AStretchedOrFoldedStartIsHandled) {
     EXPECT_LT(joint_distance(got.q, zero), joint_distance(want.q, zero) + 0.12f);
   }
 }
+
+TEST(FastSelect, SmallMovesTakeTheLocalPathAndMatchTheExactOptimum) {
+  const ArmModel& arm = default_arm();
+  Rng rng(25);
+  int compared = 0, local = 0, beyond = 0, flips = 0;
+  std::vector<float> excess;
+  for (int i = 0; i < 2000; ++i) {
+    const Joints cur = random_joints(arm, &rng);
+    const Pose p = forward(arm, cur);
+    const IkRequest req = {p.x_mm + rng.range(-5, 5), p.y_mm + rng.range(-5, 5), false, 0.0f,
+                           type_bit(classify(cur))};
+    const IkResult want = solve_nearest_global(arm, req, cur);
+    const IkResult got = solve_nearest_fast(arm, req, cur);
+    ASSERT_EQ(got.status, want.status);
+    if (want.status != IkStatus::Ok) continue;
+    ++compared;
+    local += fast_ik_stats().last_evals == 0;
+    const float ex = joint_distance(got.q, cur) - joint_distance(want.q, cur);
+    excess.push_back(ex);
+    beyond += ex > 0.02f;
+    flips += ex > 0.5f;
+  }
+  std::sort(excess.begin(), excess.end());
+  printf("small moves: %d compared, %d by the local path, excess median %.5f p99 %.4f, %d beyond "
+         "0.02 rad, %d beyond 0.5\n", compared, local, excess[excess.size() / 2],
+         excess[excess.size() * 99 / 100], beyond, flips);
+  EXPECT_GT(compared, 1500);
+  EXPECT_GT(local, compared * 3 / 4);
+  EXPECT_LT(excess[excess.size() / 2], 1e-3f);
+  EXPECT_LT(beyond, compared / 40);
+  // Measured: one of 1977, a start with theta1 and theta3 both within 2 deg of their limits
+  // where the exact optimum sits on both limits at once, inside the 3e-4 rad margin this
+  // selector keeps: it takes another configuration of the type instead.
+  EXPECT_LE(flips, 1);
+}

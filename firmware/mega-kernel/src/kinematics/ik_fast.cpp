@@ -142,6 +142,7 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
   t->psi_w = fx::atan2_coarse(t->wy, t->wx);
   current_bam(current, t->cur);
   // theta4 is kept (clamped into its limits) when no phi is asked for, as solve_nearest does.
+  t->t4_clamped = (int16_t)t->cur[3] < a.lo[3] || (int16_t)t->cur[3] > a.hi[3];
   if ((int16_t)t->cur[3] < a.lo[3]) t->cur[3] = (Bam)a.lo[3];
   if ((int16_t)t->cur[3] > a.hi[3]) t->cur[3] = (Bam)a.hi[3];
   t->psi_cur = (Bam)(t->cur[0] + t->cur[1] + t->cur[2]);
@@ -257,6 +258,9 @@ bool finish(const Search& s, const Best& b, Cand* out) {
 
 }  // namespace
 
+bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, const Target& t,
+          const Cand& c, IkResult* out);
+
 bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, TypeMask prefer,
            IkResult* out) {
   const FxArm& a = prepared_arm(arm);
@@ -267,8 +271,15 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   s.evals = 0;
   if (!prepare_target(a, arm, req, current, &s.t)) return false;
   s.prefer = (prefer & req.allowed) ? (TypeMask)(prefer & req.allowed) : req.allowed;
-  // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.t.allowed = s.prefer;
+  Cand c;
+  // A small move keeps the current type when it is preferred: the local path first.
+  const uint8_t cur_type = (uint8_t)(((int16_t)s.t.cur[1] < 0 ? 2 : 0) | ((int16_t)s.t.cur[2] < 0 ? 1 : 0));
+  if (((s.prefer >> cur_type) & 1) && local(a, s.t, &c)) {
+    fast_ik_stats().last_evals = 0;
+    return emit(arm, req, current, s.t, c, out);
+  }
+  // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.by_violation = false;
   s.miss_score = kNoCost;
   search(s, elbows_of(s.prefer), kGridPoints);
@@ -297,21 +308,25 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     search(s, elbows_of(req.allowed), kGridPoints);
   }
   fast_ik_stats().last_evals = s.evals;
-  Cand c;
   if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
   if (polish(a, s.t, &c)) polish(a, s.t, &c);  // a second step from where the first landed
+  return emit(arm, req, current, s.t, c, out);
+}
+
+// The answer in floats; its float limit check is the arm's last line of defence.
+bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, const Target& t,
+          const Cand& c, IkResult* out) {
   for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
-  out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(s.t.cur[3]);
-  if (!req.has_phi && (int16_t)s.t.cur[3] > a.lo[3] && (int16_t)s.t.cur[3] < a.hi[3]) {
+  out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(t.cur[3]);
+  if (!req.has_phi && !t.t4_clamped) {
     out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
   }
-  // The integer limits have margins; this float check is the arm's last line of defence.
   if (!within_limits(arm, out->q)) return false;
   out->type = (SolutionType)c.type;
   out->status = IkStatus::Ok;
   memcpy(g_cache.rad, out->q.rad, sizeof(out->q.rad));
   memcpy(g_cache.bam, c.q, sizeof(c.q));
-  if (!req.has_phi) g_cache.bam[3] = s.t.cur[3];
+  if (!req.has_phi) g_cache.bam[3] = t.cur[3];
   g_cache.valid = true;
   return true;
 }

@@ -45,6 +45,7 @@ struct Target {
   bool has_phi;
   Bam phi;
   TypeMask allowed;
+  bool t4_clamped;  // the current theta4 was outside its limits (without phi it is kept)
 };
 
 // A configuration found by the search.
@@ -67,6 +68,9 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
 // Moves a precisely solved candidate along the self-motion to the least of a linear model of
 // the joints (ik_fast_polish.cpp); true when that is feasible and cheaper (then *best is it).
 bool polish(const FxArm& a, const Target& t, Cand* best);
+// The local path: the current elbow at the held psi, polished; true only with a proof that
+// nothing else is nearer (small moves), else the search runs.
+bool local(const FxArm& a, const Target& t, Cand* out);
 
 // psi arcs (start, length) where the end of link 2 is within an elbow's |P2|^2 bounds.
 struct Arc {

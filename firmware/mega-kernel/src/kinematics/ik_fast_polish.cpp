@@ -12,6 +12,8 @@ namespace {
 
 constexpr int16_t kProbeBam = 64;    // the model's two solves, this far either side
 constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
+constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)
+constexpr uint16_t kLocalMinTheta2Bam = 2086;  // |theta2| below 0.2 rad: nearly stretched
 
 // Where along x (psi - best, in binary angle) value + rate * x / (2 kProbe) reaches target;
 // kTrustBam + 1 when never within the trusted reach in that direction.
@@ -99,6 +101,32 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
     x = attempt == 0 ? (int16_t)(x - 2 - (x >> 4)) : (int16_t)(x >> 1);
   }
   return false;
+}
+
+bool local(const FxArm& a, const Target& t, Cand* out) {
+  // The current elbow at the held psi (into the theta4 window when phi is asked for).
+  const uint8_t e = (int16_t)t.cur[1] < 0 ? 1 : 0;
+  Bam held = t.psi_cur;
+  if (t.has_phi) {
+    const int16_t t4 = (int16_t)(Bam)(t.phi - held);
+    if (t4 > a.hi[3]) held = (Bam)(t.phi - (Bam)a.hi[3]);
+    if (t4 < a.lo[3]) held = (Bam)(t.phi - (Bam)a.lo[3]);
+  }
+  Cand c[2];
+  evaluate(a, t, held, (uint8_t)(1u << e), true, c);
+  if (c[e].cost == kNoCost) return false;
+  Cand best = c[e];
+  if (polish(a, t, &best)) polish(a, t, &best);
+  // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
+  // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
+  // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
+  // least |theta2| (and the model is poor near theta2 = 0 anyway).
+  const uint16_t t2 = (uint16_t)((int16_t)t.cur[1] < 0 ? -(int16_t)t.cur[1] : (int16_t)t.cur[1]);
+  const uint16_t off = (uint16_t)((int16_t)(Bam)(held - t.psi_cur) < 0 ? -(int16_t)(Bam)(held - t.psi_cur)
+                                                                     : (int16_t)(Bam)(held - t.psi_cur));
+  if (best.cost + off > kLocalTrustBam || best.cost >= t2 || t2 < kLocalMinTheta2Bam) return false;
+  *out = best;
+  return true;
 }
 
 }  // namespace fast
