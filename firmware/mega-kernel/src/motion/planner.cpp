@@ -147,7 +147,10 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   b.port = m.port;
   float dur = 0;
   if (m.has & kHasCartesian) {
-    kin::Pose cur = tool();
+    // FK (about 0.9 ms on the AVR) only when a word is left out or for a line's start; phi
+    // is the sum of the joints either way.
+    kin::Pose cur = {0, 0, 0, pose_.q.rad[0] + pose_.q.rad[1] + pose_.q.rad[2] + pose_.q.rad[3]};
+    if (m.linear || (m.has & (kHasX | kHasY)) != (kHasX | kHasY)) cur = tool();
     kin::Pose end = {(m.has & kHasX) ? m.x_mm : cur.x_mm, (m.has & kHasY) ? m.y_mm : cur.y_mm,
                      cur.z_mm, (m.has & kHasR) ? deg_to_rad(m.r_deg) : cur.phi_rad};
     bool has_phi = (m.has & kHasR) != 0;
