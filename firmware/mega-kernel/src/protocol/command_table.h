@@ -60,7 +60,8 @@
   X(M, 110, kStoppedOk, "N:int::the number of this line; the next must be N+1",              \
     "set the line number", "Per port. Also accepted as N<n> M110*<cs>.")                     \
   X(M, 112, kStoppedOk, "", "emergency stop",                                                \
-    "Motion ends, the queue is cleared, the joint servos brake; state stopped until M999.")  \
+    "Motion ends, the queue is cleared, the joint servos brake (repeated until every servo "  \
+    "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999.") \
   X(M, 113, kStoppedOk, "S:float:s:interval (0 = off, default 2)",                           \
     "busy keepalive interval", "While a command waits (M400, M2412...) the port receives "   \
     "@busy lines at this interval.")                                                         \
@@ -87,7 +88,8 @@
     "FT90M servo position", "In queue order, motors on (M17). Without S: reports the planned "  \
     "position as a data line.") \
   X(M, 400, kWaits | kStoppedOk, "", "wait for the queue to empty",                          \
-    "The ok comes when every queued move has ended (@busy meanwhile); error:26 if stopped.") \
+    "The ok comes when every queued move has ended and every servo has been read since "     \
+    "(so M114's MA..MD are where the motion ended; @busy meanwhile); error:26 if stopped.")  \
   X(M, 500, kSync | kStoppedOk, "", "save settings to EEPROM", "")                           \
   X(M, 501, kSync | kStoppedOk, "", "load settings from EEPROM",                             \
     "A corrupt or old image leaves the defaults and an @warn event.")                        \
@@ -181,7 +183,7 @@
   X(fault, "a servo fault: motion stopped, state fault until M999")                      \
   X(stop, "motion stopped by ! or M112, or by a runtime error (reason:)")                \
   X(error, "an error during motion, after the line was accepted (code: text:)")          \
-  X(warn, "a warning: settings reset to defaults, EEPROM image old or corrupt...")
+  X(warn, "a warning: settings reset to defaults, EEPROM image old or corrupt, M112's brake retried...")
 
 namespace redarm {
 namespace proto {
