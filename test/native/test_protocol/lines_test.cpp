@@ -188,3 +188,50 @@ TEST(Parser, DecimalsRoundOnceAndMagnitudesAreChecked) {
   EXPECT_EQ(L.words.get('A'), 0.0f);
   EXPECT_EQ(L.words.get('C'), 7.0f);
 }
+
+// Parsing while the line arrives (each word at the space after it) gives exactly what
+// parse_line gives on the whole line: the same code, words, values and error.
+TEST(Parser, EarlyParseMatchesTheWholeLineParse) {
+  const char* lines[] = {
+      "G0 A20 B-30 C10 D0", "G0  A 20   B-30 ", "g1 x1.5 y-2.25 f3000", "G0 T RR X10 Y5",
+      "G0 T rr", "G0 A1 A2", "G0 A1.2.3 B1", "G0 X", "G0 X ", "N5 G0 X1*12", "G0 X1 ; c",
+      "G1.0 X1", "G0 A20B30", "G0 A- B1", "M115", "M115 ", "G0 Q1e5", "G0 A10000001 B1",
+      "G0 #", "X1 Y2", "G0\tA1\tB2", "G0 T ANY X1", "G0 A1 *", "  G0 A5", "G0 T X1"};
+  for (const char* text : lines) {
+    LineAssembler a;
+    redarm::proto::EarlyParse early;
+    redarm::proto::early_reset(&early);
+    ParsedLine got;
+    memset(&got, 0x5A, sizeof(got));  // no value survives from before
+    auto types = [](char l, uint16_t n) -> uint32_t {
+      return (l == 'M' && n == 2300) || (l == 'G' && n == 0) ? (1u << ('T' - 'A')) : 0;
+    };
+    LineAssembler::Event ev = LineAssembler::kNone;
+    for (const char* c = text; *c; ++c) {
+      ev = a.feed((uint8_t)*c);
+      if (*c == ' ' || *c == '\t') redarm::proto::early_advance(&early, &got, a.partial(), types);
+    }
+    ev = a.feed('\n');
+    ASSERT_EQ(ev, LineAssembler::kLine) << text;
+    ParsedLine whole;
+    const Err e_whole = parse(a.text(), &whole);  // what the kernel parsed before (tabs are spaces)
+    Err e_early;
+    const bool early_done = redarm::proto::early_finish(&early, &got, a.text(), &e_early);
+    if (strcmp(text, "G0 A20 B-30 C10 D0") == 0 || strcmp(text, "g1 x1.5 y-2.25 f3000") == 0) {
+      EXPECT_TRUE(early_done) << text;  // the plain lines really take the early path
+    }
+    if (!early_done) {
+      static char buf[200];
+      strcpy(buf, a.text());
+      e_early = redarm::proto::parse_line(buf, &got, types);
+    }
+    EXPECT_EQ(e_early, e_whole) << text;
+    if (e_whole != Err::Ok) continue;
+    EXPECT_EQ(got.letter, whole.letter) << text;
+    EXPECT_EQ(got.number, whole.number) << text;
+    EXPECT_EQ(got.numbered, whole.numbered) << text;
+    EXPECT_EQ(got.has_checksum, whole.has_checksum) << text;
+    EXPECT_EQ(got.words.present, whole.words.present) << text;
+    for (char l = 'A'; l <= 'Z'; ++l) EXPECT_EQ(got.words.get(l), whole.words.get(l)) << text << " " << l;
+  }
+}

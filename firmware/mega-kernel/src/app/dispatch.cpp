@@ -57,6 +57,7 @@ struct PortState {
   bool abort;
   CmdDef def;
   ParsedLine parsed;
+  EarlyParse early;  // of the line being received, into `parsed` (never while pending)
   uint32_t scratch[4];
   uint32_t busy_ms;
   PortStats stats;
@@ -163,10 +164,13 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
                 : ev == LineAssembler::kBadChar ? Err::bad_character : Err::overflow);
     return;
   }
-  char text[REDARM_LINE_MAX + 1];
-  strcpy(text, p.lines.text());  // NUL-terminated by the assembler at the line end
   ParsedLine& L = p.parsed;
-  Err perr = parse_line(text, &L, type_letters_for);
+  Err perr;
+  if (!early_finish(&p.early, &L, p.lines.text(), &perr)) {
+    char text[REDARM_LINE_MAX + 1];
+    strcpy(text, p.lines.text());  // NUL-terminated by the assembler at the line end
+    perr = parse_line(text, &L, type_letters_for);
+  }
   kernel().parse_us = board::micros_now() - kernel().line_end_us;
   // Framing first: a damaged numbered line is resent, whatever else is wrong with it.
   if (L.numbered && !p.stats.numbered) {
@@ -212,6 +216,7 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
 void dispatch_begin() {
   for (PortState& p : ports) {
     p.lines.reset();
+    early_reset(&p.early);
     p.pending = false;
     memset(&p.stats, 0, sizeof(p.stats));
   }
@@ -249,9 +254,13 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
     int16_t c = board::serial_read((board::Port)port);
     if (c < 0) break;
     LineAssembler::Event ev = p.lines.feed((uint8_t)c);
-    if (ev != LineAssembler::kNone) {
+    if (ev == LineAssembler::kNone) {
+      // A word may be complete: parse it now rather than after the newline.
+      if (c == ' ' || c == '\t') early_advance(&p.early, &p.parsed, p.lines.partial(), type_letters_for);
+    } else {
       uint8_t queued = kernel().queue.count();
       handle_line(port, p, ev, now_ms);
+      early_reset(&p.early);
       // A move for an idle executor: end the pass so its jog goes out before the next line.
       if (kernel().queue.count() > queued && !kernel().exec.active()) break;
     }

@@ -24,6 +24,11 @@ class LineAssembler {
   void mark_overflow() { damage_ |= kDamOverflow; }
   void reset();
   const char* text() const { return buf_; }
+  // The line received so far, NUL-terminated (for parsing it while it arrives).
+  const char* partial() {
+    buf_[len_] = 0;
+    return buf_;
+  }
   uint8_t length() const { return len_; }  // of the line being assembled (0 after an end)
 
  private:
