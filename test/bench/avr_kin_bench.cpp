@@ -123,6 +123,10 @@ Joints random_joints(const ArmModel& arm) {
 
 typedef IkResult (*Solver)(const ArmModel&, const IkRequest&, const Joints&);
 
+IkResult fast_default(const ArmModel& arm, const IkRequest& req, const Joints& cur) {
+  return solve_nearest_fast(arm, req, cur);
+}
+
 void lines(const char* name, const ArmModel& arm, Solver solve) {
   g_lcg = 7;  // the same lines for every solver
   Stat s = stat();
@@ -216,26 +220,34 @@ int main() {
     report("fast evaluate, one elbow, precise", s);
   }
   {
+    // Far targets from random configurations, the kernel's policy (the current type when it
+    // can, else any). Calls that had to ask solve_nearest (a type change) are counted apart.
     g_lcg = 5;
-    Stat ev = stat();
     s = stat();
-    const uint32_t fb = fast_ik_stats().fallbacks;
+    static uint16_t evals[60];
+    uint16_t n_evals = 0, slow = 0;
     for (int i = 0; i < 60; ++i) {
       const Joints cur = random_joints(arm);
       const Pose p = forward(arm, random_joints(arm));
       const IkRequest req = {p.x_mm, p.y_mm, false, 0.0f, kAllTypes};
       const TypeMask prefer = type_bit(classify(cur));
-      const uint32_t before = fast_ik_stats().fallbacks;
+      const FastIkStats before = fast_ik_stats();
       const uint32_t c = timed([&] { g_sink = solve_nearest_fast(arm, req, cur, prefer).q.rad[0]; });
-      if (fast_ik_stats().fallbacks == before) {
+      if (fast_ik_stats().fallbacks == before.fallbacks &&
+          fast_ik_stats().exact_type_checks == before.exact_type_checks) {
         s.add(c);
-        ev.add(fast_ik_stats().last_evals);
+        evals[n_evals++] = fast_ik_stats().last_evals;
+      } else {
+        ++slow;
       }
     }
-    report("solve_nearest_fast far target (no fallback)", s);
-    report("  its evaluations", ev);
-    print("  fallbacks: ");
-    print_num((int32_t)(fast_ik_stats().fallbacks - fb));
+    report("solve_nearest_fast far target", s);
+    uint32_t sum = 0;
+    for (uint16_t i = 0; i < n_evals; ++i) sum += evals[i];
+    print("  evaluations per call: mean ");
+    print_num((int32_t)(n_evals ? sum / n_evals : 0));
+    print("; calls that asked solve_nearest (type changes, nothing found): ");
+    print_num(slow);
     print(" of 60\n");
   }
 
@@ -270,6 +282,7 @@ int main() {
   // The kernel's use: Cartesian lines of 1 mm steps, each solved from the previous result.
   lines("solve_track 1 mm steps", arm, solve_track);
   lines("solve_nearest 1 mm steps", arm, solve_nearest);
+  lines("solve_nearest_fast 1 mm steps", arm, fast_default);
 
   s = stat();
   for (int i = 0; i < 8; ++i) {

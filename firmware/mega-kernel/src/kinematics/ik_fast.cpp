@@ -309,7 +309,13 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   }
   fast_ik_stats().last_evals = s.evals;
   if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
-  if (polish(a, s.t, &c)) polish(a, s.t, &c);  // a second step from where the first landed
+  // A second step from where the first landed, with the model measured there (reusing the
+  // first one's rates saves two solves but measurably worsens the result near limits).
+  Rates rates = {};
+  if (polish(a, s.t, &c, &rates)) {
+    rates.valid = false;
+    polish(a, s.t, &c, &rates);
+  }
   return emit(arm, req, current, s.t, c, out);
 }
 

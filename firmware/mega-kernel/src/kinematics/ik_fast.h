@@ -67,7 +67,12 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
 
 // Moves a precisely solved candidate along the self-motion to the least of a linear model of
 // the joints (ik_fast_polish.cpp); true when that is feasible and cheaper (then *best is it).
-bool polish(const FxArm& a, const Target& t, Cand* best);
+// The model's rates come from two solves either side (when rates->valid is false; then kept).
+struct Rates {
+  bool valid;
+  int16_t per_probe[4];  // d theta_i per 2 * 64 binary angle units of psi
+};
+bool polish(const FxArm& a, const Target& t, Cand* best, Rates* rates);
 // The local path: the current elbow at the held psi, polished; true only with a proof that
 // nothing else is nearer (small moves), else the search runs.
 bool local(const FxArm& a, const Target& t, Cand* out);

@@ -21,28 +21,34 @@ int16_t reach_at(int16_t value, int16_t rate, int16_t target, bool forward) {
   const int32_t gap = (int32_t)target - value;
   const int16_t r = forward ? rate : (int16_t)-rate;
   if (r == 0 || (gap > 0) != (r > 0)) return kTrustBam + 1;
-  const int32_t x = gap * (2 * kProbeBam) / r;
-  return x > kTrustBam ? (int16_t)(kTrustBam + 1) : (int16_t)x;
+  // |gap| * 2 kProbe / |r| > kTrust, without the division (32-bit ones cost 600 cycles).
+  const uint16_t ag = (uint16_t)(gap < 0 ? -gap : gap), ar = (uint16_t)(r < 0 ? -r : r);
+  if ((uint32_t)ag * (2 * kProbeBam) > (uint32_t)ar * kTrustBam) return kTrustBam + 1;
+  return (int16_t)(((uint32_t)ag * (2 * kProbeBam)) / ar);  // below 2^17 / 1: 32-bit, rare
 }
 
 }  // namespace
 
-bool polish(const FxArm& a, const Target& t, Cand* best) {
+bool polish(const FxArm& a, const Target& t, Cand* best, Rates* rates) {
   const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
-  Cand up[2], dn[2];
-  evaluate(a, t, (Bam)(best->psi + kProbeBam), m, true, up);
-  evaluate(a, t, (Bam)(best->psi - kProbeBam), m, true, dn);
-  // Unreachable on one side (the edge of reach): a one-sided difference; on both, no model.
-  const bool has_up = up[e].violation != kNoCost, has_dn = dn[e].violation != kNoCost;
-  if (!has_up && !has_dn) return false;
-  const Bam* hi_q = has_up ? up[e].q : best->q;
-  const Bam* lo_q = has_dn ? dn[e].q : best->q;
-  const uint8_t scale = (has_up && has_dn) ? 1 : 2;
+  if (!rates->valid) {
+    Cand up[2], dn[2];
+    evaluate(a, t, (Bam)(best->psi + kProbeBam), m, true, up);
+    evaluate(a, t, (Bam)(best->psi - kProbeBam), m, true, dn);
+    // Unreachable on one side (the edge of reach): a one-sided difference; on both, none.
+    const bool has_up = up[e].violation != kNoCost, has_dn = dn[e].violation != kNoCost;
+    if (!has_up && !has_dn) return false;
+    const Bam* hi_q = has_up ? up[e].q : best->q;
+    const Bam* lo_q = has_dn ? dn[e].q : best->q;
+    const uint8_t scale = (has_up && has_dn) ? 1 : 2;
+    for (uint8_t i = 0; i < 4; ++i) rates->per_probe[i] = (int16_t)(scale * (int16_t)(Bam)(hi_q[i] - lo_q[i]));
+    rates->valid = true;
+  }
   const uint8_t joints = t.has_phi ? 4 : 3;
   int16_t rate[4], q[4], d[4];
   int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
   for (uint8_t i = 0; i < 4; ++i) {
-    rate[i] = (int16_t)(scale * (int16_t)(Bam)(hi_q[i] - lo_q[i]));
+    rate[i] = rates->per_probe[i];
     q[i] = (int16_t)best->q[i];
     d[i] = (int16_t)(Bam)(best->q[i] - t.cur[i]);
     if (i < joints) slope += d[i] > 0 ? rate[i] : d[i] < 0 ? -rate[i] : (rate[i] < 0 ? -rate[i] : rate[i]);
@@ -61,28 +67,26 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
   }
   const int16_t x3 = reach_at(q[2], rate[2], r3 ? 0 : -1, forward);
   if (x3 < stop) stop = x3;
+  // Breakpoints before the stop, sorted, each with the slope it costs: at joint i's its term
+  // turns from falling to rising, so the fall slows by 2 |rate_i|.
   int16_t bp[4];
+  int16_t bp_rate[4];
   uint8_t nb = 0;
   for (uint8_t i = 0; i < joints; ++i) {
     const int16_t x = reach_at(q[i], rate[i], (int16_t)t.cur[i], forward);
-    if (x > 0 && x < stop) bp[nb++] = x;
-  }
-  for (uint8_t i = 1; i < nb; ++i) {  // insertion sort of at most four
-    for (uint8_t j = i; j > 0 && bp[j - 1] > bp[j]; --j) {
-      const int16_t tmp = bp[j];
+    if (x <= 0 || x >= stop) continue;
+    uint8_t j = nb++;
+    for (; j > 0 && bp[j - 1] > x; --j) {
       bp[j] = bp[j - 1];
-      bp[j - 1] = tmp;
+      bp_rate[j] = bp_rate[j - 1];
     }
+    bp[j] = x;
+    bp_rate[j] = rate[i] < 0 ? (int16_t)-rate[i] : rate[i];
   }
   int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
   int16_t x = stop;
   for (uint8_t k = 0; k < nb; ++k) {
-    // At joint i's breakpoint its term turns from falling to rising: the fall slows by 2 |rate|.
-    for (uint8_t i = 0; i < joints; ++i) {
-      if (reach_at(q[i], rate[i], (int16_t)t.cur[i], forward) == bp[k]) {
-        down -= 2 * (int32_t)(rate[i] < 0 ? -rate[i] : rate[i]);
-      }
-    }
+    down -= 2 * (int32_t)bp_rate[k];
     if (down <= 0) {
       x = bp[k];
       break;
@@ -116,7 +120,11 @@ bool local(const FxArm& a, const Target& t, Cand* out) {
   evaluate(a, t, held, (uint8_t)(1u << e), true, c);
   if (c[e].cost == kNoCost) return false;
   Cand best = c[e];
-  if (polish(a, t, &best)) polish(a, t, &best);
+  Rates rates = {};
+  if (polish(a, t, &best, &rates)) {
+    rates.valid = false;
+    polish(a, t, &best, &rates);
+  }
   // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
