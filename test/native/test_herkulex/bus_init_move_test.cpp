@@ -208,6 +208,38 @@ TEST_F(BusFixture, JogPreemptsTheAwaitedPollReply) {
   EXPECT_FALSE(bus.faulted());
 }
 
+// move_rad (the kernel's path) sends the counts move() sends for the same angles, with a
+// calibration that has a direction and a zero offset, and refuses the same things.
+TEST_F(BusFixture, MoveInRadiansSendsTheSameCounts) {
+  cal[1] = JointCal{2, -1, 12.5f, 21, 1002};
+  cal[2] = JointCal{3, 1, -7.25f, 21, 1002};
+  ASSERT_EQ(bus.begin(&link, cal, 4, default_bus_config()), HxError::Ok);
+  init_torque_on();
+  const float sets[][4] = {{10, -20, 30, -40}, {0, 0, 0, 0}, {-89.5f, 45.2f, -3.3f, 77.7f},
+                           {12.34f, -56.78f, 1.01f, -0.2f}};
+  for (const auto& deg : sets) {
+    float rad[4];
+    for (int j = 0; j < 4; ++j) rad[j] = deg[j] * 0.0174532925f;
+    ASSERT_EQ(bus.move(deg, 200, us()), HxError::Ok);
+    run(0.01);
+    ASSERT_EQ(bus.move_rad(rad, 200, us()), HxError::Ok);
+    run(0.01);
+    std::vector<std::vector<uint8_t>> jogs;
+    for (const auto& f : link.frames)
+      if (f[4] == 0x06) jogs.push_back(f);
+    ASSERT_GE(jogs.size(), 2u);
+    const auto& a = jogs[jogs.size() - 2];
+    const auto& b = jogs[jogs.size() - 1];
+    EXPECT_EQ(a, b) << deg[0] << " " << deg[1] << " " << deg[2] << " " << deg[3];
+  }
+  const float out_of_range[4] = {0, 0, 3.0f, 0};  // 172 deg
+  EXPECT_EQ(bus.move_rad(out_of_range, 200, us()), HxError::OutOfRange);
+  const float nan_angle[4] = {0, NAN, 0, 0};
+  EXPECT_EQ(bus.move_rad(nan_angle, 200, us()), HxError::BadArgument);
+  const float fine[4] = {0, 0, 0, 0};
+  EXPECT_EQ(bus.move_rad(fine, -1, us()), HxError::BadArgument);
+}
+
 TEST_F(BusFixture, DriverClockWrapDoesNotTimeOut) {
   t0_us = 0xFFFFFFFFu - 150000u;  // the 32-bit microsecond clock wraps 0.15 s in
   init_torque_on();

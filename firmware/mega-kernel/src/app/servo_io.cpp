@@ -30,9 +30,9 @@ class BoardLink : public herkulex::ByteLink {
 
 class BusSink : public motion::JointSink {
  public:
-  proto::Err move(const float joint_deg[4], float duration_ms) override {
+  proto::Err move(const float joint_rad[4], float duration_ms) override {
     uint32_t t0 = board::micros_now();
-    proto::Err e = hx_to_err(bus().move(joint_deg, duration_ms, t0));
+    proto::Err e = hx_to_err(bus().move_rad(joint_rad, duration_ms, t0));
     Kernel& k = kernel();
     if (k.line_end_us) {
       // From the line's end to the bus driver, and the driver's own move() call.

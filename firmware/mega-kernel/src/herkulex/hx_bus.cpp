@@ -66,6 +66,8 @@ Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(
   wait_joint_ = wait_cmd_ = wait_addr_ = wait_len_ = failures_ = 0;
   memset(lo_f_, 0, sizeof(lo_f_));
   memset(hi_f_, 0, sizeof(hi_f_));
+  memset(rad_scale_, 0, sizeof(rad_scale_));
+  memset(count_offset_, 0, sizeof(count_offset_));
   saw_bad_checksum_ = saw_bad_reply_ = false;
   sent_us_ = timeout_us_ = 0;
   jog_pending_ = stop_pending_ = false;
@@ -110,6 +112,7 @@ HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const 
     servo_[i].max_count = joints[i].max_count;
     servo_[i].count = kCenterCount;
     refresh_bounds(i);
+    refresh_map(i);
   }
   return HxError::Ok;
 }
@@ -120,7 +123,15 @@ void Bus::set_calibration(uint8_t joint, const JointCal& cal) {
   servo_[joint].min_count = cal.min_count;
   servo_[joint].max_count = cal.max_count;
   refresh_bounds(joint);
+  refresh_map(joint);
   ready_ = false;  // the range must be intersected with the servo's again
+}
+
+void Bus::refresh_map(uint8_t joint) {
+  const JointCal& c = cal_[joint];
+  const float kDegPerRad = 57.2957795f;
+  rad_scale_[joint] = (float)c.direction * kDegPerRad * (1.0f / kDegPerCount);
+  count_offset_[joint] = c.zero_deg * (1.0f / kDegPerCount) + ((float)kCenterCount + 0.5f);
 }
 
 void Bus::refresh_bounds(uint8_t joint) {

@@ -131,6 +131,10 @@ class Bus {
   // One synchronised S_JOG to every joint (broadcast): joint angles in degrees and the move
   // time, rounded to 11.2 ms ticks (max 2844.8 ms). Validated in full before anything is sent.
   HxError move(const float* joint_deg, float duration_ms, uint32_t now_us);
+  // The same from joint angles in radians (the kernel's unit): one multiplication and one
+  // addition per joint (the degree path costs twice that on the AVR, on every jog). Counts
+  // may differ from move()'s by rounding only where an angle falls on a count's edge.
+  HxError move_rad(const float* joint_rad, float duration_ms, uint32_t now_us);
   // Stop at once: S_JOG with the stop flag, servos hold where they are (tags carry the last
   // measured positions; servos never heard from are left out). Pre-empts any transaction.
   HxError stop(uint32_t now_us);
@@ -172,6 +176,9 @@ class Bus {
   void latch(uint8_t joint, HxError e);
   uint32_t wire_us(uint8_t bytes) const;
   void refresh_bounds(uint8_t joint);  // after servo_[joint].min/max_count change
+  void refresh_map(uint8_t joint);     // after cal_[joint] changes
+  HxError move_check(float duration_ms) const;
+  void queue_jog(const uint16_t* counts, float duration_ms, uint32_t now_us);
 
   ByteLink* link_;
   BusConfig cfg_;
@@ -181,6 +188,8 @@ class Bus {
   // on the AVR, eight per jog).
   float lo_f_[kMaxServos];
   float hi_f_[kMaxServos];
+  float rad_scale_[kMaxServos];     // counts per joint radian, with the direction
+  float count_offset_[kMaxServos];  // count + 0.5 at joint angle 0
   uint8_t count_;
   uint16_t byte_us_q8_;  // one byte's wire time in 1/256 us
   BusStats stats_;

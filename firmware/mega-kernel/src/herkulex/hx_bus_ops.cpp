@@ -98,22 +98,49 @@ HxError Bus::write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t
   return start_op(kOpWrite, now_us);
 }
 
-HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
-  if (!joint_deg || !(duration_ms >= 0.0f && duration_ms <= kMaxDurationMs))
-    return HxError::BadArgument;
+HxError Bus::move_check(float duration_ms) const {
+  if (!(duration_ms >= 0.0f && duration_ms <= kMaxDurationMs)) return HxError::BadArgument;
   if (!ready_) return HxError::NotReady;
   if (faulted()) return HxError::Faulted;
   if (op_ != kOpNone) return HxError::Busy;
   if (torque_ != (uint8_t)Torque::On) return HxError::TorqueOff;
+  return HxError::Ok;
+}
+
+void Bus::queue_jog(const uint16_t* counts, float duration_ms, uint32_t now_us) {
+  memcpy(jog_count_, counts, sizeof(uint16_t) * count_);
+  jog_ticks_ = ms_to_ticks(duration_ms);
+  jog_pending_ = true;
+  start_next(now_us);
+}
+
+HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
+  if (!joint_deg) return HxError::BadArgument;
+  const HxError e = move_check(duration_ms);
+  if (e != HxError::Ok) return e;
   uint16_t counts[kMaxServos];
   for (uint8_t i = 0; i < count_; ++i) {
     if (!(joint_deg[i] == joint_deg[i])) return HxError::BadArgument;  // NaN
     if (!joint_to_count(i, joint_deg[i], &counts[i])) return HxError::OutOfRange;
   }
-  memcpy(jog_count_, counts, sizeof(counts));
-  jog_ticks_ = ms_to_ticks(duration_ms);
-  jog_pending_ = true;
-  start_next(now_us);
+  queue_jog(counts, duration_ms, now_us);
+  return HxError::Ok;
+}
+
+HxError Bus::move_rad(const float* joint_rad, float duration_ms, uint32_t now_us) {
+  if (!joint_rad) return HxError::BadArgument;
+  const HxError e = move_check(duration_ms);
+  if (e != HxError::Ok) return e;
+  uint16_t counts[kMaxServos];
+  for (uint8_t i = 0; i < count_; ++i) {
+    // count + 0.5 straight from radians; NaN fails the bounds like an angle out of range.
+    const float f = joint_rad[i] * rad_scale_[i] + count_offset_[i];
+    if (!(f >= lo_f_[i] && f <= hi_f_[i]))
+      return joint_rad[i] == joint_rad[i] ? HxError::OutOfRange : HxError::BadArgument;
+    const uint16_t n = (uint16_t)f, hi = servo_[i].max_count;
+    counts[i] = n > hi ? hi : n;
+  }
+  queue_jog(counts, duration_ms, now_us);
   return HxError::Ok;
 }
 

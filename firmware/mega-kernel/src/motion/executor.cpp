@@ -36,9 +36,7 @@ void Executor::reset(const PlanPose& at) {
 
 void Executor::send(const kin::Joints& q, float ms) {
   if (!sink_) return;
-  float deg[4];
-  for (uint8_t j = 0; j < 4; ++j) deg[j] = rad_to_deg(q.rad[j]);
-  Err e = sink_->move(deg, ms);
+  Err e = sink_->move(q.rad, ms);
   if (e != Err::Ok && err_ == Err::Ok) {
     err_ = e;
     err_port_ = cur_.port;

@@ -15,8 +15,8 @@ namespace motion {
 // Where joint targets go (the HerkuleX bus in the firmware, a recorder in tests).
 class JointSink {
  public:
-  // Joint angles in degrees and the time to reach them; Ok or why nothing was sent.
-  virtual proto::Err move(const float joint_deg[4], float duration_ms) = 0;
+  // Joint angles in radians and the time to reach them; Ok or why nothing was sent.
+  virtual proto::Err move(const float joint_rad[4], float duration_ms) = 0;
   virtual void stop() = 0;  // hold where they are, at once
 
  protected:

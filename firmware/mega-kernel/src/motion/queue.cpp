@@ -7,14 +7,14 @@ namespace motion {
 bool Queue::push(const Block& b) {
   if (full()) return false;
   blocks_[head_] = b;
-  head_ = (uint8_t)((head_ + 1) % kQueueSize);
+  head_ = head_ + 1 == kQueueSize ? 0 : (uint8_t)(head_ + 1);  // no division (~13 us on the AVR)
   ++count_;
   return true;
 }
 
 void Queue::pop() {
   if (!count_) return;
-  tail_ = (uint8_t)((tail_ + 1) % kQueueSize);
+  tail_ = tail_ + 1 == kQueueSize ? 0 : (uint8_t)(tail_ + 1);
   --count_;
 }
 
