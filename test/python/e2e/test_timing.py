@@ -31,9 +31,10 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
         lat.append((jogs[0] - done) / CPU_HZ * 1e3)
     print(f"joint G0 newline -> S_JOG: min {min(lat):.3f} mean {sum(lat) / len(lat):.3f} "
           f"max {max(lat):.3f} ms")
-    # measured on this kernel: about 1.2 ms (it was 1.7 to 2.0 ms before the jog went out ahead
-    # of the reply and the parse, planner and bus conversions lost their float divisions)
-    assert max(lat) < 1.5, lat
+    # measured on this kernel: 0.77 to 0.88 ms (it was 1.7 to 2.0 ms before: the jog now goes
+    # out ahead of the reply, words are parsed as they arrive, and the planner and the bus
+    # conversions lost their float divisions); 1.2 ms leaves room, the bound is 1.5
+    assert max(lat) < 1.2, lat
 
 
 def test_g1_segments_come_faster_than_the_servo_period(robot):
@@ -52,6 +53,7 @@ def test_g1_segments_come_faster_than_the_servo_period(robot):
     median = gaps[len(gaps) // 2]
     print(f"G1: {len(jogs)} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
           f"max {gaps[-1]:.2f} ms")
-    # measured: median 10.94 ms, max 11.35 ms (before: median 11.22-11.27 ms, max 11.5 ms)
+    # measured: median 10.95-11.01 ms, max 11.31-11.35 ms (before: median 11.22-11.27 ms, max
+    # 11.5 ms)
     assert 1e3 / median >= 89.3 + 1.0, median
     assert gaps[-1] < 11.5, gaps[-1]
