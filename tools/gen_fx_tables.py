@@ -6,6 +6,8 @@ import math
 import sys
 from pathlib import Path
 
+from generated_file import write_or_check
+
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "config" / "arm.json"
 DST = ROOT / "firmware" / "mega-kernel" / "src" / "kinematics" / "fx_tables.h"
@@ -89,14 +91,7 @@ def render(arm: dict) -> str:
 
 
 def main(argv):
-    text = render(json.loads(SRC.read_text()))
-    if "--check" in argv:
-        if not DST.exists() or DST.read_text() != text:
-            print(f"{DST.relative_to(ROOT)} is stale: run 'make generate'", file=sys.stderr)
-            return 1
-        return 0
-    DST.write_text(text)
-    return 0
+    return write_or_check(ROOT, DST, render(json.loads(SRC.read_text())), argv)
 
 
 if __name__ == "__main__":

@@ -35,14 +35,8 @@ inline int16_t quarter_sin(uint16_t x) {
   return (int16_t)(a + (uint16_t)((uint16_t)((uint8_t)(b - a) * frac) >> 6));
 }
 
-}  // namespace
-
-Bam bam_of_rad(float rad) { return (Bam)(int32_t)(rad * kBamPerRad + (rad >= 0 ? 0.5f : -0.5f)); }
-
-SinCos sincos_q15(Bam a) {
-  const uint16_t x = a & 0x3FFF;
-  const int16_t s = quarter_sin(x);
-  const int16_t c = quarter_sin((uint16_t)(0x4000 - x));
+// cos and sin of a from those of its angle within the quadrant.
+inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
   SinCos r;
   switch ((uint8_t)(a >> 8) >> 6) {
     case 0: r.c = c; r.s = s; break;
@@ -51,6 +45,26 @@ SinCos sincos_q15(Bam a) {
     default: r.c = s; r.s = (int16_t)-c; break;
   }
   return r;
+}
+
+// The full angle from atan of the reduced ratio (1/4 binary angle) and the octant's flips.
+inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg) {
+  Bam a = (Bam)((quarter_bam + 2u) >> 2);
+  if (swap) a = (Bam)(kBamQuarter - a);
+  if (x_neg) a = (Bam)(kBamHalf - a);
+  if (y_neg) a = (Bam)(0u - a);
+  return a;
+}
+
+}  // namespace
+
+Bam bam_of_rad(float rad) { return (Bam)(int32_t)(rad * kBamPerRad + (rad >= 0 ? 0.5f : -0.5f)); }
+
+SinCos sincos_q15(Bam a) {
+  const uint16_t x = a & 0x3FFF;
+  const int16_t s = quarter_sin(x);
+  const int16_t c = quarter_sin((uint16_t)(0x4000 - x));
+  return by_quadrant(a, c, s);
 }
 
 namespace {
@@ -105,11 +119,7 @@ Bam atan2_bam(int32_t y, int32_t x) {
     }
   }
   const uint16_t quarter_bam = atan_ratio(ax16, ay16);
-  Bam a = (Bam)((quarter_bam + 2u) >> 2);
-  if (swap) a = (Bam)(kBamQuarter - a);
-  if (x < 0) a = (Bam)(kBamHalf - a);
-  if (y < 0) a = (Bam)(0u - a);
-  return a;
+  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
 }
 
 uint32_t sqrt_u32(uint32_t x) {
@@ -160,14 +170,7 @@ SinCos sincos_coarse(Bam a) {
   const uint16_t x = a & 0x3FFF;
   const uint16_t i = (uint16_t)((x + 32) >> 6);  // the nearest entry, 0..256
   const int16_t s = (int16_t)ra_pgm_word(kSinQ15 + i), c = (int16_t)ra_pgm_word(kSinQ15 + 256 - i);
-  SinCos r;
-  switch ((uint8_t)(a >> 8) >> 6) {
-    case 0: r.c = c; r.s = s; break;
-    case 1: r.c = (int16_t)-s; r.s = c; break;
-    case 2: r.c = (int16_t)-c; r.s = (int16_t)-s; break;
-    default: r.c = s; r.s = (int16_t)-c; break;
-  }
-  return r;
+  return by_quadrant(a, c, s);
 }
 
 Bam atan2_coarse(int16_t y, int16_t x) {
@@ -197,11 +200,7 @@ Bam atan2_coarse(int16_t y, int16_t x) {
     const uint16_t q16 = shr15(t);
     quarter_bam = lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
   }
-  Bam a = (Bam)((quarter_bam + 2u) >> 2);
-  if (swap) a = (Bam)(kBamQuarter - a);
-  if (x < 0) a = (Bam)(kBamHalf - a);
-  if (y < 0) a = (Bam)(0u - a);
-  return a;
+  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
 }
 
 int16_t ratio_q15(int32_t num, int32_t den) {
