@@ -1,0 +1,11 @@
+// The fixed-point cases natively: prints their hashes (compared with the AVR's by the Makefile).
+#include <stdio.h>
+
+#include "fx_cases.h"
+
+int main() {
+  const fxcases::Hashes h = fxcases::run();
+  printf("fx hashes %lu %lu %lu %lu over %u fast-path IK cases\n", (unsigned long)h.trig,
+         (unsigned long)h.atan_sqrt, (unsigned long)h.two_link, (unsigned long)h.ik, h.ik_cases);
+  return 0;
+}
