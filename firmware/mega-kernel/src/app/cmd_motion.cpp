@@ -136,10 +136,11 @@ Err cmd_M2232(Ctx& c) {
   return servo_move(c, 1, true, v == 1 ? 0.0f : 100.0f);
 }
 
-// Waits for the queue, then for a status read of every servo requested after that, so an
-// M114 that follows reports where the servos ended (MA..MD), not where a poll during the
-// motion saw them. scratch[0]: when the motion was seen done (board us, 0 = not yet).
-constexpr uint32_t kFreshWaitMaxUs = 200000;  // a servo that stopped answering: do not hang
+// Waits for the queue, then for status reads (requested after that) in which every servo is
+// in position, so an M114 that follows reports where the servos ended (MA..MD), not where a
+// poll during the motion saw them. scratch[0]: when the motion was seen done (board us, 0 =
+// not yet).
+constexpr uint32_t kFreshWaitMaxUs = 300000;  // a servo held off its goal: do not hang
 // The servos' playtime is the move's duration rounded to 11.2 ms ticks: up to half a tick
 // longer than the executor's.
 constexpr uint32_t kSettleUs = 5600;
@@ -150,7 +151,7 @@ Err cmd_M400(Ctx& c) {
   const uint32_t now = board::micros_now();
   if (!c.scratch[0]) c.scratch[0] = (now + kSettleUs) | 1u;  // 0 means "not yet"
   const uint32_t since = c.scratch[0];
-  if (servo_fresh_since(since) || (int32_t)(now - since) > (int32_t)kFreshWaitMaxUs) return Err::Ok;
+  if (servo_settled_since(since) || (int32_t)(now - since) > (int32_t)kFreshWaitMaxUs) return Err::Ok;
   k.want_fresh = true;
   return kAgain;
 }

@@ -121,13 +121,18 @@ void servo_update(uint32_t now_us, const PollNeeds& n) {
   the_bus.update(now_us);
 }
 
-bool servo_fresh_since(uint32_t t_us) {
+bool servo_settled_since(uint32_t t_us) {
   if (!the_bus.ready()) return true;
   for (uint8_t j = 0; j < the_bus.count(); ++j) {
     const herkulex::ServoState& s = the_bus.servo(j);
     // Servos that stopped answering are not polled until cleared: nothing fresh will come.
     if (s.fault == HxError::NoReply || s.fault == HxError::BadChecksum) continue;
     if ((int32_t)(s.asked_us - t_us) < 0) return false;
+    // The jog reached the servo a few ms after the executor started it: still arriving
+    // unless it says it is in position (or holds no torque, or has a fault).
+    const bool motor_on = (s.status_detail & herkulex::kDetMotorOn) != 0;
+    if (motor_on && s.fault == HxError::Ok && !(s.status_detail & herkulex::kDetInposition))
+      return false;
   }
   return true;
 }

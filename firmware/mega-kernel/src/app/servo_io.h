@@ -19,9 +19,9 @@ struct PollNeeds {
   uint32_t jog_due_us; // when the executor sends its next jog (0 = none expected)
 };
 void servo_update(uint32_t now_us, const PollNeeds& needs);
-// Every servo that answers has been read by a request sent at or after t_us (or the bus is
-// not initialised, so there is nothing to wait for).
-bool servo_fresh_since(uint32_t t_us);
+// Every servo that answers has been read by a request sent at or after t_us and was then in
+// position (or held no torque, or had a fault); true too when the bus is not initialised.
+bool servo_settled_since(uint32_t t_us);
 herkulex::Bus& bus();
 motion::JointSink& joint_sink();
 // Joint angles (deg) last measured by every servo, when all four have answered.
