@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "protocol/early_parse.h"
 #include "protocol/gcode.h"
 #include "protocol/line_assembler.h"
 

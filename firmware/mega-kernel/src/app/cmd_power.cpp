@@ -2,6 +2,7 @@
 // sequences (each pass either starts a step, waits for it, or finishes).
 #include <string.h>
 
+#include "app/brake.h"
 #include "app/commands.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"

@@ -10,6 +10,7 @@
 #include "board/pgm.h"
 #include "board/clock.h"
 #include "board/serial.h"
+#include "protocol/early_parse.h"
 #include "protocol/gcode.h"
 #include "protocol/line_assembler.h"
 #include "protocol/out.h"

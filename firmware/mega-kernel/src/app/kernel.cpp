@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "board/pgm.h"
+#include "app/brake.h"
 #include "app/dispatch.h"
 #include "app/servo_io.h"
 #include "board/clock.h"
@@ -27,38 +28,6 @@ Kernel the_kernel;
 uint32_t heartbeat_ms;
 bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
-// M112's brake is retried until every servo reads Brake back: quickly at first (a servo that
-// missed it, a sequence that pre-empted it), then once a second for as long as it is stopped.
-constexpr uint16_t kBrakeFastTries = 10;
-constexpr uint32_t kBrakeFastMs = 100;
-constexpr uint32_t kBrakeSlowMs = 1000;
-
-// Checks the last Brake sequence it started; starts the next one when due. Ends once one has
-// read Brake back from every servo.
-void brake_service(uint32_t now_ms) {
-  Kernel& k = the_kernel;
-  if (!k.brake_attempts) return;
-  herkulex::Bus& b = bus();
-  if (b.busy()) return;  // ours (or another command's sequence) is still running
-  if (k.brake_running) {
-    k.brake_running = false;
-    if (b.result() == herkulex::HxError::Ok) {
-      k.brake_attempts = 0;
-      return;
-    }
-    if (k.brake_attempts == 1) {  // the first did not verify: say so once
-      proto::Out(proto::kToBoth).pstr(RA_PSTR("@warn brake:retrying result:"))
-          .str(herkulex::error_name(b.result())).end();
-    }
-  }
-  const uint32_t every = k.brake_attempts < kBrakeFastTries ? kBrakeFastMs : kBrakeSlowMs;
-  if (now_ms - k.brake_last_ms < every) return;
-  if (b.set_torque(herkulex::Torque::Brake, board::micros_now()) != herkulex::HxError::Ok) return;
-  k.brake_running = true;
-  k.brake_last_ms = now_ms;
-  if (k.brake_attempts < 0xFFFF) ++k.brake_attempts;
-}
-
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
   o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi").end();
@@ -147,19 +116,8 @@ void stop_motion(const char* reason, bool brake) {
   k.planner.reset(k.exec.now());
   k.stopped = true;
   dispatch_abort_waiting();
-  if (brake) {
-    // Now, pre-empting any sequence; brake_service() repeats it until it is verified.
-    k.brake_attempts = 1;
-    k.brake_running = bus().set_torque(herkulex::Torque::Brake, board::micros_now()) ==
-                      herkulex::HxError::Ok;
-    k.brake_last_ms = board::millis_now();
-  }
+  if (brake) brake_start();
   proto::Out(proto::kToBoth).pstr(RA_PSTR("@stop reason:")).str(reason).end();
-}
-
-void cancel_brake() {
-  the_kernel.brake_attempts = 0;
-  the_kernel.brake_running = false;
 }
 
 void latch_fault(uint8_t joint, const char* name) {

@@ -46,9 +46,6 @@ struct Kernel {
   uint32_t parse_us;        // the last line's parse
   uint32_t handler_us;      // the last handler call
   bool want_fresh;          // set by a waiting M400 each pass: poll back to back
-  uint16_t brake_attempts;  // M112's Brake sequences started; 0 = none wanted
-  uint32_t brake_last_ms;   // when the last one started
-  bool brake_running;       // that sequence has not finished yet
 };
 
 Kernel& kernel();
@@ -63,8 +60,6 @@ void step();   // loop(): one pass
 
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped
-// M17 / M18 / M999 take over the torque: M112's brake retries end.
-void cancel_brake();
 void latch_fault(uint8_t joint, const char* name);
 
 }  // namespace app
