@@ -201,6 +201,12 @@ void step() {
   k.want_fresh = false;
   servo_update(now_us, needs);
   take_faults();
+  if (!k.exec.active()) {
+    // A line that ended during the bus work above (a reply taken in: ~0.1 ms) is taken now
+    // rather than a pass later: for an idle arm its jog goes out that much sooner.
+    dispatch_port(board::kPortUsb, now_ms);
+    dispatch_port(board::kPortWifi, now_ms);
+  }
   brake_service(now_ms);
   if (seq::clearing()) seq::clear_step();  // M2413 S<n>: one EEPROM byte at most per pass
   apply_pwm();

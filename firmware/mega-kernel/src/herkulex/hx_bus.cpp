@@ -67,6 +67,8 @@ Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(
   memset(lo_f_, 0, sizeof(lo_f_));
   memset(hi_f_, 0, sizeof(hi_f_));
   memset(rad_scale_, 0, sizeof(rad_scale_));
+  memset(lo_bits_, 0, sizeof(lo_bits_));
+  memset(hi_bits_, 0, sizeof(hi_bits_));
   memset(count_offset_, 0, sizeof(count_offset_));
   saw_bad_checksum_ = saw_bad_reply_ = false;
   sent_us_ = timeout_us_ = 0;
@@ -137,6 +139,8 @@ void Bus::refresh_map(uint8_t joint) {
 void Bus::refresh_bounds(uint8_t joint) {
   lo_f_[joint] = (float)servo_[joint].min_count;
   hi_f_[joint] = (float)servo_[joint].max_count + 1.0f;
+  memcpy(&lo_bits_[joint], &lo_f_[joint], sizeof(uint32_t));
+  memcpy(&hi_bits_[joint], &hi_f_[joint], sizeof(uint32_t));
 }
 
 // Wire time of `bytes` at the configured baud, 10 bits each. The per-byte time is kept in

@@ -188,6 +188,8 @@ class Bus {
   // on the AVR, eight per jog).
   float lo_f_[kMaxServos];
   float hi_f_[kMaxServos];
+  uint32_t lo_bits_[kMaxServos];    // the same bounds as IEEE bit patterns (both >= 0)
+  uint32_t hi_bits_[kMaxServos];
   float rad_scale_[kMaxServos];     // counts per joint radian, with the direction
   float count_offset_[kMaxServos];  // count + 0.5 at joint angle 0
   uint8_t count_;

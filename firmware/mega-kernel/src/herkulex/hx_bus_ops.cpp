@@ -133,9 +133,13 @@ HxError Bus::move_rad(const float* joint_rad, float duration_ms, uint32_t now_us
   if (e != HxError::Ok) return e;
   uint16_t counts[kMaxServos];
   for (uint8_t i = 0; i < count_; ++i) {
-    // count + 0.5 straight from radians; NaN fails the bounds like an angle out of range.
+    // count + 0.5 straight from radians. The bounds are compared on the float's bits: for
+    // floats >= 0 their order is that of the bits, and negatives, NaN and infinities all fall
+    // outside [lo, hi] too (two integer compares instead of two float ones, ~5 us each).
     const float f = joint_rad[i] * rad_scale_[i] + count_offset_[i];
-    if (!(f >= lo_f_[i] && f <= hi_f_[i]))
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof(bits));
+    if (bits < lo_bits_[i] || bits > hi_bits_[i])
       return joint_rad[i] == joint_rad[i] ? HxError::OutOfRange : HxError::BadArgument;
     const uint16_t n = (uint16_t)f, hi = servo_[i].max_count;
     counts[i] = n > hi ? hi : n;
