@@ -118,7 +118,8 @@ bool local(const FxArm& a, const Target& t, Cand* out) {
   }
   Cand c[2];
   evaluate(a, t, held, (uint8_t)(1u << e), true, c);
-  if (c[e].cost == kNoCost) return false;
+  // Far moves cannot end within the proof's reach: no polish for them (it costs 9,000 cycles).
+  if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam) return false;
   Cand best = c[e];
   Rates rates = {};
   if (polish(a, t, &best, &rates)) {
