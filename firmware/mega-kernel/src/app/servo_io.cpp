@@ -30,9 +30,9 @@ class BoardLink : public herkulex::ByteLink {
 
 class BusSink : public motion::JointSink {
  public:
-  proto::Err move(const float joint_deg[4], float duration_ms) override {
+  proto::Err move(const float joint_rad[4], float duration_ms) override {
     uint32_t t0 = board::micros_now();
-    proto::Err e = hx_to_err(bus().move(joint_deg, duration_ms, t0));
+    proto::Err e = hx_to_err(bus().move_rad(joint_rad, duration_ms, t0));
     Kernel& k = kernel();
     if (k.line_end_us) {
       // From the line's end to the bus driver, and the driver's own move() call.
@@ -121,13 +121,18 @@ void servo_update(uint32_t now_us, const PollNeeds& n) {
   the_bus.update(now_us);
 }
 
-bool servo_fresh_since(uint32_t t_us) {
+bool servo_settled_since(uint32_t t_us) {
   if (!the_bus.ready()) return true;
   for (uint8_t j = 0; j < the_bus.count(); ++j) {
     const herkulex::ServoState& s = the_bus.servo(j);
     // Servos that stopped answering are not polled until cleared: nothing fresh will come.
     if (s.fault == HxError::NoReply || s.fault == HxError::BadChecksum) continue;
     if ((int32_t)(s.asked_us - t_us) < 0) return false;
+    // The jog reached the servo a few ms after the executor started it: still arriving
+    // unless it says it is in position (or holds no torque, or has a fault).
+    const bool motor_on = (s.status_detail & herkulex::kDetMotorOn) != 0;
+    if (motor_on && s.fault == HxError::Ok && !(s.status_detail & herkulex::kDetInposition))
+      return false;
   }
   return true;
 }
