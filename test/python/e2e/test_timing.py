@@ -38,7 +38,7 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
 
 
 def test_g1_segments_come_faster_than_the_servo_period(robot):
-    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.5 ms apart."""
+    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.3 ms apart."""
     robot.ok("M17")
     robot.ok("G0 X180 Y-80")
     robot.wait_idle()
@@ -53,7 +53,7 @@ def test_g1_segments_come_faster_than_the_servo_period(robot):
     median = gaps[len(gaps) // 2]
     print(f"G1: {len(jogs)} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
           f"max {gaps[-1]:.2f} ms")
-    # measured: median 10.95-11.01 ms, max 11.31-11.35 ms (before: median 11.22-11.27 ms, max
-    # 11.5 ms)
+    # measured: median 10.99 ms, max 11.17 ms (before: median 11.22-11.27 ms, max 11.5 ms):
+    # the servos get a new target within each of their 11.2 ms periods
     assert 1e3 / median >= 89.3 + 1.0, median
-    assert gaps[-1] < 11.5, gaps[-1]
+    assert gaps[-1] < 11.3, gaps[-1]

@@ -16,6 +16,8 @@ namespace {
 
 float lerp(float a, float b, float f) { return a + (b - a) * f; }
 
+constexpr uint32_t kPoseEveryUs = 4000;  // a line's pose estimate: 250 Hz is plenty
+
 void lerp_joints(const kin::Joints& a, const kin::Joints& b, float f, kin::Joints* out) {
   for (uint8_t j = 0; j < 4; ++j) out->rad[j] = lerp(a.rad[j], b.rad[j], f);
 }
@@ -84,6 +86,7 @@ void Executor::start(const Block& b, uint32_t at_us) {
     inv_seg_dt_ms_ = seg_dt_ms_ > 0 ? 1.0f / seg_dt_ms_ : 0.0f;
     seg_ = 0;
     ahead_seg_ = 0;
+    pose_us_ = 0;
     seg_prev_ = seg_next_ = from_.q;
     seg_count_ = 0;
     seg_first_us_ = at_us;
@@ -159,15 +162,21 @@ bool Executor::step_line(uint32_t t_us) {
       next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
     }
   }
-  float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) * inv_seg_dt_ms_ : 1.0f;
-  if (f_seg > 1.0f) f_seg = 1.0f;
-  if (f_seg < 0.0f) f_seg = 0.0f;
-  lerp_joints(seg_prev_, seg_next_, f_seg, &now_.q);
   float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
-  now_.z_mm = lerp(from_.z_mm, to_.z_mm, f);
-  now_.grip_pct = lerp(from_.grip_pct, to_.grip_pct, f);
-  return f >= 1.0f && seg_ == segs_;
+  const bool done = f >= 1.0f && seg_ == segs_;
+  // The pose estimate (status, M114, the FT90M pulses) every few ms, not every pass: its
+  // float work (~0.15 ms) lengthened every pass, and so the jitter of each segment's send.
+  if (done || t_us - pose_us_ >= kPoseEveryUs) {
+    pose_us_ = t_us;
+    float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) * inv_seg_dt_ms_ : 1.0f;
+    if (f_seg > 1.0f) f_seg = 1.0f;
+    if (f_seg < 0.0f) f_seg = 0.0f;
+    lerp_joints(seg_prev_, seg_next_, f_seg, &now_.q);
+    now_.z_mm = lerp(from_.z_mm, to_.z_mm, f);
+    now_.grip_pct = lerp(from_.grip_pct, to_.grip_pct, f);
+  }
+  return done;
 }
 
 void Executor::update(uint32_t now_us, Queue* q) {

@@ -73,6 +73,7 @@ class Executor {
   // The next segment, solved right after the previous one was sent: when it falls due only
   // the jog remains to be sent, so its time does not depend on a ~1.6 ms IK in that pass.
   uint16_t ahead_seg_;        // 0: none
+  uint32_t pose_us_;          // when (block time) the pose estimate was last updated
   kin::IkStatus ahead_st_;
   kin::Joints ahead_q_;
   float piece_ms_;
