@@ -263,3 +263,46 @@ TEST(FastSelect, SmallMovesTakeTheLocalPathAndMatchTheExactOptimum) {
   // selector keeps: it takes another configuration of the type instead.
   EXPECT_LE(flips, 1);
 }
+
+namespace {
+int g_polls = 0, g_abort_after = -1;
+bool count_polls() {
+  ++g_polls;
+  return g_abort_after >= 0 && g_polls > g_abort_after;
+}
+}  // namespace
+
+TEST(FastSelect, AStopRequestEndsTheSlowSearchesAndNothingMoves) {
+  const ArmModel& arm = default_arm();
+  const Joints cur = {{0.3f, 0.6f, -0.4f, 0.1f}};
+  const IkRequest far = {-180.0f, -160.0f, false, 0.0f, kAllTypes};  // RL only: infeasible
+  set_ik_abort_poll(count_polls);
+  // Polled often enough: many times over one full global search.
+  g_polls = 0;
+  g_abort_after = -1;
+  const IkResult full = solve_nearest_global(arm, far, cur);
+  EXPECT_EQ(full.status, IkStatus::Ok);
+  const int polls = g_polls;
+  EXPECT_GT(polls, 10);
+  // Asked to stop part way: Aborted, the current pose, for the exact and the fast selector
+  // (whose type check is the slow part: the current type is infeasible there).
+  g_polls = 0;
+  g_abort_after = polls / 3;
+  const IkResult a = solve_nearest_global(arm, far, cur);
+  EXPECT_EQ(a.status, IkStatus::Aborted);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(a.q.rad[j], cur.rad[j]);
+  const TypeMask own = type_bit(classify(cur));
+  IkRequest only_own = far;
+  only_own.allowed = own;
+  set_ik_abort_poll(nullptr);
+  ASSERT_NE(solve_nearest_global(arm, only_own, cur).status, IkStatus::Ok);  // a type change
+  set_ik_abort_poll(count_polls);
+  g_polls = 0;
+  g_abort_after = 0;
+  const IkResult b = solve_nearest_fast(arm, far, cur, own);
+  EXPECT_EQ(b.status, IkStatus::Aborted);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(b.q.rad[j], cur.rad[j]);
+  // No poll: the same request is answered.
+  set_ik_abort_poll(nullptr);
+  EXPECT_EQ(solve_nearest_fast(arm, far, cur, own).status, IkStatus::Ok);
+}

@@ -240,3 +240,41 @@ def test_ten_thousand_lines_of_garbage(robot):
     for e in events:
         if e["kind"] == "pwm" and e["active"] and e["pin"] == "z":
             assert z["pulse_at_min_us"] - 2 <= e["us"] <= z["pulse_at_max_us"] + 2, e
+
+
+def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
+    """A G0 that needs a type change runs the exact type check (tens of ms on the AVR): a `!`
+    right behind it ends that IK early, the G0 gets error:26 and nothing of it moves."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A17.19 B34.38 C-22.92 D5.73")  # type RL; RL cannot reach X-180 Y-160
+    robot.wait_idle()
+    before_q = robot.joints()
+    robot.trace.poll()
+    mark = len(robot.trace.events)
+    robot.usb.write(b"G0 X-180 Y-160\n!")
+    lines = robot.usb.read_until(lambda l: l.startswith("@stop"), 10) or []
+    replies = [l for l in lines if l.startswith("ok") or l.startswith("error")]
+    assert replies and replies[0].startswith("error:26"), lines
+    time.sleep(0.3)
+    robot.trace.poll()
+    ev = robot.trace.events[mark:]
+    frame = 10 / 117647
+    rx = [(e["t_s"] + k * frame, b) for e in ev if e["kind"] == "uart" and e["port"] == "usb"
+          and e["dir"] == "rx" for k, b in enumerate(bytes.fromhex(e["hex"]))]
+    t_bang = next(t for t, b in rx if b == ord("!")) + frame
+    tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
+    out = b""
+    t_stop = None
+    for e in tx:
+        out += bytes.fromhex(e["hex"])
+        if b"@stop" in out:
+            t_stop = e["t_s"]
+            break
+    assert t_stop is not None
+    print(f"@stop {1000 * (t_stop - t_bang):.2f} ms after the '!' reached the MCU")
+    # Measured 2.9 ms, most of it the error line ahead of @stop on the wire. Without the
+    # abort this G0's IK runs on to its end: M2301 X-180 Y-160 from this pose says us:70728.
+    assert t_stop - t_bang < 0.006, t_stop - t_bang
+    assert all(abs(a - b) < 0.5 for a, b in zip(robot.joints(), before_q))
+    robot.ok("M999")

@@ -28,6 +28,13 @@ Kernel the_kernel;
 uint32_t heartbeat_ms;
 bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
+// The IK's abort poll: a `!` on either command port makes a long search give way (the loop
+// then takes the byte and stops as usual).
+bool stop_requested() {
+  return ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
+          board::kRtStop) != 0;
+}
+
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
   o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi").end();
@@ -166,6 +173,7 @@ void begin() {
   k.exec.set_sink(&joint_sink());
   dispatch_begin();
   servo_begin(board::micros_now());
+  kin::set_ik_abort_poll(stop_requested);
   proto::Out o(proto::kToBoth);
   o.pstr(RA_PSTR("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:"));
   o.u32(REDARM_PROTOCOL_VERSION).pstr(RA_PSTR(" reset:")).str(board::reset_cause_name(board::reset_cause()));

@@ -29,6 +29,8 @@ uint16_t serial_tx_free(Port port);
 uint16_t serial_rx_used(Port port);
 // Real-time flags accumulated since the last call (cleared by the call).
 uint8_t serial_take_realtime(Port port);
+// The same flags without clearing them (for long computations that should give way).
+uint8_t serial_peek_realtime(Port port);
 // True once after the receive ring overflowed (bytes were dropped).
 bool serial_take_overflow(Port port);
 // Counters for diagnostics (M122).

@@ -88,11 +88,11 @@ int psi_boundaries(const ArmModel& arm, float tx, float ty, float* psi, int capa
   for (int i = 0; i < 4; ++i) add_radius(&c, a, b, alpha, l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * r2_of_c2[i]);
   // theta1 at a limit (or at the wrap, pi) fixes joint 2.
   const float t1_at[3] = {arm.min_rad[0], arm.max_rad[0], kPi};
-  for (int i = 0; i < 3; ++i) add_joint2(&c, arm, tx, ty, l1 * cos(t1_at[i]), l1 * sin(t1_at[i]));
+  for (int i = 0; i < 3 && !aborted(); ++i) add_joint2(&c, arm, tx, ty, l1 * cos(t1_at[i]), l1 * sin(t1_at[i]));
   // theta3 at a limit, at 0 (type change) or at the wrap fixes |joint2 - T|; joint 2 is on
   // the circle l1 about the base. Both mirror images of P2 go in: extra cuts only split pieces.
   const float t3_at[4] = {arm.min_rad[2], arm.max_rad[2], 0.0f, kPi};
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 4 && !aborted(); ++i) {  // the caller sees an abort and gives up
     const float c3 = cos(t3_at[i]), s3 = sin(t3_at[i]);
     const float d2 = l2 * l2 + l3 * l3 + 2.0f * l2 * l3 * c3;
     if (!(d2 > 0.0f)) continue;

@@ -52,6 +52,10 @@ struct Search {
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
     Cand out[2];
     ++evals;
+    if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
+      last[0] = last[1] = kNoCost;
+      return;
+    }
     evaluate(*a, t, psi, elbows, false, out);
     for (uint8_t e = 0; e < 2; ++e) {
       last[e] = by_violation ? out[e].violation : out[e].cost;
@@ -292,6 +296,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
              (uint8_t)(1u << s.miss_elbow), kSliverSteps);
     s.by_violation = false;
   }
+  if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {
     // A type change on a sampled search's word alone could be one the exact selector would
     // not make (a feasible sliver between samples): ask it, for the preferred types only.
@@ -299,6 +304,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     IkRequest r = req;
     r.allowed = s.prefer;
     *out = solve_nearest(arm, r, current);
+    if (out->status == IkStatus::Aborted) return true;  // a stop request: nothing more
     if (out->status == IkStatus::Ok) {
       ++fast_ik_stats().exact_type_checks;
       return true;
@@ -308,6 +314,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     search(s, elbows_of(req.allowed), kGridPoints);
   }
   fast_ik_stats().last_evals = s.evals;
+  if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
   // A second step from where the first landed, with the model measured there (reusing the
   // first one's rates saves two solves but measurably worsens the result near limits).
@@ -348,16 +355,25 @@ IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joi
                             TypeMask prefer) {
   IkResult out;
   ++fast_ik_stats().calls;
+  detail::abort_reset();
   if (fast::solve(arm, req, current, prefer, &out)) return out;
   // Nothing found by the bounded search, bad input, or an arm it cannot hold: the float
   // selector (which says why), the preferred types first.
   ++fast_ik_stats().fallbacks;
+  if (detail::aborted()) {  // nothing moves: q is the current pose, theta4 clamped
+    out.q = current;
+    const float t4 = current.rad[3];
+    out.q.rad[3] = t4 < arm.min_rad[3] ? arm.min_rad[3] : t4 > arm.max_rad[3] ? arm.max_rad[3] : t4;
+    out.type = classify(current);
+    out.status = IkStatus::Aborted;
+    return out;
+  }
   const TypeMask first = prefer & req.allowed;
   if (first && first != req.allowed) {
     IkRequest r = req;
     r.allowed = first;
     out = solve_nearest(arm, r, current);
-    if (out.status == IkStatus::Ok) return out;
+    if (out.status == IkStatus::Ok || out.status == IkStatus::Aborted) return out;
   }
   return solve_nearest(arm, req, current);
 }

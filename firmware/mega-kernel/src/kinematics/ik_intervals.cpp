@@ -67,6 +67,7 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
 
   float psi[kMaxBoundaries];
   int n = psi_boundaries(arm, x_mm, y_mm, psi, kMaxBoundaries);
+  if (aborted()) return IkStatus::Aborted;
   sort_floats(psi, n);
   int m = 1;  // repeated boundaries (closer than 1e-6) make no piece of their own
   for (int i = 1; i < n; ++i) {
@@ -80,6 +81,10 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
   const Arc arc3 = make_arc(arm.min_rad[2], arm.max_rad[2]);
   int8_t piece[kMaxBoundaries][2];
   for (int i = 0; i + 1 < n; ++i) {
+    if (aborted()) {
+      clear(out);
+      return IkStatus::Aborted;
+    }
     piece[i][0] = piece[i][1] = -1;
     const float mid = 0.5f * (psi[i] + psi[i + 1]);
     const float c = cos(mid), s = sin(mid);
@@ -123,6 +128,7 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
 }  // namespace detail
 
 IkStatus feasible_psi(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out) {
+  detail::abort_reset();
   if (out == nullptr) return IkStatus::InvalidInput;
   clear(out);
   if (!detail::finite_f(x_mm) || !detail::finite_f(y_mm) || !detail::arm_valid(arm))

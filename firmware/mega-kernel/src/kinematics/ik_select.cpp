@@ -93,7 +93,10 @@ void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best
   float f[kGrid];
   bool taken[kGrid];
   for (int i = 0; i < n; ++i) taken[i] = false;
-  for (int i = 0; i < n; ++i) f[i] = eval_psi(ctx, lo + step * (float)i, e, types, best);
+  for (int i = 0; i < n; ++i) {
+    if (aborted()) return;  // the caller sees it and says Aborted
+    f[i] = eval_psi(ctx, lo + step * (float)i, e, types, best);
+  }
   // The current psi, when inside, is where a small move usually lands: refine about it too.
   for (int k = -1; k <= 1; ++k) {
     const float p = ctx.psi_cur_rad + (float)k * kTwoPi;
@@ -168,12 +171,15 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
   }
   for (int i = 0; i < np; ++i) {
     const Piece& pc = pieces[i];
+    if (aborted()) break;
     if (pc.bound >= best.cost) break;  // sorted: no later piece can do better either
     const Elbow e = (pc.type & 2) ? Elbow::L : Elbow::R;
     if (pc.hi > pc.lo) search_piece(ctx, pc.lo, pc.hi, (SolutionType)pc.type, &best);
     else eval_psi(ctx, pc.lo, e, type_bit((SolutionType)pc.type), &best);  // isolated point
   }
-  if (best.cost < 1e30f) {
+  if (aborted()) {
+    out->status = IkStatus::Aborted;
+  } else if (best.cost < 1e30f) {
     out->status = IkStatus::Ok;
     out->q = best.q;
     out->type = classify(best.q);
@@ -215,6 +221,7 @@ bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, S
 }  // namespace detail
 
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current) {
+  detail::abort_reset();
   IkResult out;
   detail::SelectCtx ctx;
   if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
@@ -226,6 +233,7 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 }
 
 IkResult solve_nearest_global(const ArmModel& arm, const IkRequest& req, const Joints& current) {
+  detail::abort_reset();
   IkResult out;
   detail::SelectCtx ctx;
   if (!detail::prepare(arm, req, current, &ctx, &out)) return out;

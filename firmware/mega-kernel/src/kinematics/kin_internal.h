@@ -12,6 +12,11 @@ namespace detail {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kTwoPi = 6.28318530717959f;
 
+// The abort poll (ik_abort.cpp): true once it has asked to stop, until abort_reset(), which
+// every public selector calls first.
+bool aborted();
+void abort_reset();
+
 // False for NaN and +-inf; two compares, the cheapest test on the AVR's soft float.
 inline bool finite_f(float v) { return v > -3.0e38f && v < 3.0e38f; }
 

@@ -53,6 +53,7 @@ const char* ik_status_text(IkStatus s) {
     case IkStatus::OutOfLimits: return "target reachable only outside the joint limits";
     case IkStatus::NoSolutionOfType: return "no solution of the requested type";
     case IkStatus::OrientationOutOfLimits: return "orientation not reachable within the limits";
+    case IkStatus::Aborted: return "aborted by a stop request";
   }
   return "unknown";
 }

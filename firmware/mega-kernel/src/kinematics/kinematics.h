@@ -60,8 +60,16 @@ enum class IkStatus : uint8_t {
   OutOfLimits,             // reachable geometrically, but not within the joint limits
   NoSolutionOfType,        // solutions exist, none of the allowed types
   OrientationOutOfLimits,  // position reachable, the required phi is not (theta4 limit)
+  Aborted,                 // the abort poll (set_ik_abort_poll) asked to stop: nothing chosen
 };
 const char* ik_status_text(IkStatus s);
+
+// A poll the slow searches call now and then (every few thousand cycles on the AVR): when
+// it returns true they give up with IkStatus::Aborted and the current pose unchanged. The
+// kernel passes "a real-time stop byte has arrived", so `!` is not held up by an IK that
+// takes tens of milliseconds. nullptr (the default): never.
+typedef bool (*IkAbortPoll)();
+void set_ik_abort_poll(IkAbortPoll poll);
 
 struct Solution {
   Joints q;  // theta4 = 0 unless an orientation was asked for

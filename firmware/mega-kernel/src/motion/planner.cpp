@@ -87,6 +87,7 @@ Err ik_error(kin::IkStatus s) {
     case kin::IkStatus::Unreachable: return Err::unreachable;
     case kin::IkStatus::OutOfLimits: return Err::joint_limits;
     case kin::IkStatus::NoSolutionOfType: return Err::wrong_type;
+    case kin::IkStatus::Aborted: return Err::aborted;
     default: return Err::orientation;
   }
 }

@@ -169,7 +169,8 @@
   X(23, not_implemented, "not implemented yet", "in the table, not in this build")          \
   X(24, busy, "busy", "another waiting command of this port is running")                    \
   X(25, overflow, "input overflow", "bytes were lost (receive buffer full) in this line")   \
-  X(26, aborted, "aborted by stop", "a waiting command ended by ! or M112")
+  X(26, aborted, "aborted by stop",                                                          \
+    "a waiting command ended by ! or M112, or a move whose IK was still running ended by !")
 
 // Real-time bytes, acted on in the receive interrupt before line assembly.
 #define REDARM_REALTIME(X)                                                               \

@@ -155,6 +155,8 @@ void serial_set_strict_realtime(Port port, bool strict) {
   if (!strict) state[port].at_boundary = true;
 }
 
+uint8_t serial_peek_realtime(Port port) { return state[port].realtime; }  // one byte: atomic
+
 uint8_t serial_take_realtime(Port port) {
   uint8_t sreg = SREG;
   cli();

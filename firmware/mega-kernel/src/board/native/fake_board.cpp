@@ -145,6 +145,7 @@ uint16_t serial_tx_free(Port) { return 255; }
 uint16_t serial_rx_used(Port port) {
   return (uint16_t)((ports[port].head + kRing - ports[port].tail) % kRing);
 }
+uint8_t serial_peek_realtime(Port port) { return ports[port].realtime; }
 uint8_t serial_take_realtime(Port port) {
   uint8_t r = ports[port].realtime;
   ports[port].realtime = 0;
