@@ -14,7 +14,7 @@ BENCH_STEPS += bench-kin-native
 # The AVR bench: kinematics + test/bench/avr_kin_bench.cpp, no Arduino core, on simavr.
 # simavr shows UART0 lines on stderr in colour, '\n' as '.': stripped here.
 KIN_AVR_BENCH := $(BUILD)/bench/avr_kin_bench.elf
-$(KIN_AVR_BENCH): test/bench/avr_kin_bench.cpp $(KIN_SRCS) $(wildcard firmware/mega-kernel/src/kinematics/*.h)
+$(KIN_AVR_BENCH): test/bench/avr_kin_bench.cpp test/bench/avr_uart.h $(KIN_SRCS) $(wildcard firmware/mega-kernel/src/kinematics/*.h)
 	@mkdir -p $(dir $@)
 	$(AVR_CXX) $(AVR_MCU_FLAGS) -Os -flto -std=gnu++14 -fno-exceptions -fno-threadsafe-statics \
 	  -Wall -Wextra -Werror -Wno-unused-parameter -Ifirmware/mega-kernel/src \
@@ -30,7 +30,7 @@ BENCH_STEPS += bench-kin-avr
 # the AVR is invisible to the native tests): the same cases built both ways, hashes compared.
 FX_CASES_NATIVE := $(BUILD)/kin_avr/fx_cases_native
 FX_CASES_AVR := $(BUILD)/kin_avr/fx_cases_avr.elf
-FX_CASES_DEPS := $(wildcard test/kin_avr/*.h) $(KIN_SRCS) $(wildcard firmware/mega-kernel/src/kinematics/*.h)
+FX_CASES_DEPS := $(wildcard test/kin_avr/*.h) test/bench/avr_uart.h $(KIN_SRCS) $(wildcard firmware/mega-kernel/src/kinematics/*.h)
 $(FX_CASES_NATIVE): test/kin_avr/fx_cases_native.cpp $(FX_CASES_DEPS)
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(NATIVE_CXXFLAGS) test/kin_avr/fx_cases_native.cpp $(KIN_SRCS) -o $@

@@ -1,11 +1,8 @@
 // Cycle counts of the kinematics on the ATmega2560, timed by Timer1 at clk/1 and printed on
 // UART0: run on simavr by `make bench-kin-avr` (the kernel-wide benchmark is the sim area's).
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
 #include <math.h>
-#include <stdlib.h>
 
+#include "avr_uart.h"
 #include "kinematics/ik_fast.h"
 #include "kinematics/kinematics.h"
 
@@ -16,28 +13,8 @@ namespace {
 volatile uint16_t g_overflows;
 volatile float g_sink;
 
-void uart_init() {
-  UBRR0 = 16;  // 115200 at 16 MHz with U2X
-  UCSR0A = 1 << U2X0;
-  UCSR0B = 1 << TXEN0;
-  UCSR0C = 3 << UCSZ00;
-}
-
-void put(char c) {
-  while (!(UCSR0A & (1 << UDRE0))) {
-  }
-  UDR0 = c;
-}
-
-void print(const char* s) {
-  while (*s) put(*s++);
-}
-
-void print_num(int32_t v) {
-  char buf[12];
-  ltoa(v, buf, 10);
-  print(buf);
-}
+using avr_uart::print;
+using avr_uart::print_num;
 
 uint32_t cycles() {
   const uint8_t sreg = SREG;
@@ -158,7 +135,7 @@ void lines(const char* name, const ArmModel& arm, Solver solve) {
 ISR(TIMER1_OVF_vect) { g_overflows = g_overflows + 1; }
 
 int main() {
-  uart_init();
+  avr_uart::init();
   TCCR1A = 0;
   TCCR1B = 1 << CS10;  // clk/1
   TIMSK1 = 1 << TOIE1;
@@ -309,9 +286,6 @@ int main() {
   }
   report("solve_sampled K=360", s);
   print("done\n");
-  while (!(UCSR0A & (1 << TXC0))) {
-  }
-  cli();
-  sleep_cpu();  // simavr ends the run: sleeping with interrupts off
+  avr_uart::finish();
   return 0;
 }

@@ -196,13 +196,7 @@ void search(Search& s, uint8_t elbows, uint8_t grid_points) {
   Target& t = s.t;
   // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one
   // joint stays put: theta4 (psi = phi - theta4) and theta2 (|P2| as now).
-  Bam held = t.psi_cur;
-  if (t.has_phi && !(a.free_mask & 8)) {
-    const int16_t t4 = (int16_t)(Bam)(t.phi - held);
-    if (t4 > a.hi[3]) held = (Bam)(t.phi - (Bam)a.hi[3]);
-    if (t4 < a.lo[3]) held = (Bam)(t.phi - (Bam)a.lo[3]);
-  }
-  s.eval(held, elbows);
+  s.eval(held_psi(a, t), elbows);
   if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
   const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
   Bam bp[2];
@@ -278,8 +272,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   s.t.allowed = s.prefer;
   Cand c;
   // A small move keeps the current type when it is preferred: the local path first.
-  const uint8_t cur_type = (uint8_t)(((int16_t)s.t.cur[1] < 0 ? 2 : 0) | ((int16_t)s.t.cur[2] < 0 ? 1 : 0));
-  if (((s.prefer >> cur_type) & 1) && local(a, s.t, &c)) {
+  if (((s.prefer >> type_of(s.t.cur[1], s.t.cur[2])) & 1) && local(a, s.t, &c)) {
     fast_ik_stats().last_evals = 0;
     return emit(arm, req, current, s.t, c, out);
   }
@@ -303,26 +296,17 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     // Slow (tens of ms on the AVR), and only where the arm is about to change type.
     IkRequest r = req;
     r.allowed = s.prefer;
-    *out = solve_nearest(arm, r, current);
-    if (out->status == IkStatus::Aborted) return true;  // a stop request: nothing more
-    if (out->status == IkStatus::Ok) {
-      ++fast_ik_stats().exact_type_checks;
-      return true;
-    }
     ++fast_ik_stats().exact_type_checks;
+    *out = solve_nearest(arm, r, current);
+    // Ok: the type is kept after all; Aborted: a stop request, nothing more.
+    if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return true;
     s.t.allowed = req.allowed;
     search(s, elbows_of(req.allowed), kGridPoints);
   }
   fast_ik_stats().last_evals = s.evals;
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
-  // A second step from where the first landed, with the model measured there (reusing the
-  // first one's rates saves two solves but measurably worsens the result near limits).
-  Rates rates = {};
-  if (polish(a, s.t, &c, &rates)) {
-    rates.valid = false;
-    polish(a, s.t, &c, &rates);
-  }
+  polish_twice(a, s.t, &c);
   return emit(arm, req, current, s.t, c, out);
 }
 
@@ -361,10 +345,8 @@ IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joi
   // selector (which says why), the preferred types first.
   ++fast_ik_stats().fallbacks;
   if (detail::aborted()) {  // nothing moves: q is the current pose, theta4 clamped
-    out.q = current;
-    const float t4 = current.rad[3];
-    out.q.rad[3] = t4 < arm.min_rad[3] ? arm.min_rad[3] : t4 > arm.max_rad[3] ? arm.max_rad[3] : t4;
-    out.type = classify(current);
+    detail::SelectCtx ctx;
+    detail::prepare(arm, req, current, &ctx, &out);
     out.status = IkStatus::Aborted;
     return out;
   }

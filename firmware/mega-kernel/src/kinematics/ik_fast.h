@@ -59,6 +59,20 @@ struct Cand {
   uint8_t type;
 };
 
+// |a - b| of two binary angles, the short way round.
+inline uint16_t bam_distance(Bam a, Bam b) {
+  const int16_t d = (int16_t)(Bam)(a - b);
+  return d < 0 ? (uint16_t)(0 - (uint16_t)d) : (uint16_t)d;
+}
+
+// The solution type (SolutionType's value) by the signs of theta2 and theta3.
+inline uint8_t type_of(Bam theta2, Bam theta3) {
+  return (uint8_t)(((int16_t)theta2 < 0 ? 2 : 0) | ((int16_t)theta3 < 0 ? 1 : 0));
+}
+
+// The current psi, brought into the theta4 window when phi is asked for.
+Bam held_psi(const FxArm& a, const Target& t);
+
 // Both elbows at psi (elbow_mask bit 0: R, bit 1: L); fills out[0..1] (cost kNoCost where
 // unreachable, out of limits or of a type not allowed). exact: the precise two-link solve
 // instead of the table. Returns how many of the two are feasible.
@@ -66,13 +80,12 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
                  Cand out[2]);
 
 // Moves a precisely solved candidate along the self-motion to the least of a linear model of
-// the joints (ik_fast_polish.cpp); true when that is feasible and cheaper (then *best is it).
-// The model's rates come from two solves either side (when rates->valid is false; then kept).
-struct Rates {
-  bool valid;
-  int16_t per_probe[4];  // d theta_i per 2 * 64 binary angle units of psi
-};
-bool polish(const FxArm& a, const Target& t, Cand* best, Rates* rates);
+// the joints, measured by two solves either side (ik_fast_polish.cpp); true when that is
+// feasible and cheaper (then *best is it).
+bool polish(const FxArm& a, const Target& t, Cand* best);
+// polish, and when it moved, once more from where it landed with the model measured there
+// (reusing the first model saves two solves but measurably worsens the result near limits).
+void polish_twice(const FxArm& a, const Target& t, Cand* best);
 // The local path: the current elbow at the held psi, polished; true only with a proof that
 // nothing else is nearer (small moves), else the search runs.
 bool local(const FxArm& a, const Target& t, Cand* out);

@@ -105,11 +105,6 @@ inline uint16_t outside(int16_t v, int16_t lo, int16_t hi) {
   return 0;
 }
 
-inline uint16_t abs_diff(Bam a, Bam b) {
-  const int16_t d = (int16_t)(Bam)(a - b);
-  return d < 0 ? (uint16_t)(0 - (uint16_t)d) : (uint16_t)d;
-}
-
 }  // namespace
 
 const FxArm& prepared_arm(const ArmModel& arm) {
@@ -122,6 +117,16 @@ const FxArm& prepared_arm(const ArmModel& arm) {
     have = true;
   }
   return fx_arm;
+}
+
+Bam held_psi(const FxArm& a, const Target& t) {
+  Bam held = t.psi_cur;
+  if (t.has_phi) {  // theta4 = phi - psi within its limits (a free theta4 passes both tests)
+    const int16_t t4 = (int16_t)(Bam)(t.phi - held);
+    if (t4 > a.hi[3]) held = (Bam)(t.phi - (Bam)a.hi[3]);
+    if (t4 < a.lo[3]) held = (Bam)(t.phi - (Bam)a.lo[3]);
+  }
+  return held;
 }
 
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
@@ -151,7 +156,7 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
   const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
   uint16_t viol3 = 0;  // theta4 depends on psi only: the same for both elbows
   if (t.has_phi) viol3 = outside((int16_t)q3, lo[3], hi[3]);
-  const uint16_t cost3 = abs_diff(q3, t.cur[3]);
+  const uint16_t cost3 = bam_distance(q3, t.cur[3]);
   uint8_t found = 0;
   for (uint8_t e = 0; e < 2; ++e) {
     if (!((m >> e) & 1)) continue;
@@ -161,13 +166,14 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
     const Bam q2 = (Bam)(psi - q0 - q1);
     uint32_t viol = (uint32_t)viol3 + outside((int16_t)q0, lo[0], hi[0]) +
                     outside((int16_t)q1, lo[1], hi[1]) + outside((int16_t)q2, lo[2], hi[2]);
+    // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
     const uint8_t type = (uint8_t)((e ? 2 : 0) | ((int16_t)q2 < 0 ? 1 : 0));
     if (!((t.allowed >> type) & 1)) {
       // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
       viol += (int16_t)q2 < 0 ? (uint16_t)(0 - (uint16_t)q2) : (uint16_t)(q2 + 1);
     }
-    const uint32_t cost = (uint32_t)abs_diff(q0, t.cur[0]) + abs_diff(q1, t.cur[1]) +
-                          abs_diff(q2, t.cur[2]) + cost3;
+    const uint32_t cost = (uint32_t)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
+                          bam_distance(q2, t.cur[2]) + cost3;
     c.q[0] = q0;
     c.q[1] = q1;
     c.q[2] = q2;

@@ -29,26 +29,22 @@ int16_t reach_at(int16_t value, int16_t rate, int16_t target, bool forward) {
 
 }  // namespace
 
-bool polish(const FxArm& a, const Target& t, Cand* best, Rates* rates) {
+bool polish(const FxArm& a, const Target& t, Cand* best) {
   const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
-  if (!rates->valid) {
-    Cand up[2], dn[2];
-    evaluate(a, t, (Bam)(best->psi + kProbeBam), m, true, up);
-    evaluate(a, t, (Bam)(best->psi - kProbeBam), m, true, dn);
-    // Unreachable on one side (the edge of reach): a one-sided difference; on both, none.
-    const bool has_up = up[e].violation != kNoCost, has_dn = dn[e].violation != kNoCost;
-    if (!has_up && !has_dn) return false;
-    const Bam* hi_q = has_up ? up[e].q : best->q;
-    const Bam* lo_q = has_dn ? dn[e].q : best->q;
-    const uint8_t scale = (has_up && has_dn) ? 1 : 2;
-    for (uint8_t i = 0; i < 4; ++i) rates->per_probe[i] = (int16_t)(scale * (int16_t)(Bam)(hi_q[i] - lo_q[i]));
-    rates->valid = true;
-  }
+  Cand up[2], dn[2];
+  evaluate(a, t, (Bam)(best->psi + kProbeBam), m, true, up);
+  evaluate(a, t, (Bam)(best->psi - kProbeBam), m, true, dn);
+  // Unreachable on one side (the edge of reach): a one-sided difference; on both, no model.
+  const bool has_up = up[e].violation != kNoCost, has_dn = dn[e].violation != kNoCost;
+  if (!has_up && !has_dn) return false;
+  const Bam* hi_q = has_up ? up[e].q : best->q;
+  const Bam* lo_q = has_dn ? dn[e].q : best->q;
+  const uint8_t scale = (has_up && has_dn) ? 1 : 2;
   const uint8_t joints = t.has_phi ? 4 : 3;
   int16_t rate[4], q[4], d[4];
   int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
   for (uint8_t i = 0; i < 4; ++i) {
-    rate[i] = rates->per_probe[i];
+    rate[i] = (int16_t)(scale * (int16_t)(Bam)(hi_q[i] - lo_q[i]));
     q[i] = (int16_t)best->q[i];
     d[i] = (int16_t)(Bam)(best->q[i] - t.cur[i]);
     if (i < joints) slope += d[i] > 0 ? rate[i] : d[i] < 0 ? -rate[i] : (rate[i] < 0 ? -rate[i] : rate[i]);
@@ -107,32 +103,25 @@ bool polish(const FxArm& a, const Target& t, Cand* best, Rates* rates) {
   return false;
 }
 
+void polish_twice(const FxArm& a, const Target& t, Cand* best) {
+  if (polish(a, t, best)) polish(a, t, best);
+}
+
 bool local(const FxArm& a, const Target& t, Cand* out) {
-  // The current elbow at the held psi (into the theta4 window when phi is asked for).
+  // The current elbow at the held psi.
   const uint8_t e = (int16_t)t.cur[1] < 0 ? 1 : 0;
-  Bam held = t.psi_cur;
-  if (t.has_phi) {
-    const int16_t t4 = (int16_t)(Bam)(t.phi - held);
-    if (t4 > a.hi[3]) held = (Bam)(t.phi - (Bam)a.hi[3]);
-    if (t4 < a.lo[3]) held = (Bam)(t.phi - (Bam)a.lo[3]);
-  }
+  const Bam held = held_psi(a, t);
   Cand c[2];
   evaluate(a, t, held, (uint8_t)(1u << e), true, c);
   // Far moves cannot end within the proof's reach: no polish for them (it costs 9,000 cycles).
   if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam) return false;
   Cand best = c[e];
-  Rates rates = {};
-  if (polish(a, t, &best, &rates)) {
-    rates.valid = false;
-    polish(a, t, &best, &rates);
-  }
+  polish_twice(a, t, &best);
   // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
   // least |theta2| (and the model is poor near theta2 = 0 anyway).
-  const uint16_t t2 = (uint16_t)((int16_t)t.cur[1] < 0 ? -(int16_t)t.cur[1] : (int16_t)t.cur[1]);
-  const uint16_t off = (uint16_t)((int16_t)(Bam)(held - t.psi_cur) < 0 ? -(int16_t)(Bam)(held - t.psi_cur)
-                                                                     : (int16_t)(Bam)(held - t.psi_cur));
+  const uint16_t t2 = bam_distance(t.cur[1], 0), off = bam_distance(held, t.psi_cur);
   if (best.cost + off > kLocalTrustBam || best.cost >= t2 || t2 < kLocalMinTheta2Bam) return false;
   *out = best;
   return true;
