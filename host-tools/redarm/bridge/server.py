@@ -14,6 +14,10 @@ from .hub import Hub, Policy
 from .serial_link import MegaLink
 from .static import StaticFiles
 
+# How often a client's handler looks at whether the hub has evicted it (an idle socket gives
+# no message to wake it): the eviction's close leaves at most this late.
+CLOSE_CHECK_S = 0.1
+
 log = logging.getLogger("redarm.bridge")
 
 
@@ -87,9 +91,11 @@ class Bridge:
             await asyncio.sleep(step)
 
     def _evicted(self, client):
-        ws = self.sockets.get(client.id)
-        if ws is not None:
-            self._start_close(ws, *client.closing)
+        # Nothing to do here: the client's handler sees client.closing within CLOSE_CHECK_S and
+        # closes from its own task. A close from another task while the handler waits in
+        # receive() makes aiohttp drop the connection at once, and with a flooding client's
+        # frames unread the kernel then resets it: the client never sees the close frame.
+        pass
 
     def _start_close(self, ws, code: int, bye: str, text: str):
         # One close per socket, with the first reason decided; later callers wait for it, so
@@ -123,7 +129,14 @@ class Bridge:
         self.sockets[client.id] = ws
         writer = asyncio.create_task(self._write(client, ws))
         try:
-            async for msg in ws:
+            while not client.closing:
+                try:
+                    msg = await ws.receive(timeout=CLOSE_CHECK_S)
+                except asyncio.TimeoutError:
+                    continue  # an idle client: look at client.closing again
+                if msg.type in (aiohttp.WSMsgType.CLOSE, aiohttp.WSMsgType.CLOSING,
+                                aiohttp.WSMsgType.CLOSED):
+                    break
                 if client.closing:
                     break
                 if msg.type == aiohttp.WSMsgType.TEXT:
