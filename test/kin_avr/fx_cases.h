@@ -38,6 +38,10 @@ inline Hashes run() {
     r.atan_sqrt = mix(r.atan_sqrt, fx::sqrt_u32((uint32_t)x ^ (uint32_t)y));
     r.atan_sqrt = mix(r.atan_sqrt, (uint16_t)fx::ratio_q15((int32_t)(next() % (uint32_t)d) - d / 2, d));
     r.atan_sqrt = mix(r.atan_sqrt, fx::acos_coarse((int16_t)(y >> 16)));
+    r.atan_sqrt = mix(r.atan_sqrt, (uint16_t)fx::quotient_sat(y >> (i % 17), fx::divisor_of(x), (uint8_t)(i % 9)));
+    int32_t fixed = 0;  // from the float of an integer: exact on both
+    const bool ok = fx::fixed_of_float((float)(y >> (i % 20)) / 1024.0f, (uint8_t)(i % 8), 1L << 20, &fixed);
+    r.atan_sqrt = mix(mix(r.atan_sqrt, ok), (uint32_t)fixed);
   }
   for (int i = 0; i < 400; ++i) {
     const int32_t r2 = (int32_t)(10240000u + next() % 245760000u);

@@ -54,6 +54,67 @@ TEST(FastMath, Atan2AcrossOctantsAndMagnitudes) {
   EXPECT_EQ(fx::atan2_bam(-5, 0), (fx::Bam)(0u - fx::kBamQuarter));
 }
 
+TEST(FastMath, QuotientWithinRelativeErrorAndSaturated) {
+  uint64_t lcg = 3;
+  auto next = [&lcg]() {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return (int32_t)(lcg >> 32);
+  };
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int32_t num = next() >> (i % 31), den = next() >> ((i / 31) % 31);
+    const uint8_t k = (uint8_t)(i % 12);
+    const double want = ldexp((double)num, k) / (double)den;
+    const int16_t got = fx::quotient_sat(num, fx::divisor_of(den), k);
+    if (den == 0 || fabs(want) >= 32767.0) {
+      EXPECT_EQ(got, num == 0 ? 0 : (want > 0 || (den == 0 && (num > 0) != (den < 0))) ? 32767 : -32767)
+          << num << " " << den;
+      continue;
+    }
+    // Rounded to an integer: half a unit, plus the reciprocal table's relative error.
+    worst = std::max(worst, (fabs(got - want) - 0.5) / std::max(1.0, fabs(want)));
+  }
+  EXPECT_LT(worst, 1.5e-4);
+}
+
+TEST(FastMath, FixedOfFloatTruncatesLikeTheCast) {
+  uint64_t lcg = 5;
+  int tested = 0;
+  for (int i = 0; i < 100000; ++i) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    const float v = ldexpf((float)(int32_t)(lcg >> 32) / 2147483648.0f, (int)(i % 40) - 20);
+    const uint8_t f = (uint8_t)(i % 10);
+    const int32_t limit = 1 << (i % 28 + 1);
+    int32_t got = 12345;
+    const bool ok = fx::fixed_of_float(v, f, limit, &got);
+    const double scaled = ldexp((double)v, f);
+    EXPECT_EQ(ok, fabs(scaled) < limit) << v;
+    if (ok) {
+      EXPECT_EQ(got, (int32_t)scaled) << v;
+      ++tested;
+    }
+  }
+  EXPECT_GT(tested, 10000);
+  int32_t out = 0;
+  EXPECT_FALSE(fx::fixed_of_float(std::numeric_limits<float>::quiet_NaN(), 0, 1000, &out));
+  EXPECT_FALSE(fx::fixed_of_float(std::numeric_limits<float>::infinity(), 0, 1000, &out));
+  EXPECT_FALSE(fx::fixed_of_float(-std::numeric_limits<float>::infinity(), 0, 1000, &out));
+  EXPECT_TRUE(fx::fixed_of_float(-0.0f, 6, 1000, &out));
+  EXPECT_EQ(out, 0);
+}
+
+TEST(FastMath, BinaryAngleOfRadRoundsToNearest) {
+  for (int i = -200000; i <= 200000; i += 7) {
+    const float rad = (float)i * 1e-4f;
+    const double exact = (double)rad * fx::kBamPerRad;
+    const fx::Bam got = fx::bam_of_rad(rad);
+    const int32_t want = (int32_t)lround(exact);
+    // The float product rounds first: within one unit of the exact value, else equal.
+    const int16_t diff = (int16_t)(fx::Bam)(got - (fx::Bam)want);
+    EXPECT_LE(abs(diff), fabs(fabs(exact - trunc(exact)) - 0.5) < 1e-2 ? 1 : 0) << rad << " " << exact << " " << got << " " << want;
+  }
+}
+
 TEST(FastMath, SquareRootRelativeError) {
   Rng rng(12);
   double worst = 0;

@@ -4,6 +4,8 @@
 #pragma GCC optimize("O2")
 #include "kinematics/fx_math.h"
 
+#include <string.h>
+
 #include "kinematics/fx_tables.h"
 
 namespace redarm {
@@ -35,6 +37,36 @@ inline int16_t quarter_sin(uint16_t x) {
   return (int16_t)(a + (uint16_t)((uint16_t)((uint8_t)(b - a) * frac) >> 6));
 }
 
+// 2^31 / d for d in [2^15, 2^16), from the table: its steps are at most 256, the fraction
+// has 7 bits.
+inline uint16_t recip31(uint16_t d) {
+  const uint8_t i = (uint8_t)(d >> 7), frac7 = (uint8_t)(d & 0x7F);
+  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
+  return (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));
+}
+
+// x (not 0) as m * 2^e with m in [2^15, 2^16); e is added to *e.
+inline uint16_t normalize16(uint32_t x, int8_t* e) {
+  while (x >= 0x1000000u) {
+    x >>= 8;
+    *e += 8;
+  }
+  while (x >= 0x10000u) {
+    x >>= 1;
+    ++*e;
+  }
+  uint16_t m = (uint16_t)x;
+  if (m < 0x80u) {
+    m = (uint16_t)(m << 8);
+    *e -= 8;
+  }
+  while (m < 0x8000u) {
+    m = (uint16_t)(m << 1);
+    --*e;
+  }
+  return m;
+}
+
 // cos and sin of a from those of its angle within the quadrant.
 inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
   SinCos r;
@@ -58,7 +90,42 @@ inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg
 
 }  // namespace
 
-Bam bam_of_rad(float rad) { return (Bam)(int32_t)(rad * kBamPerRad + (rad >= 0 ? 0.5f : -0.5f)); }
+bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof(bits));
+  const int16_t e = (int16_t)((uint8_t)(bits >> 23)) - 127 + frac_bits;  // |v| 2^f = 1.m 2^e
+  uint32_t mag = 0;
+  if (e > 30) return false;  // too large, or inf or NaN (all-ones exponent)
+  if (e >= 0) {
+    mag = (bits & 0x7FFFFFu) | 0x800000u;
+    if (e >= 23) {
+      mag <<= (uint8_t)(e - 23);
+    } else {
+      uint8_t right = (uint8_t)(23 - e);
+      if (right >= 16) {
+        mag >>= 16;
+        right = (uint8_t)(right - 16);
+      }
+      if (right >= 8) {
+        mag >>= 8;
+        right = (uint8_t)(right - 8);
+      }
+      mag >>= right;
+    }
+  }
+  if (mag >= (uint32_t)limit) return false;
+  *out = (bits >> 31) ? -(int32_t)mag : (int32_t)mag;
+  return true;
+}
+
+Bam bam_of_rad(float rad) {
+  // Twice the angle truncated, then halved with rounding (half away from 0): one soft-float
+  // multiply, no add or conversion.
+  int32_t twice;
+  if (!fixed_of_float(rad * kBamPerRad, 1, 0x7FFFFFFF, &twice)) return 0;  // not |rad| < 2e5
+  const uint32_t mag = ((uint32_t)(twice < 0 ? -twice : twice) + 1u) >> 1;
+  return (Bam)(twice < 0 ? 0u - mag : mag);
+}
 
 SinCos sincos_q15(Bam a) {
   const uint16_t x = a & 0x3FFF;
@@ -71,11 +138,7 @@ namespace {
 
 // atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
 inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
-  // 2^31 / ax from the table: its steps are at most 256, the fraction has 7 bits.
-  const uint8_t i = (uint8_t)(ax >> 7), frac7 = (uint8_t)(ax & 0x7F);
-  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
-  const uint16_t r = (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));
-  const uint32_t t = (uint32_t)ay * r;  // ay / ax in Q31
+  const uint32_t t = (uint32_t)ay * recip31(ax);  // ay / ax in Q31
   if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
   const uint16_t q16 = shr15(t);        // Q16
   return lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
@@ -218,14 +281,36 @@ int16_t ratio_q15(int32_t num, int32_t den) {
     d <<= 1;
     n <<= 1;
   }
-  const uint16_t d16 = (uint16_t)d;
-  const uint8_t i = (uint8_t)(d16 >> 7), frac7 = (uint8_t)(d16 & 0x7F);
-  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
-  const uint16_t r = (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));  // 2^31 / d
+  const uint16_t r = recip31((uint16_t)d);  // 2^31 / d
   const uint16_t an = (uint16_t)(n < 0 ? -n : n);
   uint32_t k = ((uint32_t)an * r) >> 16;  // |n| / d in Q15
   if (k > 32767u) k = 32767u;
   return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
+}
+
+Divisor divisor_of(int32_t den) {
+  Divisor d;
+  d.neg = den < 0;
+  d.zero = den == 0;
+  d.e = 0;
+  d.recip = d.zero ? 0 : recip31(normalize16(d.neg ? (uint32_t)0 - (uint32_t)den : (uint32_t)den, &d.e));
+  return d;
+}
+
+int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
+  if (num == 0) return 0;
+  const bool neg = (num < 0) != d.neg;
+  if (d.zero) return neg ? -32767 : 32767;
+  int8_t e = (int8_t)k;  // the quotient is nn / dn * 2^e
+  const uint16_t nn = normalize16(num < 0 ? (uint32_t)0 - (uint32_t)num : (uint32_t)num, &e);
+  e = (int8_t)(e - d.e);
+  const uint32_t q31 = (uint32_t)nn * d.recip;  // nn / dn in Q31, below 2^32
+  uint32_t q;
+  if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
+  else if (e < -1) q = 0;
+  else q = ((q31 >> (uint8_t)(30 - e)) + 1u) >> 1;  // rounded
+  if (q > 32767u) q = 32767u;
+  return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
 }
 
 Bam acos_coarse(int16_t k_q15) {

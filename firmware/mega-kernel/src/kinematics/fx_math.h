@@ -18,6 +18,9 @@ constexpr Bam kBamHalf = 0x8000;
 
 // rad to the nearest binary angle, wrapped; |rad| < 2e5. One float multiply and a conversion.
 Bam bam_of_rad(float rad);
+// v * 2^frac_bits truncated toward 0, by the float's bits (no soft-float multiply or
+// conversion); false when not finite or |v * 2^frac_bits| >= limit (limit > 0).
+bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out);
 // The binary angle as rad in [-pi, pi).
 inline float rad_of_bam(Bam a) { return (float)(int16_t)a * kRadPerBam; }
 
@@ -48,6 +51,15 @@ Bam atan2_coarse(int16_t y, int16_t x);
 void two_link_coarse(int32_t r2_q12, Bam* theta2_abs, Bam* beta);
 // num / den in Q15 for |num| <= den, den > 0, within 1e-4 (a reciprocal, no division).
 int16_t ratio_q15(int32_t num, int32_t den);
+// A divisor prepared once for several quotients: its reciprocal from the table.
+struct Divisor {
+  uint16_t recip;  // 2^31 / its mantissa in [2^15, 2^16)
+  int8_t e;        // |den| = mantissa * 2^e
+  bool neg, zero;
+};
+Divisor divisor_of(int32_t den);
+// num * 2^k / den, within 1e-4 relative, rounded, saturated to +-32767 (den 0 too); k <= 31.
+int16_t quotient_sat(int32_t num, const Divisor& den, uint8_t k);
 // acos(k) for k in Q15 (-32768 is -1), within 2e-3 rad away from |k| = 1 (sqrt-like there).
 Bam acos_coarse(int16_t k_q15);
 

@@ -15,14 +15,21 @@ namespace fast {
 
 namespace {
 
-constexpr uint8_t kGridPoints = 8;  // psi samples spread over the reachable arcs
+constexpr uint8_t kGridPoints = 6;  // psi samples spread over the reachable arcs
 constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
-constexpr uint8_t kGoldenSteps = 4;  // refinement evaluations about the best sample
+constexpr uint8_t kGoldenSteps = 3;  // refinement evaluations about the best sample
 constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
 constexpr uint8_t kMaxPieces = 8;
 
+// A sample worth solving precisely (finish solves it again: its psi and type are all it needs).
+struct Pick {
+  uint32_t cost;
+  Bam psi;
+  uint8_t type;
+};
+
 struct Best {
-  Cand c[kKeep];
+  Pick c[kKeep];
   uint8_t n;
   void offer(const Cand& x) {
     uint8_t i = n < kKeep ? n++ : kKeep;
@@ -31,7 +38,9 @@ struct Best {
       i = kKeep - 1;
     }
     for (; i > 0 && c[i - 1].cost > x.cost; --i) c[i] = c[i - 1];
-    c[i] = x;
+    c[i].cost = x.cost;
+    c[i].psi = x.psi;
+    c[i].type = x.type;
   }
 };
 
@@ -41,6 +50,7 @@ struct Search {
   TypeMask prefer;  // types that win over the others when any is found
   Best pref, other;
   uint16_t evals;
+  uint8_t held_elbows;  // elbows whose held psi is already offered (the local path solved it)
   uint32_t last[2];  // of the last eval(), per elbow: cost, or violation when by_violation
   bool by_violation;
   // The infeasible sample that looks best (least miss_score), for the sliver search.
@@ -134,12 +144,12 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
   if (req.has_phi && arm.link_mm[3] != 0.0f) {
     detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
   }
-  wx *= 64.0f;
-  wy *= 64.0f;
-  const float lim = (float)a.reach_q6 + 64.0f;
-  if (!(wx > -lim && wx < lim && wy > -lim && wy < lim)) return false;
-  t->wx = (int16_t)(int32_t)wx;
-  t->wy = (int16_t)(int32_t)wy;
+  int32_t wx_q6, wy_q6;  // 1/64 mm, truncated
+  if (!fx::fixed_of_float(wx, 6, a.reach_q6 + 64, &wx_q6) ||
+      !fx::fixed_of_float(wy, 6, a.reach_q6 + 64, &wy_q6))
+    return false;
+  t->wx = (int16_t)wx_q6;
+  t->wy = (int16_t)wy_q6;
   t->w2_q12 = (int32_t)t->wx * t->wx + (int32_t)t->wy * t->wy;
   if (t->w2_q12 > (a.reach_q6 + 64) * (a.reach_q6 + 64)) return false;
   t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
@@ -196,7 +206,7 @@ void search(Search& s, uint8_t elbows, uint8_t grid_points) {
   Target& t = s.t;
   // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one
   // joint stays put: theta4 (psi = phi - theta4) and theta2 (|P2| as now).
-  s.eval(held_psi(a, t), elbows);
+  if (elbows & ~s.held_elbows) s.eval(held_psi(a, t), (uint8_t)(elbows & ~s.held_elbows));
   if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
   const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
   Bam bp[2];
@@ -271,10 +281,17 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   s.prefer = (prefer & req.allowed) ? (TypeMask)(prefer & req.allowed) : req.allowed;
   s.t.allowed = s.prefer;
   Cand c;
-  // A small move keeps the current type when it is preferred: the local path first.
-  if (((s.prefer >> type_of(s.t.cur[1], s.t.cur[2])) & 1) && local(a, s.t, &c)) {
-    fast_ik_stats().last_evals = 0;
-    return emit(arm, req, current, s.t, c, out);
+  s.held_elbows = 0;
+  // A small move keeps the current type when it is preferred: the local path first. When it
+  // gives up, its precise solve at the held psi is the search's first sample.
+  if ((s.prefer >> type_of(s.t.cur[1], s.t.cur[2])) & 1) {
+    Cand held;
+    if (local(a, s.t, &c, &held)) {
+      fast_ik_stats().last_evals = 0;
+      return emit(arm, req, current, s.t, c, out);
+    }
+    s.held_elbows = (int16_t)s.t.cur[1] < 0 ? 2 : 1;
+    if (held.cost != kNoCost) ((s.prefer >> held.type) & 1 ? s.pref : s.other).offer(held);
   }
   // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.by_violation = false;
@@ -301,6 +318,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     // Ok: the type is kept after all; Aborted: a stop request, nothing more.
     if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return true;
     s.t.allowed = req.allowed;
+    s.held_elbows = 0;  // solved for the preferred types only
     search(s, elbows_of(req.allowed), kGridPoints);
   }
   fast_ik_stats().last_evals = s.evals;

@@ -25,6 +25,7 @@ struct FxArm {
   int32_t l1l2_sq;       // l1^2 + l2^2, Q12
   int32_t two_l1l2;      // 2 l1 l2, Q12
   int16_t l1_q4, l2_q4;  // 1/16 mm
+  int16_t l1;            // 1/64 mm
   int32_t l3_sq;         // Q12
   int32_t reach_q6;      // l1 + l2 + l3
   int16_t lo[4], hi[4];  // limits as signed binary angles, margins applied
@@ -79,16 +80,20 @@ Bam held_psi(const FxArm& a, const Target& t);
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
                  Cand out[2]);
 
+// The joints' rates along the self-motion at a solved candidate, per 2 kProbeBam (128) of psi,
+// from the two-link Jacobian (saturated near full stretch).
+void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]);
 // Moves a precisely solved candidate along the self-motion to the least of a linear model of
-// the joints, measured by two solves either side (ik_fast_polish.cpp); true when that is
-// feasible and cheaper (then *best is it).
+// the joints (its rates at the candidate; ik_fast_polish.cpp); true when that is feasible and
+// cheaper (then *best is it).
 bool polish(const FxArm& a, const Target& t, Cand* best);
 // polish, and when it moved, once more from where it landed with the model measured there
 // (reusing the first model saves two solves but measurably worsens the result near limits).
 void polish_twice(const FxArm& a, const Target& t, Cand* best);
 // The local path: the current elbow at the held psi, polished; true only with a proof that
-// nothing else is nearer (small moves), else the search runs.
-bool local(const FxArm& a, const Target& t, Cand* out);
+// nothing else is nearer (small moves), else the search runs. *held: the precise solve at the
+// held psi (cost kNoCost when not feasible).
+bool local(const FxArm& a, const Target& t, Cand* out, Cand* held);
 
 // psi arcs (start, length) where the end of link 2 is within an elbow's |P2|^2 bounds.
 struct Arc {

@@ -37,6 +37,7 @@ void prepare(const ArmModel& arm, FxArm* a) {
   a->two_l1l2 = (int32_t)(2.0f * l1 * l2 * kQ12 + 0.5f);
   a->l1_q4 = (int16_t)(l1 * 16.0f + 0.5f);
   a->l2_q4 = (int16_t)(l2 * 16.0f + 0.5f);
+  a->l1 = (int16_t)(l1 * kQ6 + 0.5f);
   a->l3_sq = (int32_t)a->l3 * a->l3;
   a->reach_q6 = (int32_t)((l1 + l2 + l3) * kQ6 + 0.5f);
   const float pi = detail::kPi, margin = kLimitMarginBam * fx::kRadPerBam;

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "kinematics/kinematics.h"
 
@@ -17,8 +19,13 @@ constexpr float kTwoPi = 6.28318530717959f;
 bool aborted();
 void abort_reset();
 
-// False for NaN and +-inf; two compares, the cheapest test on the AVR's soft float.
-inline bool finite_f(float v) { return v > -3.0e38f && v < 3.0e38f; }
+// False for NaN and +-inf (exponent all ones): by the bits, a few cycles where the AVR's
+// soft-float compares cost about 50 each.
+inline bool finite_f(float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof(bits));
+  return (bits & 0x7F800000u) != 0x7F800000u;
+}
 
 // The two-link l1/l2 problem for the end of link 2 at (px, py), one elbow, no limits:
 // theta1, theta2 and the joint-2 position. False when |P2| is out of the annulus.
