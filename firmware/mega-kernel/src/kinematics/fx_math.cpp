@@ -1,7 +1,7 @@
 // Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h).
 // Written for the AVR: products of at most 16 x 16 bits and shifts by whole bytes where it
 // counts (-Os turns other constant shifts of 32-bit values into loops).
-#pragma GCC optimize("O2")
+#pragma GCC optimize("O3")
 #include "kinematics/fx_math.h"
 
 #include <string.h>
@@ -308,7 +308,8 @@ int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
   uint32_t q;
   if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
   else if (e < -1) q = 0;
-  else q = ((q31 >> (uint8_t)(30 - e)) + 1u) >> 1;  // rounded
+  else if (e == 15) q = ((q31 >> 15) + 1u) >> 1;  // rounded
+  else q = ((uint16_t)((uint16_t)(q31 >> 16) >> (uint8_t)(14 - e)) + 1u) >> 1;  // by 16 bits
   if (q > 32767u) q = 32767u;
   return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
 }

@@ -1,6 +1,6 @@
 // The fixed-point selector: least sum |dtheta| by a bounded search of psi over the arcs the
 // Speed over size here: on the AVR -Os turns every constant shift into a loop.
-#pragma GCC optimize("O2")
+#pragma GCC optimize("O3")
 // arm can reach (held psi, breakpoints, a grid, golden section), then one precise solve; the
 // float selector (solve_nearest) only when this finds nothing.
 #include "kinematics/ik_fast.h"

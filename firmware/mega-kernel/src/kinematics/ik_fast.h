@@ -53,6 +53,7 @@ struct Target {
 struct Cand {
   Bam q[4];
   Bam psi;
+  int16_t px, py;      // the end of link 2 at psi, 1/64 mm (for the rates)
   uint32_t cost;       // sum |dtheta| in binary angle units; kNoCost when none
   uint32_t violation;  // when reachable but not feasible: how far outside the limits and
                        // the allowed theta3 sign (binary angle units), else 0 or kNoCost

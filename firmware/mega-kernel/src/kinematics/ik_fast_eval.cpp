@@ -1,6 +1,6 @@
 // The fixed-point selector's building blocks: the arm prepared once, one evaluation of both
 // Speed over size here: on the AVR -Os turns every constant shift into a loop.
-#pragma GCC optimize("O2")
+#pragma GCC optimize("O3")
 // elbows at a psi (table or precise two-link solve), and the psi arcs a |P2|^2 bound leaves.
 #include <string.h>
 
@@ -181,6 +181,8 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
     c.q[3] = q3;
     c.type = type;
     c.psi = psi;
+    c.px = px;
+    c.py = py;
     c.violation = viol;
     if (viol) {
       c.miss_score = cost + 2 * viol;  // what a feasible point close by might cost, roughly

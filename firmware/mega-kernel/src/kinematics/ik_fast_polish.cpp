@@ -1,7 +1,7 @@
 // The fixed-point selector's last step: the sampled best, moved along the self-motion to the
 // least sum |dtheta| of a linear model of the joints (their rates from the Jacobian): the
 // optimum mostly lies where a joint stays put or meets its limit, which sampling only nears.
-#pragma GCC optimize("O2")
+#pragma GCC optimize("O3")
 #include "kinematics/ik_fast.h"
 
 namespace redarm {
@@ -51,9 +51,9 @@ int16_t reach_at(int16_t value, int16_t rate, int16_t target, bool forward) {
 void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]) {
   // theta1' = (v . L2) / (P1 x L2), theta2' = -(v . P2) / (P1 x L2), where v = dP2/dpsi =
   // l3 (sin psi, -cos psi) and L2 = P2 - P1 (Cramer's rule on the two-link Jacobian).
-  const fx::SinCos u = fx::sincos_q15(c.psi), s1 = fx::sincos_q15(c.q[0]);
-  const int16_t vx = shr15((int32_t)a.l3 * u.s), vy = (int16_t)-shr15((int32_t)a.l3 * u.c);
-  const int16_t px = (int16_t)(t.wx + vy), py = (int16_t)(t.wy - vx);  // P2 = W - l3 e(psi)
+  const fx::SinCos s1 = fx::sincos_q15(c.q[0]);
+  const int16_t px = c.px, py = c.py;
+  const int16_t vx = (int16_t)(t.wy - py), vy = (int16_t)(px - t.wx);  // W - P2 = l3 e(psi), turned
   const int16_t p1x = shr15((int32_t)a.l1 * s1.c), p1y = shr15((int32_t)a.l1 * s1.s);
   const int16_t lx = (int16_t)(px - p1x), ly = (int16_t)(py - p1y);
   const fx::Divisor d = fx::divisor_of((int32_t)p1x * ly - (int32_t)p1y * lx);
