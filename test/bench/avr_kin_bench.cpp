@@ -196,13 +196,13 @@ int main() {
     }
     report("fast evaluate, one elbow, precise", s);
   }
-  {
-    // Far targets from random configurations, the kernel's policy (the current type when it
-    // can, else any). Calls that had to ask solve_nearest (a type change) are counted apart.
+  // Far targets from random configurations, the kernel's policy (the current type when it
+  // can, else any): those that keep the type, then those that needed the type check.
+  for (int pass = 0; pass < 2; ++pass) {
     g_lcg = 5;
     s = stat();
     static uint16_t evals[60];
-    uint16_t n_evals = 0, slow = 0;
+    uint16_t n_evals = 0, other = 0, slow = 0;
     for (int i = 0; i < 60; ++i) {
       const Joints cur = random_joints(arm);
       const Pose p = forward(arm, random_joints(arm));
@@ -210,20 +210,24 @@ int main() {
       const TypeMask prefer = type_bit(classify(cur));
       const FastIkStats before = fast_ik_stats();
       const uint32_t c = timed([&] { g_sink = solve_nearest_fast(arm, req, cur, prefer).q.rad[0]; });
-      if (fast_ik_stats().fallbacks == before.fallbacks &&
-          fast_ik_stats().exact_type_checks == before.exact_type_checks) {
+      const bool checked = fast_ik_stats().type_checks != before.type_checks;
+      if (fast_ik_stats().fallbacks != before.fallbacks) {
+        ++slow;
+      } else if (checked == (pass == 1)) {
         s.add(c);
         evals[n_evals++] = fast_ik_stats().last_evals;
       } else {
-        ++slow;
+        ++other;
       }
     }
-    report("solve_nearest_fast far target", s);
+    report(pass == 0 ? "solve_nearest_fast far target" : "solve_nearest_fast far target, type check", s);
     uint32_t sum = 0;
     for (uint16_t i = 0; i < n_evals; ++i) sum += evals[i];
     print("  evaluations per call: mean ");
     print_num((int32_t)(n_evals ? sum / n_evals : 0));
-    print("; calls that asked solve_nearest (type changes, nothing found): ");
+    print(pass == 0 ? "; calls with a type check: " : "; calls without: ");
+    print_num(other);
+    print("; calls that ended in solve_nearest: ");
     print_num(slow);
     print(" of 60\n");
   }

@@ -243,7 +243,7 @@ def test_ten_thousand_lines_of_garbage(robot):
 
 
 def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
-    """A G0 that needs a type change runs the exact type check (tens of ms on the AVR): a `!`
+    """A G0 that needs a type change runs the type check (about 18 ms on the AVR): a `!`
     right behind it ends that IK early, the G0 gets error:26 and nothing of it moves."""
     robot.ok("M999")
     robot.ok("M17")

@@ -144,6 +144,8 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
   if (req.has_phi && arm.link_mm[3] != 0.0f) {
     detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
   }
+  t->wx_mm = wx;
+  t->wy_mm = wy;
   int32_t wx_q6, wy_q6;  // 1/64 mm, truncated
   if (!fx::fixed_of_float(wx, 6, a.reach_q6 + 64, &wx_q6) ||
       !fx::fixed_of_float(wy, 6, a.reach_q6 + 64, &wy_q6))
@@ -309,17 +311,29 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {
     // A type change on a sampled search's word alone could be one the exact selector would
-    // not make (a feasible sliver between samples): ask it, for the preferred types only.
-    // Slow (tens of ms on the AVR), and only where the arm is about to change type.
-    IkRequest r = req;
-    r.allowed = s.prefer;
-    ++fast_ik_stats().exact_type_checks;
-    *out = solve_nearest(arm, r, current);
-    // Ok: the type is kept after all; Aborted: a stop request, nothing more.
-    if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return true;
-    s.t.allowed = req.allowed;
-    s.held_elbows = 0;  // solved for the preferred types only
-    search(s, elbows_of(req.allowed), kGridPoints);
+    // not make (a feasible sliver between samples): every piece between the boundaries is
+    // solved at its middle, for the preferred types (a few ms on the AVR).
+    ++fast_ik_stats().type_checks;
+    Cand mids[kKeep];
+    uint32_t near_miss;
+    const uint8_t nm = feasible_midpoints(arm, a, s.t, elbows_of(s.prefer), mids, kKeep, &near_miss);
+    if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
+    for (uint8_t i = 0; i < nm; ++i) s.pref.offer(mids[i]);
+    if (!s.pref.n && near_miss <= kSliverBam) {
+      // A piece missed by a hair: it may be a sliver (joints on their limits to within 1e-4
+      // rad) that binary angles cannot resolve. The float selector decides (slow, rare).
+      IkRequest r = req;
+      r.allowed = s.prefer;
+      ++fast_ik_stats().exact_type_checks;
+      *out = solve_nearest(arm, r, current);
+      // Ok: the type is kept after all; Aborted: a stop request, nothing more.
+      if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return true;
+    }
+    if (!s.pref.n) {  // the type must change
+      s.t.allowed = req.allowed;
+      s.held_elbows = 0;  // solved for the preferred types only
+      search(s, elbows_of(req.allowed), kGridPoints);
+    }
   }
   fast_ik_stats().last_evals = s.evals;
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted

@@ -16,6 +16,9 @@ constexpr Bam kLimitMarginBam = 3;  // stay this far inside a limit: float round
 // Sampling uses a coarse atan2 (2e-3 rad): its limits are this much narrower, so that every
 // sample it accepts is feasible when solved precisely (at most 0.2 deg of range unused).
 constexpr int16_t kCoarseMarginBam = 32;
+// A type check's piece that misses the limits by at most this much may hide a sliver (the
+// limit margins are 3 binary angles, the boundaries' rounding about as much).
+constexpr uint32_t kSliverBam = 16;
 
 // The arm in fixed point (prepared once per arm; see prepared_arm).
 struct FxArm {
@@ -37,6 +40,7 @@ const FxArm& prepared_arm(const ArmModel& arm);
 
 // One request in fixed point.
 struct Target {
+  float wx_mm, wy_mm;  // the wrist
   int16_t wx, wy;  // the wrist, 1/64 mm
   Bam cur[4];
   Bam psi_cur;
@@ -71,6 +75,15 @@ inline uint16_t bam_distance(Bam a, Bam b) {
 inline uint8_t type_of(Bam theta2, Bam theta3) {
   return (uint8_t)(((int16_t)theta2 < 0 ? 2 : 0) | ((int16_t)theta3 < 0 ? 1 : 0));
 }
+
+// The type check (ik_fast_type.cpp): each psi piece between the closed-form boundaries where
+// feasibility can change solved at its middle, for the elbows in elbow_mask and t.allowed.
+// Writes the feasible middles, least cost first, at most cap; returns how many (0: none of
+// those types is feasible anywhere, or an abort). *least_violation: the least violation of
+// the middles that were not (kNoCost: none reached); when it is within a few binary angles
+// the piece may be a sliver narrower than they resolve, which only the float selector sees.
+uint8_t feasible_midpoints(const ArmModel& arm, const FxArm& a, const Target& t,
+                           uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation);
 
 // The current psi, brought into the theta4 window when phi is asked for.
 Bam held_psi(const FxArm& a, const Target& t);

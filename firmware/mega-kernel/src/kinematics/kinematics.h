@@ -148,15 +148,17 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 // the best, then one precise solve of it (binary angles, within 1e-4 rad). Near the least
 // sum, not certified: tested against solve_nearest_global. Among `allowed`, solutions of
 // `prefer` types win when any exists (0: no preference); before it gives the preferred
-// types up it asks solve_nearest (slow), so the type changes only when it must. When it
-// finds nothing it returns solve_nearest's result, so reachability is never lost.
+// types up it solves every psi piece between the closed-form boundaries where feasibility
+// can change (ik_boundaries.cpp) at its middle, so the type changes only when it must. When
+// it finds nothing it returns solve_nearest's result, so reachability is never lost.
 IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
                             TypeMask prefer = 0);
 // What solve_nearest_fast did (for tests and benchmarks; not reentrant).
 struct FastIkStats {
   uint32_t calls;
   uint32_t fallbacks;   // calls that ended in solve_nearest
-  uint32_t exact_type_checks;  // calls that asked solve_nearest whether the type can be kept
+  uint32_t type_checks;        // calls that solved every psi piece before a type change
+  uint32_t exact_type_checks;  // of those, calls that asked solve_nearest (a possible sliver)
   uint16_t last_evals;  // evaluations of the last call's search
 };
 FastIkStats& fast_ik_stats();

@@ -1,0 +1,97 @@
+// The fixed-point selector's type check: before the arm may change type, each psi piece
+// between the closed-form boundaries where feasibility can change is solved at its middle.
+#pragma GCC optimize("O3")
+// A piece's feasibility and type are the same all along it, so a middle that fails proves the
+// whole piece infeasible; the grid, which steps over slivers, cannot prove that.
+#include "kinematics/ik_boundaries.h"
+#include "kinematics/ik_fast.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+namespace {
+
+void sort_bam(Bam* v, uint8_t n) {  // insertion sort: n <= kMaxBoundaries + 2
+  for (uint8_t i = 1; i < n; ++i) {
+    const Bam x = v[i];
+    uint8_t j = i;
+    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+}
+
+// Keeps the cap least costly of the candidates offered, least first.
+struct Keep {
+  Cand* c;
+  uint8_t n, cap;
+  void offer(const Cand& x) {
+    uint8_t i = n < cap ? n++ : cap;
+    if (i == cap) {
+      if (x.cost >= c[cap - 1].cost) return;
+      i = (uint8_t)(cap - 1);
+    }
+    for (; i > 0 && c[i - 1].cost > x.cost; --i) c[i] = c[i - 1];
+    c[i] = x;
+  }
+};
+
+// How far |P2|^2 at psi lies outside elbow e's bounds, in units of its rounding (1/64 mm
+// positions: about 2 (|px| + |py|) in Q12), at most 255.
+uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
+  const fx::SinCos u = fx::sincos_q15(psi);
+  const int16_t px = (int16_t)(t.wx - (int16_t)(((int32_t)a.l3 * u.c) >> 15));
+  const int16_t py = (int16_t)(t.wy - (int16_t)(((int32_t)a.l3 * u.s) >> 15));
+  const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
+  const int32_t out = r2 < a.r2_lo[e] ? a.r2_lo[e] - r2 : r2 > a.r2_hi[e] ? r2 - a.r2_hi[e] : 0;
+  const int32_t unit = 2 * ((px < 0 ? -px : px) + (py < 0 ? -py : py)) + 64;
+  return out >= 255 * unit ? 255 : (uint8_t)(out / unit);
+}
+
+}  // namespace
+
+uint8_t feasible_midpoints(const ArmModel& arm, const FxArm& a, const Target& t,
+                           uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation) {
+  *least_violation = kNoCost;
+  float psi_rad[detail::kMaxBoundaries];
+  const int nf = detail::psi_boundaries(arm, t.wx_mm, t.wy_mm, psi_rad, detail::kMaxBoundaries);
+  if (detail::aborted()) return 0;
+  Bam b[detail::kMaxBoundaries + 2];
+  uint8_t n = 0;
+  for (int i = 0; i < nf; ++i) b[n++] = fx::bam_of_rad(psi_rad[i]);
+  if (t.has_phi && !(a.free_mask & 8)) {  // theta4 = phi - psi meets its limits
+    b[n++] = (Bam)(t.phi - (Bam)a.hi[3]);
+    b[n++] = (Bam)(t.phi - (Bam)a.lo[3]);
+  }
+  sort_bam(b, n);
+  uint8_t m = n ? 1 : 0;  // one piece per distinct boundary (binary angles: ties repeat)
+  for (uint8_t i = 1; i < n; ++i) {
+    if (b[i] != b[m - 1]) b[m++] = b[i];
+  }
+  Keep keep = {out, 0, cap};
+  for (uint8_t i = 0; i < m; ++i) {
+    if (detail::aborted()) return 0;
+    // From b[i] to the next boundary, the last piece round through the wrap to b[0].
+    const uint16_t len = m == 1 ? 0xFFFFu : (uint16_t)(b[(uint8_t)(i + 1) % m] - b[i]);
+    Cand r[2];
+    const Bam mid = (Bam)(b[i] + len / 2);  // b[i] itself when len < 2
+    evaluate(a, t, mid, elbow_mask, true, r);
+    for (uint8_t e = 0; e < 2; ++e) {
+      if (!((elbow_mask >> e) & 1)) continue;
+      if (r[e].cost != kNoCost) {
+        keep.offer(r[e]);
+      } else if (r[e].violation != kNoCost) {
+        if (r[e].violation < *least_violation) *least_violation = r[e].violation;
+      } else if (keep.n == 0 && reach_miss(a, t, mid, e) <= 4) {
+        // Out of reach by the rounding of 1/64 mm: the stretched arm's sliver, where theta2
+        // is within about 0.01 rad of 0; only the float selector resolves it.
+        *least_violation = 0;
+      }
+    }
+  }
+  return keep.n;
+}
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm
