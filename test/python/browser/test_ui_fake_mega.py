@@ -135,9 +135,14 @@ def test_health_from_diagnostics(rig, driver):
     mega, br = rig
     open_ui(driver, br)
     driver.find_element(By.CSS_SELECTOR, '[data-tab="health"]').click()
+    # The button works once the command table (/protocol.json) has named the diagnostics
+    # command: until then it is hidden or disabled, and a click does nothing (the test used
+    # to click at once and, under load, now and then waited for cards that never came).
+    wait_until(lambda: el(driver, "hquery").is_displayed() and el(driver, "hquery").is_enabled(), 5,
+               "the servo status button ready")
     el(driver, "hquery").click()
     cards = wait_until(lambda: [c for c in driver.execute_script(
-        "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)") if "servo 3" in c], 3, "servo cards")
+        "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)") if "servo 3" in c], 5, "servo cards")
     assert any("7.4 V" in c and "temperature (raw)98" in c and "faultok" in c for c in cards), cards
     assert driver.execute_script("return document.querySelectorAll('#servos .servo.bad').length") == 0
     shot(driver, "health")
