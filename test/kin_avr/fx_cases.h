@@ -64,7 +64,7 @@ inline Hashes run() {
     const FastIkStats before = fast_ik_stats();
     const IkResult res = solve_nearest_fast(arm, req, cur, type_bit(classify(cur)));
     if (fast_ik_stats().fallbacks != before.fallbacks ||
-        fast_ik_stats().type_checks != before.type_checks)  // float boundaries: libm differs
+        fast_ik_stats().exact_type_checks != before.exact_type_checks)
       continue;
     ++r.ik_cases;
     r.ik = mix(r.ik, (uint8_t)res.status);

@@ -204,6 +204,21 @@ uint32_t sqrt_u32(uint32_t x) {
   return half_shift ? (s + (1u << (half_shift - 1))) >> half_shift : s;
 }
 
+// sqrt(x * y) with 16 significant bits whatever the sizes of x and y.
+uint32_t sqrt_product(uint32_t x, uint32_t y) {
+  uint8_t shift = 0;
+  while (x && x < 0x40000000u) {
+    x <<= 2;
+    ++shift;
+  }
+  while (y && y < 0x40000000u) {
+    y <<= 2;
+    ++shift;
+  }
+  const uint32_t p = sqrt_u32(x) * sqrt_u32(y);  // each < 2^16
+  return shift >= 32 ? 0 : p >> shift;
+}
+
 bool two_link_table_matches(float l1_mm, float l2_mm) {
   return l1_mm == kTwoLinkL1Mm && l2_mm == kTwoLinkL2Mm;
 }

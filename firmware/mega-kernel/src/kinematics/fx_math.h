@@ -35,6 +35,8 @@ Bam atan2_bam(int32_t y, int32_t x);
 
 // The square root, within 4e-5 relative, rounded to an integer.
 uint32_t sqrt_u32(uint32_t x);
+// sqrt(x * y) with 16 significant bits whatever the sizes of x and y.
+uint32_t sqrt_product(uint32_t x, uint32_t y);
 
 // From the default arm's table (fx_tables.h): the elbow angle |theta2| and the offset beta of
 // theta1 = angle(P2) -+ beta, for |P2|^2 = r2_q12 (positions in 1/64 mm), within 1e-4 rad.

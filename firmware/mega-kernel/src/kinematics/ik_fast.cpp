@@ -144,8 +144,6 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
   if (req.has_phi && arm.link_mm[3] != 0.0f) {
     detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
   }
-  t->wx_mm = wx;
-  t->wy_mm = wy;
   int32_t wx_q6, wy_q6;  // 1/64 mm, truncated
   if (!fx::fixed_of_float(wx, 6, a.reach_q6 + 64, &wx_q6) ||
       !fx::fixed_of_float(wy, 6, a.reach_q6 + 64, &wy_q6))
@@ -316,7 +314,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     ++fast_ik_stats().type_checks;
     Cand mids[kKeep];
     uint32_t near_miss;
-    const uint8_t nm = feasible_midpoints(arm, a, s.t, elbows_of(s.prefer), mids, kKeep, &near_miss);
+    const uint8_t nm = feasible_midpoints(a, s.t, elbows_of(s.prefer), mids, kKeep, &near_miss);
     if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
     for (uint8_t i = 0; i < nm; ++i) s.pref.offer(mids[i]);
     if (!s.pref.n && near_miss <= kSliverBam) {

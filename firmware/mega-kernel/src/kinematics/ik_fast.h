@@ -28,7 +28,7 @@ struct FxArm {
   int32_t l1l2_sq;       // l1^2 + l2^2, Q12
   int32_t two_l1l2;      // 2 l1 l2, Q12
   int16_t l1_q4, l2_q4;  // 1/16 mm
-  int16_t l1;            // 1/64 mm
+  int16_t l1, l2;        // 1/64 mm
   int32_t l3_sq;         // Q12
   int32_t reach_q6;      // l1 + l2 + l3
   int16_t lo[4], hi[4];  // limits as signed binary angles, margins applied
@@ -40,7 +40,6 @@ const FxArm& prepared_arm(const ArmModel& arm);
 
 // One request in fixed point.
 struct Target {
-  float wx_mm, wy_mm;  // the wrist
   int16_t wx, wy;  // the wrist, 1/64 mm
   Bam cur[4];
   Bam psi_cur;
@@ -76,13 +75,18 @@ inline uint8_t type_of(Bam theta2, Bam theta3) {
   return (uint8_t)(((int16_t)theta2 < 0 ? 2 : 0) | ((int16_t)theta3 < 0 ? 1 : 0));
 }
 
+// As detail::psi_boundaries, in binary angles and fixed point (ik_fast_bounds.cpp): the psi
+// where feasibility or the type can change (reach, theta2's limits as |P2|, theta1 and theta3
+// at their limits, theta3 at 0 and pi), within about 2e-4 rad. Returns how many (<= cap).
+uint8_t psi_boundaries_fx(const FxArm& a, const Target& t, Bam* out, uint8_t cap);
+
 // The type check (ik_fast_type.cpp): each psi piece between the closed-form boundaries where
 // feasibility can change solved at its middle, for the elbows in elbow_mask and t.allowed.
 // Writes the feasible middles, least cost first, at most cap; returns how many (0: none of
 // those types is feasible anywhere, or an abort). *least_violation: the least violation of
 // the middles that were not (kNoCost: none reached); when it is within a few binary angles
 // the piece may be a sliver narrower than they resolve, which only the float selector sees.
-uint8_t feasible_midpoints(const ArmModel& arm, const FxArm& a, const Target& t,
+uint8_t feasible_midpoints(const FxArm& a, const Target& t,
                            uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation);
 
 // The current psi, brought into the theta4 window when phi is asked for.

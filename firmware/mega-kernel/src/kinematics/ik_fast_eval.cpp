@@ -38,6 +38,7 @@ void prepare(const ArmModel& arm, FxArm* a) {
   a->l1_q4 = (int16_t)(l1 * 16.0f + 0.5f);
   a->l2_q4 = (int16_t)(l2 * 16.0f + 0.5f);
   a->l1 = (int16_t)(l1 * kQ6 + 0.5f);
+  a->l2 = (int16_t)(l2 * kQ6 + 0.5f);
   a->l3_sq = (int32_t)a->l3 * a->l3;
   a->reach_q6 = (int32_t)((l1 + l2 + l3) * kQ6 + 0.5f);
   const float pi = detail::kPi, margin = kLimitMarginBam * fx::kRadPerBam;
@@ -69,28 +70,13 @@ void prepare(const ArmModel& arm, FxArm* a) {
   a->usable = true;
 }
 
-// sqrt(x * y) with 16 significant bits whatever the sizes of x and y.
-uint32_t sqrt_product(uint32_t x, uint32_t y) {
-  uint8_t shift = 0;
-  while (x && x < 0x40000000u) {
-    x <<= 2;
-    ++shift;
-  }
-  while (y && y < 0x40000000u) {
-    y <<= 2;
-    ++shift;
-  }
-  const uint32_t p = sqrt_u32(x) * sqrt_u32(y);  // each < 2^16
-  return shift >= 32 ? 0 : p >> shift;
-}
-
 // |theta2| and beta from |P2|^2 exactly (law of cosines with the sine from the square root).
 void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
   const int32_t d = a.two_l1l2;
   int32_t n = r2 - a.l1l2_sq;
   if (n > d) n = d;
   if (n < -d) n = -d;
-  const int32_t s = (int32_t)sqrt_product((uint32_t)(d - n), (uint32_t)(d + n));  // d sin theta2
+  const int32_t s = (int32_t)fx::sqrt_product((uint32_t)(d - n), (uint32_t)(d + n));  // d sin theta2
   *t2_abs = atan2_bam(s, n);
   const int32_t k1 = (int32_t)a.l1_q4 * (d >> 8) + (int32_t)a.l2_q4 * (n >> 8);  // d (l1 + l2 c2)
   const int32_t k2 = (int32_t)a.l2_q4 * (s >> 8);                                // d l2 s2

@@ -1,16 +1,19 @@
 // The fixed-point selector's type check: before the arm may change type, each psi piece
-// between the closed-form boundaries where feasibility can change is solved at its middle.
+// between the closed-form boundaries where feasibility can change (ik_fast_bounds.cpp) is
+// solved at its middle.
 #pragma GCC optimize("O3")
 // A piece's feasibility and type are the same all along it, so a middle that fails proves the
 // whole piece infeasible; the grid, which steps over slivers, cannot prove that.
-#include "kinematics/ik_boundaries.h"
 #include "kinematics/ik_fast.h"
+#include "kinematics/kin_internal.h"
 
 namespace redarm {
 namespace kin {
 namespace fast {
 
 namespace {
+
+constexpr uint8_t kMaxBoundaries = 36;  // 12 radius + 6 theta1 + 16 theta3, with room
 
 void sort_bam(Bam* v, uint8_t n) {  // insertion sort: n <= kMaxBoundaries + 2
   for (uint8_t i = 1; i < n; ++i) {
@@ -44,21 +47,18 @@ uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
   const int16_t py = (int16_t)(t.wy - (int16_t)(((int32_t)a.l3 * u.s) >> 15));
   const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
   const int32_t out = r2 < a.r2_lo[e] ? a.r2_lo[e] - r2 : r2 > a.r2_hi[e] ? r2 - a.r2_hi[e] : 0;
-  const int32_t unit = 2 * ((px < 0 ? -px : px) + (py < 0 ? -py : py)) + 64;
+  const int32_t unit = 2 * ((px < 0 ? -(int32_t)px : px) + (py < 0 ? -(int32_t)py : py)) + 64;
   return out >= 255 * unit ? 255 : (uint8_t)(out / unit);
 }
 
 }  // namespace
 
-uint8_t feasible_midpoints(const ArmModel& arm, const FxArm& a, const Target& t,
+uint8_t feasible_midpoints(const FxArm& a, const Target& t,
                            uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation) {
   *least_violation = kNoCost;
-  float psi_rad[detail::kMaxBoundaries];
-  const int nf = detail::psi_boundaries(arm, t.wx_mm, t.wy_mm, psi_rad, detail::kMaxBoundaries);
+  Bam b[kMaxBoundaries + 2];
+  uint8_t n = psi_boundaries_fx(a, t, b, kMaxBoundaries);
   if (detail::aborted()) return 0;
-  Bam b[detail::kMaxBoundaries + 2];
-  uint8_t n = 0;
-  for (int i = 0; i < nf; ++i) b[n++] = fx::bam_of_rad(psi_rad[i]);
   if (t.has_phi && !(a.free_mask & 8)) {  // theta4 = phi - psi meets its limits
     b[n++] = (Bam)(t.phi - (Bam)a.hi[3]);
     b[n++] = (Bam)(t.phi - (Bam)a.lo[3]);
