@@ -273,8 +273,9 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
             break
     assert t_stop is not None
     print(f"@stop {1000 * (t_stop - t_bang):.2f} ms after the '!' reached the MCU")
-    # Measured 2.9 ms, most of it the error line ahead of @stop on the wire. Without the
-    # abort this G0's IK runs on to its end: M2301 X-180 Y-160 from this pose says us:70728.
+    # Measured 1.2 to 2.9 ms, most of it the error line ahead of @stop on the wire. Without
+    # the abort this G0's IK runs on to its end: M2301 X-180 Y-160 from this pose says
+    # us:13424 (us:70728 before the type check was in fixed point).
     assert t_stop - t_bang < 0.006, t_stop - t_bang
     assert all(abs(a - b) < 0.5 for a, b in zip(robot.joints(), before_q))
     robot.ok("M999")
