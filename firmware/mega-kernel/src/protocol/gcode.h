@@ -13,14 +13,20 @@ enum TypeWord : uint8_t { kTypeRR = 0, kTypeRL, kTypeLR, kTypeLL, kTypeAny, kTyp
 
 // A value is only written when its letter is present (clearing all 26 costs ~30 us on the
 // AVR, on every line): get() reads 0 for an absent letter.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "Words::has reads present by bytes");
 struct Words {
   uint32_t present;  // bit (letter - 'A')
   float value[26];
-  // A mask test, not a shift of `present`: with a constant letter it folds to one AND (a
-  // 32-bit shift by a constant is a loop of up to 25 steps on the AVR at -Os).
-  bool has(char letter) const { return (present & ((uint32_t)1 << (letter - 'A'))) != 0; }
+  // One byte of `present` against a byte mask: gcc turns a 32-bit mask test, even with a
+  // constant letter, into a shift of `present` by the letter's index (a loop of up to 25
+  // steps, ~150 cycles on the AVR at -Os; ~700 cycles per G0 before its jog). AVR and x86
+  // are little-endian.
+  bool has(char letter) const {
+    const uint8_t i = (uint8_t)(letter - 'A');
+    return (reinterpret_cast<const uint8_t*>(&present)[i >> 3] & (uint8_t)(1u << (i & 7))) != 0;
+  }
   float get(char letter) const { return has(letter) ? value[letter - 'A'] : 0.0f; }
-  float get_or(char letter, float fallback) const { return has(letter) ? get(letter) : fallback; }
+  float get_or(char letter, float fallback) const { return has(letter) ? value[letter - 'A'] : fallback; }
 };
 
 struct ParsedLine {
