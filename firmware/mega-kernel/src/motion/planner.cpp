@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "board/system.h"
+#include "motion/float_bits.h"
 #include "motion/ft90m.h"
 #include "motion/line_ik.h"
 
@@ -31,23 +32,43 @@ float wrap_pi(float a) {
 
 // The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
 // a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
-// on the G0 latency path).
+// on the G0 latency path). The maxima are taken on the bits (the values are >= 0).
 float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
                              float factor) {
   float worst = 0;
+  uint32_t worst_bits = 0;
   if (lim.joint_rates_equal) {
     for (uint8_t j = 0; j < 4; ++j) {
-      float d = fabsf(b.rad[j] - a.rad[j]);
-      if (d > worst) worst = d;
+      const float d = fabsf(b.rad[j] - a.rad[j]);
+      const uint32_t bits = float_bits(d);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = d;
+        worst_bits = bits;
+      }
     }
     worst *= lim.joint_ms_per_rad[0];
   } else {
     for (uint8_t j = 0; j < 4; ++j) {
-      float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
-      if (t > worst) worst = t;
+      const float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
+      const uint32_t bits = float_bits(t);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = t;
+        worst_bits = bits;
+      }
     }
   }
-  return factor == 1.0f ? worst : worst / factor;
+  return float_bits(factor) == float_bits(1.0f) ? worst : worst / factor;
+}
+
+// kin::within_limits on the floats' order keys (eight float compares are ~600 cycles on the
+// AVR, on the path from a joint G0's newline to its jog); the same answer for every input,
+// NaN included.
+bool joints_within_limits(const kin::ArmModel& arm, const kin::Joints& q) {
+  for (uint8_t j = 0; j < 4; ++j) {
+    const int32_t v = float_order(q.rad[j]);
+    if (v < float_order(arm.min_rad[j]) || v > float_order(arm.max_rad[j])) return false;
+  }
+  return true;
 }
 
 kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
@@ -56,7 +77,11 @@ kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
   return kin::type_bit(current);
 }
 
-float clamp_factor(float f) { return (f > 0.01f && f <= 1.0f) ? f : 1.0f; }
+// (f > 0.01f && f <= 1.0f) ? f : 1.0f, on the bits: negatives and NaN fail as they do there.
+float clamp_factor(float f) {
+  const uint32_t b = float_bits(f);
+  return (b > float_bits(0.01f) && b <= float_bits(1.0f)) ? f : 1.0f;
+}
 
 }  // namespace
 
@@ -181,7 +206,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     for (uint8_t j = 0; j < 4; ++j) {
       if (m.has & (kHasA << j)) target.q.rad[j] = deg_to_rad(m.joint_deg[j]);
     }
-    if (!kin::within_limits(arm, target.q)) return Err::joint_limits;
+    if (!joints_within_limits(arm, target.q)) return Err::joint_limits;
   }
   if (m.has & kHasZ) {
     if (!z_in_range(m.z_mm)) return Err::bad_value;

@@ -1,0 +1,32 @@
+// Float comparisons on a float's bits, for the path from a G0's newline to its jog: a float
+// compare is a libm call of ~60-80 cycles on the AVR, these are a few integer instructions.
+#pragma once
+
+#include <stdint.h>
+#include <string.h>
+
+namespace redarm {
+namespace motion {
+
+inline uint32_t float_bits(float f) {
+  uint32_t b;
+  memcpy(&b, &f, sizeof(b));
+  return b;
+}
+
+// A key whose signed order is the float order (-0 and +0 equal). NaN sorts above +inf (or,
+// with its sign bit, below -inf), so `lo <= v && v <= hi` fails for it as the float test does.
+inline int32_t float_order(float f) {
+  const uint32_t b = float_bits(f);
+  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
+}
+
+// Two non-negative floats (fabsf results): their bits are in their order. NaN (bits above
+// +inf's) is never the larger, as with `a > b` on floats.
+constexpr uint32_t kInfBits = 0x7F800000u;
+inline bool nonneg_greater(uint32_t a_bits, uint32_t b_bits) {
+  return a_bits > b_bits && a_bits <= kInfBits;
+}
+
+}  // namespace motion
+}  // namespace redarm
