@@ -22,8 +22,11 @@ Err move(Ctx& c, bool linear) {
   // FK costs about a millisecond on the AVR: only when a relative Cartesian word needs it.
   kin::Pose tool = {0, 0, 0, 0};
   if (k.relative && (w.has('X') || w.has('Y') || w.has('R'))) tool = k.planner.tool();
-  motion::MoveRequest m = {};
+  // Not zeroed (~250 cycles on the AVR before a G0's jog): the planner reads a value only
+  // when its `has` bit is set, and every field without one is set here.
+  motion::MoveRequest m;
   m.linear = linear;
+  m.has = 0;
   m.port = c.port;
   m.feed_per_min = w.get_or('F', k.feed_per_min);
   m.speed_factor = k.speed_factor;

@@ -14,6 +14,7 @@
 #include "board/pwm.h"
 #include "board/serial.h"
 #include "board/system.h"
+#include "motion/float_bits.h"
 #include "motion/ft90m.h"
 #include "protocol/out.h"
 #include "settings/seq_clear.h"
@@ -107,8 +108,10 @@ const motion::SpeedLimits& speed_limits() {
   // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
   // the speed settings change.
   static motion::SpeedLimits l = {};
+  // (the zero test on the bits: +0 is the only zero fill_joint_rates writes, and a float
+  // compare is ~60 cycles on every move)
   if (memcmp(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s)) != 0 ||
-      l.joint_ms_per_rad[0] == 0.0f) {
+      motion::float_bits(l.joint_ms_per_rad[0]) == 0) {
     memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
     motion::fill_joint_rates(&l);
   }

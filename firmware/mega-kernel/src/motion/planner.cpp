@@ -25,6 +25,10 @@ constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
 
 float wrap_pi(float a) {
+  // Already in (-pi, pi] (the usual case, NaN never): two integer compares on order keys
+  // (see float_bits.h) instead of two float ones.
+  const int32_t k = float_order(a);
+  if (k <= float_order(kPi) && k > float_order(-kPi)) return a;
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
   return a;
@@ -100,8 +104,8 @@ float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
 float wrist_for_phi(float phi_rad, const kin::Joints& q) {
   const kin::ArmModel& arm = kin::default_arm();
   float t4 = wrap_pi(phi_rad - q.rad[0] - q.rad[1] - q.rad[2]);
-  if (t4 < arm.min_rad[3]) t4 = arm.min_rad[3];
-  if (t4 > arm.max_rad[3]) t4 = arm.max_rad[3];
+  if (float_order(t4) < float_order(arm.min_rad[3])) t4 = arm.min_rad[3];
+  if (float_order(t4) > float_order(arm.max_rad[3])) t4 = arm.max_rad[3];
   return t4;
 }
 
@@ -132,7 +136,7 @@ Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, u
   if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
-  return kin::within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
+  return joints_within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
 }
 
 Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
@@ -179,8 +183,16 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   const kin::ArmModel& arm = kin::default_arm();
   float factor = clamp_factor(m.speed_factor);
   PlanPose target = pose_;
-  Block b = {};
+  // Built in place in the queue's next slot (committed only once it is valid): no 32-byte
+  // zeroing and no copy into the ring on the path from a G0's newline to its jog.
+  Block local;
+  Block* slot = check_only ? nullptr : q->next_slot();
+  Block& b = slot ? *slot : local;
+  b.kind = BlockKind::Joint;
+  b.flags = 0;
+  b.type = 0;
   b.port = m.port;
+  b.a[3] = 0;  // unused by lines
   float dur = 0;
   if (m.has & kHasCartesian) {
     // FK (about 0.9 ms on the AVR) only when a word is left out or for a line's start; phi
@@ -248,7 +260,8 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   b.z_mm = target.z_mm;
   b.grip_pct = target.grip_pct;
   if (!check_only) {
-    if (!q->push(b)) return Err::busy;
+    if (!slot) return Err::busy;  // the queue is full
+    q->commit_slot();
   }
   pose_ = target;
   return Err::Ok;

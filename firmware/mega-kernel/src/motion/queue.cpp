@@ -12,6 +12,12 @@ bool Queue::push(const Block& b) {
   return true;
 }
 
+void Queue::commit_slot() {
+  if (full()) return;
+  head_ = head_ + 1 == kQueueSize ? 0 : (uint8_t)(head_ + 1);
+  ++count_;
+}
+
 void Queue::pop() {
   if (!count_) return;
   tail_ = tail_ + 1 == kQueueSize ? 0 : (uint8_t)(tail_ + 1);

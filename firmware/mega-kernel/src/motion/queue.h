@@ -37,6 +37,10 @@ class Queue {
   bool empty() const { return count_ == 0; }
   bool full() const { return count_ == kQueueSize; }
   bool push(const Block& b);
+  // Building a block in place: the slot push() would fill (nullptr when full), then
+  // commit_slot() queues what was written there. Nothing is queued without the commit.
+  Block* next_slot() { return full() ? nullptr : &blocks_[head_]; }
+  void commit_slot();
   const Block* front() const { return count_ ? &blocks_[tail_] : nullptr; }
   void pop();
   void clear() { head_ = tail_ = count_ = 0; }
