@@ -55,13 +55,16 @@ void take_faults() {
 
 // Pulses follow the executed pose; recomputed only when it (or the motors' state) changed.
 void apply_pwm() {
-  static float last_z = -1e9f, last_g = -1e9f;
+  // Unchanged is tested on the bits (two float compares were ~120 cycles of every pass, and
+  // so of the wait for a line's newline to be seen); a pulse recomputed for -0 vs +0 is the same.
+  static uint32_t last_z = 0xFFFFFFFFu, last_g = 0xFFFFFFFFu;  // NaN bits no pose has
   static bool last_on = false;
   Kernel& k = the_kernel;
   const motion::PlanPose& p = k.exec.now();
-  if (p.z_mm == last_z && p.grip_pct == last_g && k.torque_on == last_on) return;
-  last_z = p.z_mm;
-  last_g = p.grip_pct;
+  const uint32_t z = motion::float_bits(p.z_mm), g = motion::float_bits(p.grip_pct);
+  if (z == last_z && g == last_g && k.torque_on == last_on) return;
+  last_z = z;
+  last_g = g;
   last_on = k.torque_on;
   const settings::Settings& s = settings::current();
   board::pwm_set_us(board::kPwmZ, k.torque_on ? motion::z_to_us(s, p.z_mm) : 0);

@@ -256,7 +256,8 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   if (!(b.flags & (kBlkJoints | kBlkZ | kBlkGrip)) && b.kind == BlockKind::Joint) {
     return Err::Ok;  // nothing to move (e.g. "G0 F3000"): only modal state changed
   }
-  b.duration_ms = dur < kMinMoveMs ? kMinMoveMs : dur;
+  // dur >= 0: compared on the bits (NaN stays NaN, as with the float compare)
+  b.duration_ms = float_bits(dur) < float_bits(kMinMoveMs) ? kMinMoveMs : dur;
   b.z_mm = target.z_mm;
   b.grip_pct = target.grip_pct;
   if (!check_only) {

@@ -78,10 +78,10 @@ bool early_finish(EarlyParse* e, ParsedLine* out, const char* line, Err* result)
   const char* p = line + e->pos;
   for (const char* c = line + e->scanned; *c; ++c)
     if (*c == '*' || *c == ';') return false;
-  for (;;) {
-    Err r = parse_word(&p, &out->words, e->types);
-    if (r == kNoWord) break;
-    if (r != Err::Ok) return false;
+  // Word by word; the end is seen here rather than by one more parse_word call (~130 cycles
+  // on the AVR, on the path from a G0's newline to its jog).
+  while (*skip_spaces(p) != 0) {
+    if (parse_word(&p, &out->words, e->types) != Err::Ok) return false;
   }
   *result = Err::Ok;
   return true;
