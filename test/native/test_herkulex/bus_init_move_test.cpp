@@ -160,6 +160,28 @@ TEST_F(BusFixture, StopHoldsWhereTheServosAre) {
   EXPECT_FALSE(bus.faulted());
 }
 
+// The driver writes the S_JOG itself (not through build_s_jog): the stop's frame is the
+// codec's, byte for byte (the move's is checked in SynchronisedMoveIsOneBroadcastSJog).
+TEST_F(BusFixture, StopFrameIsTheCodecsSJog) {
+  init_torque_on();
+  bus.set_poll_period_us(1);
+  const float q[4] = {40, -40, 40, -40};
+  ASSERT_EQ(bus.move(q, 2000, us()), HxError::Ok);
+  run(0.5);
+  ASSERT_EQ(bus.stop(us()), HxError::Ok);
+  JogTag tags[4];
+  for (int i = 0; i < 4; ++i) tags[i] = JogTag{bus.servo((uint8_t)i).count, kSetStop, (uint8_t)(i + 1), 0};
+  uint8_t expect[32];
+  BuildResult r = build_s_jog(expect, sizeof expect, kBroadcastId, 0, tags, 4);
+  run(0.005);
+  ASSERT_EQ(count_frames(kBroadcastId, 0x06), 2u);
+  const auto& last = link.frames.back();
+  bool found = false;
+  for (const auto& f : link.frames)
+    if (f.size() > 4 && f[4] == 0x06) found = to_hex(f) == to_hex(expect, r.size) || found;
+  EXPECT_TRUE(found) << to_hex(last);
+}
+
 TEST_F(BusFixture, StopStillHoldsNearWhenTheFlagIsIgnored) {
   for (int id = 1; id <= 4; ++id) model.servo(id)->options().stop_flag_holds = false;  // [INF]
   init_torque_on();
@@ -278,6 +300,14 @@ TEST(BusStatic, ConversionsAndNames) {
   EXPECT_EQ(Bus::ms_to_ticks(672.0f), 60);
   EXPECT_EQ(Bus::ms_to_ticks(0.0f), 0);
   EXPECT_EQ(Bus::ms_to_ticks(5000.0f), 254);
+  // The compares are made on the bits: the float answers at the edges.
+  EXPECT_EQ(Bus::ms_to_ticks(-0.0f), 0);
+  EXPECT_EQ(Bus::ms_to_ticks(-5.0f), 0);
+  EXPECT_EQ(Bus::ms_to_ticks(NAN), 0);
+  EXPECT_EQ(Bus::ms_to_ticks(INFINITY), 254);
+  EXPECT_EQ(Bus::ms_to_ticks(1e-30f), 0);
+  EXPECT_EQ(Bus::ms_to_ticks(2839.2f), 254);  // 253.5 + 0.5
+  EXPECT_EQ(Bus::ms_to_ticks(2827.0f), 252);
   EXPECT_NEAR(Bus::min_duration_ms(60.0f), 166.0f, 0.01f);
   EXPECT_STREQ(error_name(HxError::Overload), "overload");
   EXPECT_EQ(fault_from_status(kErrInvalidPacket), HxError::Ok);

@@ -331,9 +331,17 @@ bool Bus::all_in_position() const {
 }
 
 uint8_t Bus::ms_to_ticks(float ms) {
-  if (!(ms > 0.0f)) return 0;
+  // The compares on the bits (~60 cycles each as floats on the AVR, on every jog): for a
+  // float > 0 (+inf included, NaN and -0 not) they lie in (0, +inf's], and t is then > 0.5.
+  uint32_t b;
+  memcpy(&b, &ms, sizeof(b));
+  if (!(b != 0 && b <= 0x7F800000u)) return 0;
   const float t = ms * (1.0f / kTickMs) + 0.5f;
-  return t >= (float)kMaxPlaytimeTicks ? kMaxPlaytimeTicks : (uint8_t)t;
+  const float top = (float)kMaxPlaytimeTicks;
+  uint32_t tb, topb;
+  memcpy(&tb, &t, sizeof(tb));
+  memcpy(&topb, &top, sizeof(topb));
+  return tb >= topb ? kMaxPlaytimeTicks : (uint8_t)t;
 }
 
 float Bus::min_duration_ms(float delta_deg) {

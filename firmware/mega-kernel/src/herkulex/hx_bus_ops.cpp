@@ -13,6 +13,14 @@ constexpr uint8_t kStatusLen = 8;                     // RAM 52..59: torque .. p
 constexpr uint8_t kStatusAckLen = 11 + kStatusLen;    // 19 bytes
 constexpr uint8_t kRangeLen = 4;                      // RAM 20..23: min, max position
 constexpr float kMaxDurationMs = kMaxPlaytimeTicks * kTickMs + kTickMs / 2;
+// A key whose signed order is the float order (-0 == +0; NaN beyond the infinities, so a
+// range test fails for it as the float one does): two float compares are ~120 cycles on the
+// AVR, on every jog.
+inline int32_t order_key(float f) {
+  uint32_t b;
+  memcpy(&b, &f, sizeof(b));
+  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
+}
 }  // namespace
 
 HxError Bus::start_op(Op op, uint32_t now_us) {
@@ -99,7 +107,8 @@ HxError Bus::write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t
 }
 
 HxError Bus::move_check(float duration_ms) const {
-  if (!(duration_ms >= 0.0f && duration_ms <= kMaxDurationMs)) return HxError::BadArgument;
+  const int32_t d = order_key(duration_ms);
+  if (!(d >= 0 && d <= order_key(kMaxDurationMs))) return HxError::BadArgument;
   if (!ready_) return HxError::NotReady;
   if (faulted()) return HxError::Faulted;
   if (op_ != kOpNone) return HxError::Busy;
@@ -161,22 +170,38 @@ HxError Bus::stop(uint32_t now_us) {
   return HxError::Ok;
 }
 
+// The bytes of build_s_jog(tx_, .., kBroadcastId, ticks, tags, n), written straight into tx_
+// with the checksum folded in on the way: the tag array and the codec's passes over it were
+// ~1000 cycles on the AVR before a jog's first byte went out (test_herkulex compares the two).
 void Bus::send_jog(uint32_t now_us) {
-  JogTag tags[kMaxServos];
-  uint8_t n = 0;
+  const uint8_t ticks = stop_pending_ ? 0 : jog_ticks_;
+  uint8_t* d = tx_ + kMinPacketSize;
+  d[0] = ticks;
+  uint8_t x = ticks, n = 0;
+  bool ok = true;
   for (uint8_t i = 0; i < count_; ++i) {
     if (stop_pending_ && !servo_[i].seen) continue;
-    JogTag& t = tags[n++];
-    t.id = cal_[i].id;
-    t.playtime_ticks = 0;
-    t.jog = stop_pending_ ? servo_[i].count : jog_count_[i];
-    t.set = stop_pending_ ? (uint8_t)kSetStop : (uint8_t)kSetLedGreen;
+    const uint16_t jog = stop_pending_ ? servo_[i].count : jog_count_[i];
+    ok = ok && !(jog & 0x8000u);  // bit 15 is reserved
+    uint8_t* t = d + 1 + 4 * n++;
+    put_le16(t, jog);
+    t[2] = stop_pending_ ? (uint8_t)kSetStop : (uint8_t)kSetLedGreen;
+    t[3] = cal_[i].id;
+    x ^= (uint8_t)(t[0] ^ t[1] ^ t[2] ^ t[3]);
   }
-  const uint8_t ticks = stop_pending_ ? 0 : jog_ticks_;
-  if (build_s_jog(tx_, sizeof(tx_), kBroadcastId, ticks, tags, n).error != CodecError::Ok) {
+  if (!ok || n == 0) {
     stop_pending_ = jog_pending_ = false;  // cannot happen with validated counts
     return;
   }
+  const uint8_t size = (uint8_t)(kMinPacketSize + 1 + 4 * n);
+  x ^= (uint8_t)(size ^ kBroadcastId ^ (uint8_t)Cmd::SJog);
+  tx_[0] = kHeaderByte;
+  tx_[1] = kHeaderByte;
+  tx_[2] = size;
+  tx_[3] = kBroadcastId;
+  tx_[4] = (uint8_t)Cmd::SJog;
+  tx_[5] = (uint8_t)(x & kChecksumMask);
+  tx_[6] = (uint8_t)(~x & kChecksumMask);
   send(kUnitNone, 0, 0, now_us);
   ++stats_.jogs;
   stop_pending_ = jog_pending_ = false;
