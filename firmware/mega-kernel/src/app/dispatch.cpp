@@ -250,6 +250,9 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
       return p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
     }
   }
+  // Before the reads: a line end that comes in meanwhile sets it again (at worst one more
+  // call that finds nothing).
+  board::serial_clear_line_end((board::Port)port);
   for (uint8_t i = 0; i < kBytesPerPass && !p.pending; ++i) {
     if (board::serial_take_overflow((board::Port)port)) p.lines.mark_overflow();
     int16_t c = board::serial_read((board::Port)port);
@@ -267,6 +270,12 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
     }
   }
   return p.lines.length() > 0 || board::serial_rx_used((board::Port)port) > 0;
+}
+
+void dispatch_line_ends(uint32_t now_ms) {
+  for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
+    if (!ports[port].pending && board::serial_line_end((board::Port)port)) dispatch_work(port, now_ms);
+  }
 }
 
 void dispatch_abort_waiting() {

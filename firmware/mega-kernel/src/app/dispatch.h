@@ -3,6 +3,7 @@
 
 #include <stdint.h>
 
+#include "board/serial.h"
 #include "protocol/command_table.h"
 
 namespace redarm {
@@ -13,6 +14,13 @@ void dispatch_begin();
 // the port still has a line partly received or unread bytes (idle polls are held back then;
 // a command that waits does not count).
 bool dispatch_port(uint8_t port, uint32_t now_ms);
+// Reads the ports whose receive interrupt took a line end since they were last read (and
+// that wait on no command): called between the stages of a pass for an idle arm, so a G0's
+// newline is taken within a stage (~0.03 ms) rather than at the pass's next dispatch_port.
+void dispatch_line_ends(uint32_t now_ms);
+inline bool dispatch_line_end_seen() {
+  return board::serial_line_end(board::kPortUsb) || board::serial_line_end(board::kPortWifi);
+}
 // A stop aborts the waiting commands (they get error:26).
 void dispatch_abort_waiting();
 // Statistics for M122.

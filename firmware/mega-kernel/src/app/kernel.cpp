@@ -210,6 +210,9 @@ void step() {
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
+  // Between the stages below, a line that ended for an idle arm is taken at once (one byte
+  // test when none did): its jog does not wait for the pass's next read of the port.
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   PollNeeds needs = {k.exec.active(), pending, k.want_fresh,
                      k.exec.active() ? k.exec.next_due_us() : 0};
   k.want_fresh = false;
@@ -224,7 +227,9 @@ void step() {
   brake_service(now_ms);
   if (seq::clearing()) seq::clear_step();  // M2413 S<n>: one EEPROM byte at most per pass
   apply_pwm();
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   update_leds(now_ms);
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms) {
     k.last_status_ms = now_ms;
     proto::Out o(proto::kToBoth);

@@ -33,6 +33,12 @@ uint8_t serial_take_realtime(Port port);
 uint8_t serial_peek_realtime(Port port);
 // True once after the receive ring overflowed (bytes were dropped).
 bool serial_take_overflow(Port port);
+// True when the port's receive interrupt took a line end ('\n' or '\r') since the last
+// serial_clear_line_end(port) (execution context: set in the ISR, cleared by the loop). One
+// byte load: the loop tests it between its stages, so a line that ends for an idle arm is
+// taken within a stage rather than at the next of two reads of the port per pass.
+bool serial_line_end(Port port);
+void serial_clear_line_end(Port port);  // before reading the port's bytes
 // Counters for diagnostics (M122).
 uint32_t serial_rx_overruns(Port port);
 

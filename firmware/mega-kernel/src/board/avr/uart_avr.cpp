@@ -33,6 +33,8 @@ struct PortState {
 Ring<256> rx_usb, tx_usb, rx_wifi, tx_wifi;
 Ring<64> rx_bus, tx_bus;
 PortState state[3];
+// One byte per command port, so the ISR's set and the loop's clear are single stores.
+volatile uint8_t line_end[kCommandPorts];
 
 template <uint16_t N>
 inline void rx_push(Ring<N>& r, PortState& s, uint8_t c) {
@@ -48,7 +50,7 @@ inline void rx_push(Ring<N>& r, PortState& s, uint8_t c) {
 
 // Execution context: ISR. Real-time bytes never enter the ring, so they act even when it is full.
 template <uint16_t N>
-inline void rx_command(Ring<N>& r, PortState& s, uint8_t c) {
+inline void rx_command(Ring<N>& r, PortState& s, volatile uint8_t& ended, uint8_t c) {
   if (c == '!' || c == '?') {
     if (s.strict && !s.at_boundary) {
       rx_push(r, s, kDamageByte);
@@ -58,6 +60,7 @@ inline void rx_command(Ring<N>& r, PortState& s, uint8_t c) {
     return;
   }
   s.at_boundary = (c == '\n' || c == '\r');
+  if (s.at_boundary) ended = 1;
   rx_push(r, s, c);
 }
 
@@ -156,6 +159,8 @@ void serial_set_strict_realtime(Port port, bool strict) {
 }
 
 uint8_t serial_peek_realtime(Port port) { return state[port].realtime; }  // one byte: atomic
+bool serial_line_end(Port port) { return line_end[port] != 0; }
+void serial_clear_line_end(Port port) { line_end[port] = 0; }
 
 uint8_t serial_take_realtime(Port port) {
   uint8_t sreg = SREG;
@@ -192,13 +197,13 @@ ISR(USART0_RX_vect) {
   uint8_t err = UCSR0A & ((1 << FE0) | (1 << DOR0));
   uint8_t c = UDR0;
   if (err & (1 << DOR0)) state[kPortUsb].overflow = true;
-  rx_command(rx_usb, state[kPortUsb], c);
+  rx_command(rx_usb, state[kPortUsb], line_end[kPortUsb], c);
 }
 ISR(USART2_RX_vect) {
   uint8_t err = UCSR2A & ((1 << FE2) | (1 << DOR2));
   uint8_t c = UDR2;
   if (err & (1 << DOR2)) state[kPortWifi].overflow = true;
-  rx_command(rx_wifi, state[kPortWifi], c);
+  rx_command(rx_wifi, state[kPortWifi], line_end[kPortWifi], c);
 }
 ISR(USART1_RX_vect) { rx_push(rx_bus, state[kPortBus], UDR1); }
 ISR(USART0_UDRE_vect) { tx_isr(tx_usb, UDR0, UCSR0B, 1 << UDRIE0); }

@@ -20,6 +20,7 @@ struct FakePort {
   bool strict;
   bool at_boundary;
   bool overflow;
+  bool line_end;
   uint32_t overruns;
   char txbuf[kTxKeep + 1];
   uint32_t txlen;
@@ -77,6 +78,7 @@ uint16_t inject(board::Port port, const char* bytes, uint16_t n) {
       }
     } else {
       if (port != board::kPortBus) p.at_boundary = (c == '\n' || c == '\r');
+      if (port != board::kPortBus && p.at_boundary) p.line_end = true;
       uint32_t before = p.overruns;
       push(p, c);
       if (p.overruns == before) ++fitted;
@@ -146,6 +148,8 @@ uint16_t serial_rx_used(Port port) {
   return (uint16_t)((ports[port].head + kRing - ports[port].tail) % kRing);
 }
 uint8_t serial_peek_realtime(Port port) { return ports[port].realtime; }
+bool serial_line_end(Port port) { return ports[port].line_end; }
+void serial_clear_line_end(Port port) { ports[port].line_end = false; }
 uint8_t serial_take_realtime(Port port) {
   uint8_t r = ports[port].realtime;
   ports[port].realtime = 0;
