@@ -109,12 +109,13 @@ State state() {
 const motion::SpeedLimits& speed_limits() {
   const settings::Settings& s = settings::current();
   // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
-  // the speed settings change.
+  // the speed settings change. The tests on the bits (memcmp's and a float compare's
+  // answers; ~250 cycles less on every move): +0 is the only zero fill_joint_rates writes.
   static motion::SpeedLimits l = {};
-  // (the zero test on the bits: +0 is the only zero fill_joint_rates writes, and a float
-  // compare is ~60 cycles on every move)
-  if (memcmp(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s)) != 0 ||
-      motion::float_bits(l.joint_ms_per_rad[0]) == 0) {
+  bool same = motion::float_bits(l.joint_ms_per_rad[0]) != 0;
+  for (uint8_t j = 0; j < 4; ++j)
+    same = same && motion::float_bits(l.joint_deg_s[j]) == motion::float_bits(s.max_speed_deg_s[j]);
+  if (!same) {
     memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
     motion::fill_joint_rates(&l);
   }
@@ -206,7 +207,9 @@ void step() {
   bool pending = dispatch_port(board::kPortUsb, now_ms);
   pending = dispatch_port(board::kPortWifi, now_ms) || pending;
   uint32_t now_us = board::micros_now();
-  k.exec.update(now_us, &k.queue);
+  // An idle executor with nothing queued returns at once, but its call alone (the prologue of
+  // a large function) is ~250 cycles of every idle pass: skipped then.
+  if (k.exec.active() || !k.queue.empty()) k.exec.update(now_us, &k.queue);
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
