@@ -238,6 +238,7 @@ void step() {
     proto::Out o(proto::kToBoth);
     print_status(o);
   }
+  k.planner.prepare();  // after the pass's jogs: off the next Cartesian G0's path
   uint32_t dt = board::micros_now() - t0;
   if (dt > k.loop_max_us) k.loop_max_us = dt;
   ++k.loop_count;

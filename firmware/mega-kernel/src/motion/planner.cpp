@@ -121,7 +121,16 @@ Err ik_error(kin::IkStatus s) {
   }
 }
 
-void Planner::reset(const PlanPose& at) { pose_ = at; }
+void Planner::reset(const PlanPose& at) {
+  pose_ = at;
+  derived_ok_ = false;
+}
+
+void Planner::derive() const {
+  phi_rad_ = pose_.q.rad[0] + pose_.q.rad[1] + pose_.q.rad[2] + pose_.q.rad[3];
+  type_ = kin::classify(pose_.q);
+  derived_ok_ = true;
+}
 
 kin::Pose Planner::tool() const { return kin::forward(kin::default_arm(), pose_.q); }
 
@@ -197,7 +206,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   if (m.has & kHasCartesian) {
     // FK (about 0.9 ms on the AVR) only when a word is left out or for a line's start; phi
     // is the sum of the joints either way.
-    kin::Pose cur = {0, 0, 0, pose_.q.rad[0] + pose_.q.rad[1] + pose_.q.rad[2] + pose_.q.rad[3]};
+    kin::Pose cur = {0, 0, 0, pose_phi()};
     if (m.linear || (m.has & (kHasX | kHasY)) != (kHasX | kHasY)) cur = tool();
     kin::Pose end = {(m.has & kHasX) ? m.x_mm : cur.x_mm, (m.has & kHasY) ? m.y_mm : cur.y_mm,
                      cur.z_mm, (m.has & kHasR) ? deg_to_rad(m.r_deg) : cur.phi_rad};
@@ -265,6 +274,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     q->commit_slot();
   }
   pose_ = target;
+  derived_ok_ = false;
   return Err::Ok;
 }
 

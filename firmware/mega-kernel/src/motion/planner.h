@@ -56,7 +56,13 @@ class Planner {
   void reset(const PlanPose& at);  // after a stop, boot, or leaving check mode
   const PlanPose& pose() const { return pose_; }
   kin::Pose tool() const;  // FK of the planned joints
-  kin::SolutionType type() const { return kin::classify(pose_.q); }
+  kin::SolutionType type() const { return pose_type(); }
+  // The planned pose's phi (the sum of the joints) and solution type, which a Cartesian move
+  // needs before its IK: worked out here in the loop's idle time after a move's jog has gone
+  // out (~500 cycles on the AVR off the next G0's path), else on demand. Cheap when done.
+  void prepare() const {
+    if (!derived_ok_) derive();
+  }
 
   // Validates, then queues (or only updates the planned pose when check_only). On an error
   // nothing is queued and the planned pose is unchanged.
@@ -72,7 +78,19 @@ class Planner {
   proto::Err plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
                        const kin::Pose& end, bool has_phi, PlanPose* target, float* dur_ms,
                        uint8_t* line_type) const;
+  void derive() const;
+  float pose_phi() const {
+    prepare();
+    return phi_rad_;
+  }
+  kin::SolutionType pose_type() const {
+    prepare();
+    return type_;
+  }
   PlanPose pose_;
+  mutable bool derived_ok_ = false;  // phi_rad_ and type_ are those of pose_
+  mutable float phi_rad_ = 0;
+  mutable kin::SolutionType type_ = kin::SolutionType::RR;
 };
 
 proto::Err ik_error(kin::IkStatus s);
