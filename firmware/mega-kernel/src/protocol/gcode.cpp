@@ -39,7 +39,9 @@ inline uint32_t letter_bit(uint8_t index) {
 // [+-]digits[.digits]: no exponent, no inf/nan; false when nothing numeric was read.
 // `big` (optional): the magnitude exceeds kMaxAbsValue, found on the digits, not by float
 // comparisons (~5 us each on the AVR).
-bool parse_number(const char** pp, float* out, bool* integral, bool* big = nullptr) {
+// Inlined into parse_word (the path from a G0's newline to its jog): no second call frame.
+inline __attribute__((always_inline)) bool parse_number(const char** pp, float* out, bool* integral,
+                                                      bool* big = nullptr) {
   const char* p = *pp;
   bool neg = false;
   if (*p == '+' || *p == '-') neg = (*p++ == '-');
