@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "board/clock.h"
+#include "motion/float_bits.h"
 #include "motion/line_ik.h"
 
 namespace redarm {
@@ -48,8 +49,9 @@ void Executor::send(const kin::Joints& q, float ms) {
 void Executor::start(const Block& b, uint32_t at_us) {
   // The usual joint move (one jog) goes out first, the bookkeeping after: this is on the path
   // from a G0's newline to its jog.
+  // (duration_ms >= 0: compared on the bits, NaN failing as with the float compare)
   const bool one_jog = b.kind == BlockKind::Joint && (b.flags & kBlkJoints) &&
-                       b.duration_ms <= kMaxPieceMs;
+                       float_bits(b.duration_ms) <= float_bits(kMaxPieceMs);
   if (one_jog) {
     kin::Joints q;
     for (uint8_t j = 0; j < 4; ++j) q.rad[j] = b.a[j];
