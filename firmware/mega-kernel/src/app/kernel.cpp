@@ -14,6 +14,7 @@
 #include "board/pwm.h"
 #include "board/serial.h"
 #include "board/system.h"
+#include "motion/float_bits.h"
 #include "motion/ft90m.h"
 #include "protocol/out.h"
 #include "settings/seq_clear.h"
@@ -54,13 +55,16 @@ void take_faults() {
 
 // Pulses follow the executed pose; recomputed only when it (or the motors' state) changed.
 void apply_pwm() {
-  static float last_z = -1e9f, last_g = -1e9f;
+  // Unchanged is tested on the bits (two float compares were ~120 cycles of every pass, and
+  // so of the wait for a line's newline to be seen); a pulse recomputed for -0 vs +0 is the same.
+  static uint32_t last_z = 0xFFFFFFFFu, last_g = 0xFFFFFFFFu;  // NaN bits no pose has
   static bool last_on = false;
   Kernel& k = the_kernel;
   const motion::PlanPose& p = k.exec.now();
-  if (p.z_mm == last_z && p.grip_pct == last_g && k.torque_on == last_on) return;
-  last_z = p.z_mm;
-  last_g = p.grip_pct;
+  const uint32_t z = motion::float_bits(p.z_mm), g = motion::float_bits(p.grip_pct);
+  if (z == last_z && g == last_g && k.torque_on == last_on) return;
+  last_z = z;
+  last_g = g;
   last_on = k.torque_on;
   const settings::Settings& s = settings::current();
   board::pwm_set_us(board::kPwmZ, k.torque_on ? motion::z_to_us(s, p.z_mm) : 0);
@@ -105,10 +109,13 @@ State state() {
 const motion::SpeedLimits& speed_limits() {
   const settings::Settings& s = settings::current();
   // The per-joint rates cost four divisions (~130 us on the AVR, on every move): kept until
-  // the speed settings change.
+  // the speed settings change. The tests on the bits (memcmp's and a float compare's
+  // answers; ~250 cycles less on every move): +0 is the only zero fill_joint_rates writes.
   static motion::SpeedLimits l = {};
-  if (memcmp(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s)) != 0 ||
-      l.joint_ms_per_rad[0] == 0.0f) {
+  bool same = motion::float_bits(l.joint_ms_per_rad[0]) != 0;
+  for (uint8_t j = 0; j < 4; ++j)
+    same = same && motion::float_bits(l.joint_deg_s[j]) == motion::float_bits(s.max_speed_deg_s[j]);
+  if (!same) {
     memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
     motion::fill_joint_rates(&l);
   }
@@ -200,10 +207,15 @@ void step() {
   bool pending = dispatch_port(board::kPortUsb, now_ms);
   pending = dispatch_port(board::kPortWifi, now_ms) || pending;
   uint32_t now_us = board::micros_now();
-  k.exec.update(now_us, &k.queue);
+  // An idle executor with nothing queued returns at once, but its call alone (the prologue of
+  // a large function) is ~250 cycles of every idle pass: skipped then.
+  if (k.exec.active() || !k.queue.empty()) k.exec.update(now_us, &k.queue);
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
+  // Between the stages below, a line that ended for an idle arm is taken at once (one byte
+  // test when none did): its jog does not wait for the pass's next read of the port.
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   PollNeeds needs = {k.exec.active(), pending, k.want_fresh,
                      k.exec.active() ? k.exec.next_due_us() : 0};
   k.want_fresh = false;
@@ -218,12 +230,15 @@ void step() {
   brake_service(now_ms);
   if (seq::clearing()) seq::clear_step();  // M2413 S<n>: one EEPROM byte at most per pass
   apply_pwm();
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   update_leds(now_ms);
+  if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms) {
     k.last_status_ms = now_ms;
     proto::Out o(proto::kToBoth);
     print_status(o);
   }
+  k.planner.prepare();  // after the pass's jogs: off the next Cartesian G0's path
   uint32_t dt = board::micros_now() - t0;
   if (dt > k.loop_max_us) k.loop_max_us = dt;
   ++k.loop_count;

@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "board/system.h"
+#include "motion/float_bits.h"
 #include "motion/ft90m.h"
 #include "motion/line_ik.h"
 
@@ -24,6 +25,10 @@ constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
 
 float wrap_pi(float a) {
+  // Already in (-pi, pi] (the usual case, NaN never): two integer compares on order keys
+  // (see float_bits.h) instead of two float ones.
+  const int32_t k = float_order(a);
+  if (k <= float_order(kPi) && k > float_order(-kPi)) return a;
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
   return a;
@@ -31,23 +36,43 @@ float wrap_pi(float a) {
 
 // The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
 // a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
-// on the G0 latency path).
+// on the G0 latency path). The maxima are taken on the bits (the values are >= 0).
 float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
                              float factor) {
   float worst = 0;
+  uint32_t worst_bits = 0;
   if (lim.joint_rates_equal) {
     for (uint8_t j = 0; j < 4; ++j) {
-      float d = fabsf(b.rad[j] - a.rad[j]);
-      if (d > worst) worst = d;
+      const float d = fabsf(b.rad[j] - a.rad[j]);
+      const uint32_t bits = float_bits(d);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = d;
+        worst_bits = bits;
+      }
     }
     worst *= lim.joint_ms_per_rad[0];
   } else {
     for (uint8_t j = 0; j < 4; ++j) {
-      float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
-      if (t > worst) worst = t;
+      const float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
+      const uint32_t bits = float_bits(t);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = t;
+        worst_bits = bits;
+      }
     }
   }
-  return factor == 1.0f ? worst : worst / factor;
+  return float_bits(factor) == float_bits(1.0f) ? worst : worst / factor;
+}
+
+// kin::within_limits on the floats' order keys (eight float compares are ~600 cycles on the
+// AVR, on the path from a joint G0's newline to its jog); the same answer for every input,
+// NaN included.
+bool joints_within_limits(const kin::ArmModel& arm, const kin::Joints& q) {
+  for (uint8_t j = 0; j < 4; ++j) {
+    const int32_t v = float_order(q.rad[j]);
+    if (v < float_order(arm.min_rad[j]) || v > float_order(arm.max_rad[j])) return false;
+  }
+  return true;
 }
 
 kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
@@ -56,7 +81,11 @@ kin::TypeMask allowed_for(uint8_t policy, kin::SolutionType current) {
   return kin::type_bit(current);
 }
 
-float clamp_factor(float f) { return (f > 0.01f && f <= 1.0f) ? f : 1.0f; }
+// (f > 0.01f && f <= 1.0f) ? f : 1.0f, on the bits: negatives and NaN fail as they do there.
+float clamp_factor(float f) {
+  const uint32_t b = float_bits(f);
+  return (b > float_bits(0.01f) && b <= float_bits(1.0f)) ? f : 1.0f;
+}
 
 }  // namespace
 
@@ -75,8 +104,8 @@ float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
 float wrist_for_phi(float phi_rad, const kin::Joints& q) {
   const kin::ArmModel& arm = kin::default_arm();
   float t4 = wrap_pi(phi_rad - q.rad[0] - q.rad[1] - q.rad[2]);
-  if (t4 < arm.min_rad[3]) t4 = arm.min_rad[3];
-  if (t4 > arm.max_rad[3]) t4 = arm.max_rad[3];
+  if (float_order(t4) < float_order(arm.min_rad[3])) t4 = arm.min_rad[3];
+  if (float_order(t4) > float_order(arm.max_rad[3])) t4 = arm.max_rad[3];
   return t4;
 }
 
@@ -92,7 +121,16 @@ Err ik_error(kin::IkStatus s) {
   }
 }
 
-void Planner::reset(const PlanPose& at) { pose_ = at; }
+void Planner::reset(const PlanPose& at) {
+  pose_ = at;
+  derived_ok_ = false;
+}
+
+void Planner::derive() const {
+  phi_rad_ = pose_.q.rad[0] + pose_.q.rad[1] + pose_.q.rad[2] + pose_.q.rad[3];
+  type_ = kin::classify(pose_.q);
+  derived_ok_ = true;
+}
 
 kin::Pose Planner::tool() const { return kin::forward(kin::default_arm(), pose_.q); }
 
@@ -107,7 +145,7 @@ Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, u
   if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
-  return kin::within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
+  return joints_within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
 }
 
 Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
@@ -154,13 +192,21 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   const kin::ArmModel& arm = kin::default_arm();
   float factor = clamp_factor(m.speed_factor);
   PlanPose target = pose_;
-  Block b = {};
+  // Built in place in the queue's next slot (committed only once it is valid): no 32-byte
+  // zeroing and no copy into the ring on the path from a G0's newline to its jog.
+  Block local;
+  Block* slot = check_only ? nullptr : q->next_slot();
+  Block& b = slot ? *slot : local;
+  b.kind = BlockKind::Joint;
+  b.flags = 0;
+  b.type = 0;
   b.port = m.port;
+  b.a[3] = 0;  // unused by lines
   float dur = 0;
   if (m.has & kHasCartesian) {
     // FK (about 0.9 ms on the AVR) only when a word is left out or for a line's start; phi
     // is the sum of the joints either way.
-    kin::Pose cur = {0, 0, 0, pose_.q.rad[0] + pose_.q.rad[1] + pose_.q.rad[2] + pose_.q.rad[3]};
+    kin::Pose cur = {0, 0, 0, pose_phi()};
     if (m.linear || (m.has & (kHasX | kHasY)) != (kHasX | kHasY)) cur = tool();
     kin::Pose end = {(m.has & kHasX) ? m.x_mm : cur.x_mm, (m.has & kHasY) ? m.y_mm : cur.y_mm,
                      cur.z_mm, (m.has & kHasR) ? deg_to_rad(m.r_deg) : cur.phi_rad};
@@ -181,7 +227,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     for (uint8_t j = 0; j < 4; ++j) {
       if (m.has & (kHasA << j)) target.q.rad[j] = deg_to_rad(m.joint_deg[j]);
     }
-    if (!kin::within_limits(arm, target.q)) return Err::joint_limits;
+    if (!joints_within_limits(arm, target.q)) return Err::joint_limits;
   }
   if (m.has & kHasZ) {
     if (!z_in_range(m.z_mm)) return Err::bad_value;
@@ -219,13 +265,16 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   if (!(b.flags & (kBlkJoints | kBlkZ | kBlkGrip)) && b.kind == BlockKind::Joint) {
     return Err::Ok;  // nothing to move (e.g. "G0 F3000"): only modal state changed
   }
-  b.duration_ms = dur < kMinMoveMs ? kMinMoveMs : dur;
+  // dur >= 0: compared on the bits (NaN stays NaN, as with the float compare)
+  b.duration_ms = float_bits(dur) < float_bits(kMinMoveMs) ? kMinMoveMs : dur;
   b.z_mm = target.z_mm;
   b.grip_pct = target.grip_pct;
   if (!check_only) {
-    if (!q->push(b)) return Err::busy;
+    if (!slot) return Err::busy;  // the queue is full
+    q->commit_slot();
   }
   pose_ = target;
+  derived_ok_ = false;
   return Err::Ok;
 }
 
