@@ -93,7 +93,9 @@ inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg
 bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
   uint32_t bits;
   memcpy(&bits, &v, sizeof(bits));
-  const int16_t e = (int16_t)((uint8_t)(bits >> 23)) - 127 + frac_bits;  // |v| 2^f = 1.m 2^e
+  // The exponent from its two bytes: a shift by 23 is a loop of 23 on the AVR.
+  const uint8_t b3 = (uint8_t)(bits >> 24), b2 = (uint8_t)(bits >> 16);
+  const int16_t e = (int16_t)(uint8_t)((uint8_t)(b3 << 1) | (uint8_t)(b2 >> 7)) - 127 + frac_bits;
   uint32_t mag = 0;
   if (e > 30) return false;  // too large, or inf or NaN (all-ones exponent)
   if (e >= 0) {
@@ -114,7 +116,7 @@ bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
     }
   }
   if (mag >= (uint32_t)limit) return false;
-  *out = (bits >> 31) ? -(int32_t)mag : (int32_t)mag;
+  *out = (b3 & 0x80) ? -(int32_t)mag : (int32_t)mag;  // |v| 2^f = 1.m 2^e
   return true;
 }
 
