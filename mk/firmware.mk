@@ -35,8 +35,14 @@ $(FW_BUILD)/core/%.S.o: $(ARDUINO_AVR)/cores/arduino/%.S
 	@mkdir -p $(dir $@)
 	$(AVR_CC) $(AVR_MCU_FLAGS) -x assembler-with-cpp -c $< -o $@
 
+# pgm_read_word (LPM) reaches the low 64 KB only: the PROGMEM data (the kinematics tables,
+# the strings) ends at __ctors_start, which must stay below it, or table reads return garbage.
 $(FW_BUILD)/firmware.elf: $(KERNEL_OBJS) $(CORE_OBJS)
 	$(AVR_CXX) $(AVR_MCU_FLAGS) -Os -flto -fuse-linker-plugin -Wl,--gc-sections $(KERNEL_OBJS) $(CORE_OBJS) -lm -o $@
+	@end=$$(avr-nm $@ | awk '$$3 == "__ctors_start" {print $$1}'); \
+	  if [ -z "$$end" ] || [ $$((16#$$end)) -gt 65535 ]; then \
+	    echo "firmware: PROGMEM data ends at 0x$$end, beyond the 64 KB pgm_read_word reaches" >&2; \
+	    rm -f $@; exit 1; fi
 $(FW_BUILD)/firmware.hex: $(FW_BUILD)/firmware.elf
 	avr-objcopy -O ihex -R .eeprom $< $@
 
