@@ -56,8 +56,9 @@ def term(url, tmp_path):
 def test_term_session(term, bot):
     term.wait_for("connected to")
     term.keys("M114", "Enter")
-    screen = term.wait_for("X:200.00 Y:0.00")
-    assert "ok Q:4" in screen
+    term.wait_for("X:200.00 Y:0.00")
+    # The data line and its ok come as two writes: the screen can hold the first alone.
+    term.wait_for("ok Q:4")
     term.keys("?", "Enter")
     term.wait_for("<< @status state:idle")
     term.keys("G0 X10 Y20", "Enter")
