@@ -64,7 +64,8 @@ uint8_t feasible_midpoints(const FxArm& a, const Target& t,
     b[n++] = (Bam)(t.phi - (Bam)a.lo[3]);
   }
   sort_bam(b, n);
-  uint8_t m = n ? 1 : 0;  // one piece per distinct boundary (binary angles: ties repeat)
+  if (n == 0) b[n++] = 0;  // no boundary at all: the whole circle is one piece
+  uint8_t m = 1;  // one piece per distinct boundary (binary angles: ties repeat)
   for (uint8_t i = 1; i < n; ++i) {
     if (b[i] != b[m - 1]) b[m++] = b[i];
   }
