@@ -281,6 +281,13 @@ int main() {
     s.add(timed([&] { g_sink = (float)feasible_psi(arm, p.x_mm, p.y_mm, &iv); }));
   }
   report("feasible_psi", s);
+  s = stat();
+  for (int i = 0; i < 16; ++i) {
+    const Pose p = forward(arm, random_joints(arm));
+    TypeMask types;
+    s.add(timed([&] { g_sink = (float)feasible_types_fast(arm, p.x_mm, p.y_mm, &types); }));
+  }
+  report("feasible_types_fast", s);
 
   s = stat();
   static Solution sols[80];

@@ -427,3 +427,44 @@ TEST(FastBounds, EveryChangeOfFeasibilityOrTypeIsAtABoundary) {
          "boundary\n", targets, changes, worst);
   EXPECT_GT(changes, 4 * targets);
 }
+
+// feasible_types_fast gives feasible_psi's types and status: random targets, the edge of
+// reach, the base, bad input.
+TEST(FastBounds, FeasibleTypesAsFeasiblePsi) {
+  const ArmModel& arm = default_arm();
+  Rng rng(41);
+  int isolated = 0, n = 0;
+  auto check = [&](float x, float y) {
+    PsiIntervals iv;
+    const IkStatus want = feasible_psi(arm, x, y, &iv);
+    TypeMask want_types = 0;
+    for (int ty = 0; ty < 4 && want == IkStatus::Ok; ++ty)
+      if (iv.count[ty]) want_types |= type_bit((SolutionType)ty);
+    TypeMask got = 0xFF;
+    const IkStatus st = feasible_types_fast(arm, x, y, &got);
+    EXPECT_EQ(st, want) << x << "," << y;
+    EXPECT_EQ(got & ~want_types, 0) << x << "," << y;  // never a type feasible_psi lacks
+    for (int ty = 0; ty < 4; ++ty) {
+      if (!((want_types & ~got) >> ty & 1)) continue;
+      // A type it leaves out has only points: intervals under 1e-3 rad (the stretched arm).
+      ++isolated;
+      for (int k = 0; k < iv.count[ty]; ++k)
+        EXPECT_LT(iv.items[ty][k].to_rad - iv.items[ty][k].from_rad, 1e-3f) << x << "," << y;
+    }
+    ++n;
+  };
+  for (int i = 0; i < 3000; ++i) {
+    const Pose p = forward(arm, random_joints(arm, &rng));
+    check(p.x_mm, p.y_mm);
+  }
+  for (int i = 0; i < 400; ++i) {  // all round the workspace, out of it too
+    const float r = rng.range(0.0f, 360.0f), a = rng.range(-kPiF, kPiF);
+    check(r * cosf(a), r * sinf(a));
+  }
+  check(349.99f, 0.0f);
+  check(0.0f, 0.0f);
+  check(NAN, 1.0f);
+  printf("%d targets: the same status as feasible_psi; %d types of isolated points left out\n", n,
+         isolated);
+  EXPECT_LT(isolated, n / 200);
+}

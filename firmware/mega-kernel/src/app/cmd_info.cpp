@@ -148,8 +148,8 @@ Err cmd_M2301(Ctx& c) {
   bool has_phi = c.w.has('R');
   float phi = has_phi ? motion::deg_to_rad(c.w.get('R')) : t.phi_rad;
   uint8_t policy = c.w.has('T') ? (uint8_t)c.w.get('T') : k.type_policy;
-  kin::PsiIntervals iv;
-  kin::IkStatus st = kin::feasible_psi(kin::default_arm(), x, y, &iv);
+  kin::TypeMask types = 0;  // the fixed-point pieces: ~5 ms where feasible_psi takes ~15
+  kin::IkStatus st = kin::feasible_types_fast(kin::default_arm(), x, y, &types);
   kin::Joints q;
   uint32_t t0 = board::micros_now();
   Err e = k.planner.solve_target(x, y, has_phi, phi, policy, &q);
@@ -158,7 +158,7 @@ Err cmd_M2301(Ctx& c) {
   c.out.pstr(RA_PSTR(" reach:")).u32(e == Err::Ok ? 1 : 0).pstr(RA_PSTR(" types:"));
   bool any = false;
   for (uint8_t ty = 0; ty < 4 && st == kin::IkStatus::Ok; ++ty) {
-    if (!iv.count[ty]) continue;
+    if (!((types >> ty) & 1)) continue;
     if (any) c.out.ch(',');
     c.out.str(kin::type_name((kin::SolutionType)ty));
     any = true;

@@ -129,8 +129,8 @@ void current_bam(const Joints& q, Bam out[kJointCount]) {
   for (int i = 0; i < kJointCount; ++i) out[i] = fx::bam_of_rad(q.rad[i]);
 }
 
-// The request in fixed point; false (the float selector takes over and says why) on bad
-// input or a wrist out of reach.
+}  // namespace
+
 bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
                     const Joints& current, Target* t) {
   using detail::finite_f;
@@ -165,6 +165,8 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
   t->allowed = req.allowed;
   return true;
 }
+
+namespace {
 
 // The pieces of psi to sample: the elbows' reach arcs within the theta4 window and within
 // `bound` of the current psi (no solution farther away can beat one already found).

@@ -80,6 +80,14 @@ inline uint8_t type_of(Bam theta2, Bam theta3) {
 // at their limits, theta3 at 0 and pi), within about 2e-4 rad. Returns how many (<= cap).
 uint8_t psi_boundaries_fx(const FxArm& a, const Target& t, Bam* out, uint8_t cap);
 
+constexpr uint8_t kMaxBoundaries = 36;  // 12 radius + 6 theta1 + 16 theta3, with room
+// The boundaries sorted, ties merged, theta4's window's ends added with phi; at least one
+// (the whole circle is then one piece). b holds kMaxBoundaries + 2. Returns how many.
+uint8_t distinct_boundaries(const FxArm& a, const Target& t, Bam* b);
+// How far |P2|^2 at psi lies outside elbow e's bounds, in units of its rounding (1/64 mm
+// positions: about 2 (|px| + |py|) in Q12), at most 255.
+uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e);
+
 // The type check (ik_fast_type.cpp): each psi piece between the closed-form boundaries where
 // feasibility can change solved at its middle, for the elbows in elbow_mask and t.allowed.
 // Writes the feasible middles, least cost first, at most cap; returns how many (0: none of
@@ -88,6 +96,11 @@ uint8_t psi_boundaries_fx(const FxArm& a, const Target& t, Bam* out, uint8_t cap
 // the piece may be a sliver narrower than they resolve, which only the float selector sees.
 uint8_t feasible_midpoints(const FxArm& a, const Target& t,
                            uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation);
+
+// The request in fixed point (ik_fast.cpp); false (the float selector takes over and says
+// why) on bad input or a wrist out of reach.
+bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
+                    const Joints& current, Target* t);
 
 // The current psi, brought into the theta4 window when phi is asked for.
 Bam held_psi(const FxArm& a, const Target& t);

@@ -119,6 +119,7 @@ Bam held_psi(const FxArm& a, const Target& t) {
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
                  Cand out[2]) {
   out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
+  out[0].type = out[1].type = 0;  // read only where reached; set for the compiler's sake
   const fx::SinCos u = fx::sincos_q15(psi);
   const int16_t px = (int16_t)(t.wx - shr15((int32_t)a.l3 * u.c));
   const int16_t py = (int16_t)(t.wy - shr15((int32_t)a.l3 * u.s));

@@ -13,8 +13,6 @@ namespace fast {
 
 namespace {
 
-constexpr uint8_t kMaxBoundaries = 36;  // 12 radius + 6 theta1 + 16 theta3, with room
-
 void sort_bam(Bam* v, uint8_t n) {  // insertion sort: n <= kMaxBoundaries + 2
   for (uint8_t i = 1; i < n; ++i) {
     const Bam x = v[i];
@@ -41,6 +39,8 @@ struct Keep {
 
 // How far |P2|^2 at psi lies outside elbow e's bounds, in units of its rounding (1/64 mm
 // positions: about 2 (|px| + |py|) in Q12), at most 255.
+}  // namespace
+
 uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
   const fx::SinCos u = fx::sincos_q15(psi);
   const int16_t px = (int16_t)(t.wx - (int16_t)(((int32_t)a.l3 * u.c) >> 15));
@@ -51,14 +51,8 @@ uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
   return out >= 255 * unit ? 255 : (uint8_t)(out / unit);
 }
 
-}  // namespace
-
-uint8_t feasible_midpoints(const FxArm& a, const Target& t,
-                           uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation) {
-  *least_violation = kNoCost;
-  Bam b[kMaxBoundaries + 2];
+uint8_t distinct_boundaries(const FxArm& a, const Target& t, Bam* b) {
   uint8_t n = psi_boundaries_fx(a, t, b, kMaxBoundaries);
-  if (detail::aborted()) return 0;
   if (t.has_phi && !(a.free_mask & 8)) {  // theta4 = phi - psi meets its limits
     b[n++] = (Bam)(t.phi - (Bam)a.hi[3]);
     b[n++] = (Bam)(t.phi - (Bam)a.lo[3]);
@@ -69,6 +63,15 @@ uint8_t feasible_midpoints(const FxArm& a, const Target& t,
   for (uint8_t i = 1; i < n; ++i) {
     if (b[i] != b[m - 1]) b[m++] = b[i];
   }
+  return m;
+}
+
+uint8_t feasible_midpoints(const FxArm& a, const Target& t,
+                           uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation) {
+  *least_violation = kNoCost;
+  Bam b[kMaxBoundaries + 2];
+  const uint8_t m = distinct_boundaries(a, t, b);
+  if (detail::aborted()) return 0;
   Keep keep = {out, 0, cap};
   for (uint8_t i = 0; i < m; ++i) {
     if (detail::aborted()) return 0;
@@ -94,5 +97,47 @@ uint8_t feasible_midpoints(const FxArm& a, const Target& t,
 }
 
 }  // namespace fast
+
+IkStatus feasible_types_fast(const ArmModel& arm, float x_mm, float y_mm, TypeMask* types) {
+  detail::abort_reset();
+  *types = 0;
+  const fast::FxArm& a = fast::prepared_arm(arm);
+  const IkRequest req = {x_mm, y_mm, false, 0.0f, kAllTypes};
+  const Joints zero = {{0.0f, 0.0f, 0.0f, 0.0f}};
+  fast::Target t;
+  // What the fixed point cannot hold (an odd arm, bad input, a wrist out of its reach) and
+  // theta4 = 0 outside its limits: feasible_psi answers, and says why.
+  if (a.usable && detail::in_limit(arm, 3, 0.0f) && fast::prepare_target(a, arm, req, zero, &t)) {
+    fast::Bam b[fast::kMaxBoundaries + 2];
+    const uint8_t m = fast::distinct_boundaries(a, t, b);
+    TypeMask unsure = 0;  // types a middle missed by a hair: perhaps a sliver binary angles miss
+    for (uint8_t i = 0; i < m; ++i) {
+      if (detail::aborted()) return IkStatus::Aborted;
+      const uint16_t len = m == 1 ? 0xFFFFu : (uint16_t)(b[(uint8_t)(i + 1) % m] - b[i]);
+      const fast::Bam mid = (fast::Bam)(b[i] + len / 2);
+      fast::Cand r[2];
+      fast::evaluate(a, t, mid, 3, true, r);
+      for (uint8_t e = 0; e < 2; ++e) {
+        const TypeMask elbow_types = e ? 0x0C : 0x03;  // LR, LL : RR, RL
+        if (r[e].cost != fast::kNoCost) *types = (TypeMask)(*types | type_bit((SolutionType)r[e].type));
+        else if (r[e].violation != fast::kNoCost) {
+          if (r[e].violation <= fast::kSliverBam) unsure = (TypeMask)(unsure | type_bit((SolutionType)r[e].type));
+        } else if ((elbow_types & ~(*types | unsure)) && fast::reach_miss(a, t, mid, e) <= 4) {
+          unsure = (TypeMask)(unsure | elbow_types);  // out of reach by the rounding
+        }
+      }
+    }
+    // None at all: feasible_psi says whether out of reach or of the limits.
+    if (*types && !(unsure & ~*types)) return IkStatus::Ok;
+  }
+  *types = 0;
+  PsiIntervals iv;
+  const IkStatus s = feasible_psi(arm, x_mm, y_mm, &iv);
+  for (uint8_t ty = 0; ty < 4 && s == IkStatus::Ok; ++ty) {
+    if (iv.count[ty]) *types = (TypeMask)(*types | type_bit((SolutionType)ty));
+  }
+  return s;
+}
+
 }  // namespace kin
 }  // namespace redarm

@@ -104,6 +104,12 @@ struct PsiIntervals {
   uint8_t count[4];
 };
 IkStatus feasible_psi(const ArmModel& arm, float x_mm, float y_mm, PsiIntervals* out);
+// Which types feasible_psi gives intervals for (and its status), a few times faster on the AVR:
+// each psi piece between the fixed-point boundaries solved at its middle. A middle that misses
+// by a hair (a possible sliver), no type at all, or an arm fixed point cannot hold: feasible_psi
+// itself. It may not list a type that only an isolated point has (the stretched arm, theta2 =
+// -0, at the edge of reach), which feasible_psi lists by the sign of a rounding.
+IkStatus feasible_types_fast(const ArmModel& arm, float x_mm, float y_mm, TypeMask* types);
 
 // A Cartesian target for the selector.
 struct IkRequest {
