@@ -37,8 +37,6 @@ struct Keep {
   }
 };
 
-// How far |P2|^2 at psi lies outside elbow e's bounds, in units of its rounding (1/64 mm
-// positions: about 2 (|px| + |py|) in Q12), at most 255.
 }  // namespace
 
 uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
