@@ -32,12 +32,8 @@ struct Best {
   Pick c[kKeep];
   uint8_t n;
   void offer(const Cand& x) {
-    uint8_t i = n < kKeep ? n++ : kKeep;
-    if (i == kKeep) {
-      if (x.cost >= c[kKeep - 1].cost) return;
-      i = kKeep - 1;
-    }
-    for (; i > 0 && c[i - 1].cost > x.cost; --i) c[i] = c[i - 1];
+    const uint8_t i = least_slot(c, &n, kKeep, x.cost);
+    if (i == kKeep) return;
     c[i].cost = x.cost;
     c[i].psi = x.psi;
     c[i].type = x.type;

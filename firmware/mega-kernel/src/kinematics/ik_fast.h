@@ -64,6 +64,29 @@ struct Cand {
   uint8_t type;
 };
 
+// x >> 15 of a product that fits 31 bits, by a shift left and whole bytes (-Os would loop).
+inline int16_t shr15(int32_t x) { return (int16_t)((uint32_t)((uint32_t)x << 1) >> 16); }
+
+// The end of link 2 at psi, 1/64 mm: P2 = W - l3 (cos psi, sin psi).
+inline void p2_at(const FxArm& a, const Target& t, Bam psi, int16_t* px, int16_t* py) {
+  const fx::SinCos u = fx::sincos_q15(psi);
+  *px = (int16_t)(t.wx - shr15((int32_t)a.l3 * u.c));
+  *py = (int16_t)(t.wy - shr15((int32_t)a.l3 * u.s));
+}
+
+// Where a candidate of this cost goes among the cap least kept in c[0..*n), least first: its
+// slot, freed by moving the costlier ones up, or cap when it is not among them.
+template <typename T>
+uint8_t least_slot(T* c, uint8_t* n, uint8_t cap, uint32_t cost) {
+  uint8_t i = *n < cap ? (*n)++ : cap;
+  if (i == cap) {
+    if (cost >= c[cap - 1].cost) return cap;
+    i = (uint8_t)(cap - 1);
+  }
+  for (; i > 0 && c[i - 1].cost > cost; --i) c[i] = c[i - 1];
+  return i;
+}
+
 // |a - b| of two binary angles, the short way round.
 inline uint16_t bam_distance(Bam a, Bam b) {
   const int16_t d = (int16_t)(Bam)(a - b);
@@ -84,6 +107,12 @@ constexpr uint8_t kMaxBoundaries = 36;  // 12 radius + 6 theta1 + 16 theta3, wit
 // The boundaries sorted, ties merged, theta4's window's ends added with phi; at least one
 // (the whole circle is then one piece). b holds kMaxBoundaries + 2. Returns how many.
 uint8_t distinct_boundaries(const FxArm& a, const Target& t, Bam* b);
+// The middle of piece i of those m boundaries, from b[i] to the next (the last round through
+// the wrap to b[0]); b[i] itself for a piece narrower than 2.
+inline Bam piece_middle(const Bam* b, uint8_t m, uint8_t i) {
+  const uint16_t len = m == 1 ? 0xFFFFu : (uint16_t)(b[(uint8_t)(i + 1) % m] - b[i]);
+  return (Bam)(b[i] + len / 2);
+}
 // How far |P2|^2 at psi lies outside elbow e's bounds, in units of its rounding (1/64 mm
 // positions: about 2 (|px| + |py|) in Q12), at most 255.
 uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e);

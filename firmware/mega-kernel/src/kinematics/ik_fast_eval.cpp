@@ -83,8 +83,6 @@ void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
   *beta = atan2_bam(k2, k1);
 }
 
-inline int16_t shr15(int32_t x) { return (int16_t)((uint32_t)((uint32_t)x << 1) >> 16); }
-
 // How far v lies outside [lo, hi] (0 inside).
 inline uint16_t outside(int16_t v, int16_t lo, int16_t hi) {
   if (v < lo) return (uint16_t)(lo - v);
@@ -120,9 +118,8 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
                  Cand out[2]) {
   out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
   out[0].type = out[1].type = 0;  // read only where reached; set for the compiler's sake
-  const fx::SinCos u = fx::sincos_q15(psi);
-  const int16_t px = (int16_t)(t.wx - shr15((int32_t)a.l3 * u.c));
-  const int16_t py = (int16_t)(t.wy - shr15((int32_t)a.l3 * u.s));
+  int16_t px, py;
+  p2_at(a, t, psi, &px, &py);
   const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
   uint8_t m = 0;
   if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;

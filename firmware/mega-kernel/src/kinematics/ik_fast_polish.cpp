@@ -10,8 +10,6 @@ namespace fast {
 
 namespace {
 
-inline int16_t shr15(int32_t x) { return (int16_t)((uint32_t)((uint32_t)x << 1) >> 16); }
-
 constexpr int16_t kProbeBam = 64;    // rates are per 2 kProbeBam of psi (once a difference)
 constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
 constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)

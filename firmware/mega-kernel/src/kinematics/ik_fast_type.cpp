@@ -22,27 +22,11 @@ void sort_bam(Bam* v, uint8_t n) {  // insertion sort: n <= kMaxBoundaries + 2
   }
 }
 
-// Keeps the cap least costly of the candidates offered, least first.
-struct Keep {
-  Cand* c;
-  uint8_t n, cap;
-  void offer(const Cand& x) {
-    uint8_t i = n < cap ? n++ : cap;
-    if (i == cap) {
-      if (x.cost >= c[cap - 1].cost) return;
-      i = (uint8_t)(cap - 1);
-    }
-    for (; i > 0 && c[i - 1].cost > x.cost; --i) c[i] = c[i - 1];
-    c[i] = x;
-  }
-};
-
 }  // namespace
 
 uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
-  const fx::SinCos u = fx::sincos_q15(psi);
-  const int16_t px = (int16_t)(t.wx - (int16_t)(((int32_t)a.l3 * u.c) >> 15));
-  const int16_t py = (int16_t)(t.wy - (int16_t)(((int32_t)a.l3 * u.s) >> 15));
+  int16_t px, py;
+  p2_at(a, t, psi, &px, &py);
   const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
   const int32_t out = r2 < a.r2_lo[e] ? a.r2_lo[e] - r2 : r2 > a.r2_hi[e] ? r2 - a.r2_hi[e] : 0;
   const int32_t unit = 2 * ((px < 0 ? -(int32_t)px : px) + (py < 0 ? -(int32_t)py : py)) + 64;
@@ -70,28 +54,27 @@ uint8_t feasible_midpoints(const FxArm& a, const Target& t,
   Bam b[kMaxBoundaries + 2];
   const uint8_t m = distinct_boundaries(a, t, b);
   if (detail::aborted()) return 0;
-  Keep keep = {out, 0, cap};
+  uint8_t kept = 0;  // out[0..kept): the least costly feasible middles
   for (uint8_t i = 0; i < m; ++i) {
     if (detail::aborted()) return 0;
-    // From b[i] to the next boundary, the last piece round through the wrap to b[0].
-    const uint16_t len = m == 1 ? 0xFFFFu : (uint16_t)(b[(uint8_t)(i + 1) % m] - b[i]);
     Cand r[2];
-    const Bam mid = (Bam)(b[i] + len / 2);  // b[i] itself when len < 2
+    const Bam mid = piece_middle(b, m, i);
     evaluate(a, t, mid, elbow_mask, true, r);
     for (uint8_t e = 0; e < 2; ++e) {
       if (!((elbow_mask >> e) & 1)) continue;
       if (r[e].cost != kNoCost) {
-        keep.offer(r[e]);
+        const uint8_t slot = least_slot(out, &kept, cap, r[e].cost);
+        if (slot < cap) out[slot] = r[e];
       } else if (r[e].violation != kNoCost) {
         if (r[e].violation < *least_violation) *least_violation = r[e].violation;
-      } else if (keep.n == 0 && reach_miss(a, t, mid, e) <= 4) {
+      } else if (kept == 0 && reach_miss(a, t, mid, e) <= 4) {
         // Out of reach by the rounding of 1/64 mm: the stretched arm's sliver, where theta2
         // is within about 0.01 rad of 0; only the float selector resolves it.
         *least_violation = 0;
       }
     }
   }
-  return keep.n;
+  return kept;
 }
 
 }  // namespace fast
@@ -111,8 +94,7 @@ IkStatus feasible_types_fast(const ArmModel& arm, float x_mm, float y_mm, TypeMa
     TypeMask unsure = 0;  // types a middle missed by a hair: perhaps a sliver binary angles miss
     for (uint8_t i = 0; i < m; ++i) {
       if (detail::aborted()) return IkStatus::Aborted;
-      const uint16_t len = m == 1 ? 0xFFFFu : (uint16_t)(b[(uint8_t)(i + 1) % m] - b[i]);
-      const fast::Bam mid = (fast::Bam)(b[i] + len / 2);
+      const fast::Bam mid = fast::piece_middle(b, m, i);
       fast::Cand r[2];
       fast::evaluate(a, t, mid, 3, true, r);
       for (uint8_t e = 0; e < 2; ++e) {
