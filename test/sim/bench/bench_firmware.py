@@ -78,6 +78,15 @@ def sjog_times(events, since_cyc=0):
     return [stream[i][0] for i, cmd in packets(raw) if cmd == 0x06]
 
 
+def sjog_ends(events, since_cyc=0):
+    """Cycle of the stop bit of each S_JOG's last byte: when the servos have the whole packet
+    (the header may go out before the body is computed; this is where the packet ends)."""
+    stream = bus_tx_bytes(events, since_cyc)
+    raw = bytes(b for _, b in stream)
+    return [stream[i + raw[i + 2] - 1][0] + round(FRAME_S * CPU_HZ) for i, cmd in packets(raw)
+            if cmd == 0x06 and i + raw[i + 2] <= len(stream)]
+
+
 def stream_run(port, trace, lines, window_bytes):
     """Stream lines; returns how many were answered ok and the accepted rate vs the line rate."""
     trace.poll()
@@ -260,7 +269,7 @@ def main():
         usb.send("M400")
         wait_reply(usb)
         # latency: a G0's last byte to its S_JOG's first byte
-        lat = []
+        lat, lat_end = [], []
         for k, (x, y) in enumerate([(250, 40), (200, 100), (260, -50), (180, 60), (230, 0)]):
             trace.poll()
             mark = len(trace.events)
@@ -279,8 +288,14 @@ def main():
             jogs = [c for c in sjog_times(ev, done)]
             if jogs:
                 lat.append((jogs[0] - done) / CPU_HZ)
+            ends = sjog_ends(ev, done)
+            if ends:
+                lat_end.append((ends[0] - done) / CPU_HZ)
         result["g0_to_sjog_ms"] = {"min": min(lat) * 1e3, "max": max(lat) * 1e3,
                                    "mean": sum(lat) / len(lat) * 1e3, "n": len(lat)} if lat else None
+        result["g0_to_sjog_end_ms"] = {"min": min(lat_end) * 1e3, "max": max(lat_end) * 1e3,
+                                       "mean": sum(lat_end) / len(lat_end) * 1e3,
+                                       "n": len(lat_end)} if lat_end else None
         result["g0_joint_to_sjog_ms"] = joint_g0_latency(usb, trace)
         # G1 segment rate on a long line
         usb.send("G0 X180 Y-80")
@@ -352,6 +367,9 @@ def print_table(r):
             rows.append((f"cycles {name}", f"{c['mean']:.0f} (min {c['min']}, max {c['max']})"))
     g = r.get("g0_to_sjog_ms")
     rows.append(("G0 last byte -> S_JOG first byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
+                 if g else "no S_JOG seen"))
+    g = r.get("g0_to_sjog_end_ms")
+    rows.append(("G0 last byte -> S_JOG last byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
                  if g else "no S_JOG seen"))
     g = r.get("g0_joint_to_sjog_ms")
     rows.append(("G0 joint-space last byte -> S_JOG", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f}, "

@@ -70,6 +70,10 @@ Bus::Bus() : link_(nullptr), count_(0), byte_us_q8_(0), parser_(rx_buf_, sizeof(
   memset(lo_bits_, 0, sizeof(lo_bits_));
   memset(hi_bits_, 0, sizeof(hi_bits_));
   memset(count_offset_, 0, sizeof(count_offset_));
+  memset(rad_lo_key_, 0, sizeof(rad_lo_key_));
+  memset(rad_hi_key_, 0, sizeof(rad_hi_key_));
+  rad_exact_ = 0;
+  rad_exact_all_ = 0xFF;  // never equal to rad_exact_ before begin()
   saw_bad_checksum_ = saw_bad_reply_ = false;
   sent_us_ = timeout_us_ = 0;
   jog_pending_ = stop_pending_ = false;
@@ -113,8 +117,8 @@ HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const 
     servo_[i].min_count = joints[i].min_count;
     servo_[i].max_count = joints[i].max_count;
     servo_[i].count = kCenterCount;
-    refresh_bounds(i);
     refresh_map(i);
+    refresh_bounds(i);
   }
   return HxError::Ok;
 }
@@ -124,8 +128,8 @@ void Bus::set_calibration(uint8_t joint, const JointCal& cal) {
   cal_[joint] = cal;
   servo_[joint].min_count = cal.min_count;
   servo_[joint].max_count = cal.max_count;
-  refresh_bounds(joint);
   refresh_map(joint);
+  refresh_bounds(joint);
   ready_ = false;  // the range must be intersected with the servo's again
 }
 
@@ -141,6 +145,7 @@ void Bus::refresh_bounds(uint8_t joint) {
   hi_f_[joint] = (float)servo_[joint].max_count + 1.0f;
   memcpy(&lo_bits_[joint], &lo_f_[joint], sizeof(uint32_t));
   memcpy(&hi_bits_[joint], &hi_f_[joint], sizeof(uint32_t));
+  refresh_rad_bounds(joint);
 }
 
 // Wire time of `bytes` at the configured baud, 10 bits each. The per-byte time is kept in

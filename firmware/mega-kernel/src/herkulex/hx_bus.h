@@ -133,7 +133,8 @@ class Bus {
   HxError move(const float* joint_deg, float duration_ms, uint32_t now_us);
   // The same from joint angles in radians (the kernel's unit): one multiplication and one
   // addition per joint (the degree path costs twice that on the AVR, on every jog). Counts
-  // may differ from move()'s by rounding only where an angle falls on a count's edge.
+  // may differ from move()'s by rounding only where an angle falls on a count's edge. When
+  // the bus is free the header goes out before the counts are computed (validated first).
   HxError move_rad(const float* joint_rad, float duration_ms, uint32_t now_us);
   // Stop at once: S_JOG with the stop flag, servos hold where they are (tags carry the last
   // measured positions; servos never heard from are left out). Pre-empts any transaction.
@@ -175,8 +176,14 @@ class Bus {
   void send_jog(uint32_t now_us);
   void latch(uint8_t joint, HxError e);
   uint32_t wire_us(uint8_t bytes) const;
-  void refresh_bounds(uint8_t joint);  // after servo_[joint].min/max_count change
+  // After servo_[joint].min/max_count change, and after refresh_map (the angle bounds
+  // depend on both).
+  void refresh_bounds(uint8_t joint);
   void refresh_map(uint8_t joint);     // after cal_[joint] changes
+  void refresh_rad_bounds(uint8_t joint);
+  bool count_ok(uint8_t joint, float rad) const;
+  void to_counts(const float* joint_rad, uint16_t* counts) const;
+  uint8_t jog_body();
   HxError move_check(float duration_ms) const;
   void queue_jog(const uint16_t* counts, float duration_ms, uint32_t now_us);
 
@@ -192,6 +199,12 @@ class Bus {
   uint32_t hi_bits_[kMaxServos];
   float rad_scale_[kMaxServos];     // counts per joint radian, with the direction
   float count_offset_[kMaxServos];  // count + 0.5 at joint angle 0
+  // The joint angles (order keys, -0 == +0) whose counts are in range, for joints with a bit
+  // in rad_exact_ (refresh_rad_bounds): the range test before a jog's header goes out.
+  int32_t rad_lo_key_[kMaxServos];
+  int32_t rad_hi_key_[kMaxServos];
+  uint8_t rad_exact_;
+  uint8_t rad_exact_all_;  // the bits of all count_ joints
   uint8_t count_;
   uint16_t byte_us_q8_;  // one byte's wire time in 1/256 us
   BusStats stats_;

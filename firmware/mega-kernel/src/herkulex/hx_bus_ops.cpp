@@ -116,13 +116,6 @@ HxError Bus::move_check(float duration_ms) const {
   return HxError::Ok;
 }
 
-void Bus::queue_jog(const uint16_t* counts, float duration_ms, uint32_t now_us) {
-  memcpy(jog_count_, counts, sizeof(uint16_t) * count_);
-  jog_ticks_ = ms_to_ticks(duration_ms);
-  jog_pending_ = true;
-  start_next(now_us);
-}
-
 HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
   if (!joint_deg) return HxError::BadArgument;
   const HxError e = move_check(duration_ms);
@@ -131,27 +124,6 @@ HxError Bus::move(const float* joint_deg, float duration_ms, uint32_t now_us) {
   for (uint8_t i = 0; i < count_; ++i) {
     if (!(joint_deg[i] == joint_deg[i])) return HxError::BadArgument;  // NaN
     if (!joint_to_count(i, joint_deg[i], &counts[i])) return HxError::OutOfRange;
-  }
-  queue_jog(counts, duration_ms, now_us);
-  return HxError::Ok;
-}
-
-HxError Bus::move_rad(const float* joint_rad, float duration_ms, uint32_t now_us) {
-  if (!joint_rad) return HxError::BadArgument;
-  const HxError e = move_check(duration_ms);
-  if (e != HxError::Ok) return e;
-  uint16_t counts[kMaxServos];
-  for (uint8_t i = 0; i < count_; ++i) {
-    // count + 0.5 straight from radians. The bounds are compared on the float's bits: for
-    // floats >= 0 their order is that of the bits, and negatives, NaN and infinities all fall
-    // outside [lo, hi] too (two integer compares instead of two float ones, ~5 us each).
-    const float f = joint_rad[i] * rad_scale_[i] + count_offset_[i];
-    uint32_t bits;
-    memcpy(&bits, &f, sizeof(bits));
-    if (bits < lo_bits_[i] || bits > hi_bits_[i])
-      return joint_rad[i] == joint_rad[i] ? HxError::OutOfRange : HxError::BadArgument;
-    const uint16_t n = (uint16_t)f, hi = servo_[i].max_count;
-    counts[i] = n > hi ? hi : n;
   }
   queue_jog(counts, duration_ms, now_us);
   return HxError::Ok;
@@ -168,43 +140,6 @@ HxError Bus::stop(uint32_t now_us) {
   stop_pending_ = true;
   start_next(now_us);
   return HxError::Ok;
-}
-
-// The bytes of build_s_jog(tx_, .., kBroadcastId, ticks, tags, n), written straight into tx_
-// with the checksum folded in on the way: the tag array and the codec's passes over it were
-// ~1000 cycles on the AVR before a jog's first byte went out (test_herkulex compares the two).
-void Bus::send_jog(uint32_t now_us) {
-  const uint8_t ticks = stop_pending_ ? 0 : jog_ticks_;
-  uint8_t* d = tx_ + kMinPacketSize;
-  d[0] = ticks;
-  uint8_t x = ticks, n = 0;
-  bool ok = true;
-  for (uint8_t i = 0; i < count_; ++i) {
-    if (stop_pending_ && !servo_[i].seen) continue;
-    const uint16_t jog = stop_pending_ ? servo_[i].count : jog_count_[i];
-    ok = ok && !(jog & 0x8000u);  // bit 15 is reserved
-    uint8_t* t = d + 1 + 4 * n++;
-    put_le16(t, jog);
-    t[2] = stop_pending_ ? (uint8_t)kSetStop : (uint8_t)kSetLedGreen;
-    t[3] = cal_[i].id;
-    x ^= (uint8_t)(t[0] ^ t[1] ^ t[2] ^ t[3]);
-  }
-  if (!ok || n == 0) {
-    stop_pending_ = jog_pending_ = false;  // cannot happen with validated counts
-    return;
-  }
-  const uint8_t size = (uint8_t)(kMinPacketSize + 1 + 4 * n);
-  x ^= (uint8_t)(size ^ kBroadcastId ^ (uint8_t)Cmd::SJog);
-  tx_[0] = kHeaderByte;
-  tx_[1] = kHeaderByte;
-  tx_[2] = size;
-  tx_[3] = kBroadcastId;
-  tx_[4] = (uint8_t)Cmd::SJog;
-  tx_[5] = (uint8_t)(x & kChecksumMask);
-  tx_[6] = (uint8_t)(~x & kChecksumMask);
-  send(kUnitNone, 0, 0, now_us);
-  ++stats_.jogs;
-  stop_pending_ = jog_pending_ = false;
 }
 
 // What goes on the wire next, by priority: stop, jog, sequence step, flag clearing, poll.
