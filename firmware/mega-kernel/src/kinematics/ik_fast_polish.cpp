@@ -15,100 +15,155 @@ constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model
 constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)
 constexpr uint16_t kLocalMinTheta2Bam = 2086;  // |theta2| below 0.2 rad: nearly stretched
 
-// n / d for a quotient known to be below 2^11, bit by bit: a few times cheaper on the AVR
-// than its 32-bit division (600 cycles).
-uint16_t quotient_below_2048(uint32_t n, uint16_t d) {
-  uint32_t dd = (uint32_t)d << 10;
-  uint16_t q = 0;
-  for (uint8_t bit = 0; bit < 11; ++bit) {
+// Where the model meets a value: at x = 2 kProbe gap / rate of psi. Events are ordered by
+// cross products (16 x 16 bits, exact), so a walk divides once, for the event it ends at.
+struct Event {
+  uint16_t gap, rate;  // |gap| in binary angles, |rate| per 2 kProbe
+};
+constexpr Event kTrustEvent = {kTrustBam / (2 * kProbeBam), 1};
+
+inline bool before(const Event& a, const Event& b) {
+  return (uint32_t)a.gap * b.rate < (uint32_t)b.gap * a.rate;
+}
+
+// An event's x (below 2^11, as gap <= 8 rate), by long division in 16 bits: the integer
+// part by subtraction (at most 8), then 7 bits (the remainder stays below rate < 2^15).
+uint16_t x_of(const Event& ev) {
+  uint16_t rem = ev.gap, q = 0;
+  while (rem >= ev.rate) {
+    rem = (uint16_t)(rem - ev.rate);
+    ++q;
+  }
+  for (uint8_t bit = 0; bit < 7; ++bit) {
+    rem = (uint16_t)(rem << 1);
     q = (uint16_t)(q << 1);
-    if (n >= dd) {
-      n -= dd;
+    if (rem >= ev.rate) {
+      rem = (uint16_t)(rem - ev.rate);
       q |= 1;
     }
-    dd >>= 1;
   }
   return q;
 }
 
-// Where along x (psi - best, in binary angle) value + rate * x / (2 kProbe) reaches target;
-// kTrustBam + 1 when never within the trusted reach in that direction.
-int16_t reach_at(int16_t value, int16_t rate, int16_t target, bool forward) {
-  const int32_t gap = (int32_t)target - value;
-  const int16_t r = forward ? rate : (int16_t)-rate;
-  if (r == 0 || (gap > 0) != (r > 0)) return kTrustBam + 1;
-  // |gap| * 2 kProbe / |r| > kTrust, without the division.
-  const uint16_t ag = (uint16_t)(gap < 0 ? -gap : gap), ar = (uint16_t)(r < 0 ? -r : r);
-  static_assert(kTrustBam == 8 * 2 * kProbeBam, "the test below is ag / ar > kTrust / 2 kProbe");
-  if (ar < 0x2000 && ag > (uint16_t)(ar << 3)) return kTrustBam + 1;
-  return (int16_t)quotient_below_2048((uint32_t)ag * (2 * kProbeBam), ar);  // at most kTrust
+// |num| 2 kProbe / |den| (den as fx::divisor_of's reciprocal), signed, saturated to +-32767:
+// within 1e-3 relative up to 16 per unit of psi, 16 times coarser beyond.
+int16_t rate_of(int32_t num, const fx::Divisor& d) {
+  if (num == 0) return 0;
+  const bool neg = (num < 0) != d.neg;
+  const int16_t sat = neg ? -32767 : 32767;
+  if (d.zero) return sat;
+  uint32_t x = num < 0 ? 0u - (uint32_t)num : (uint32_t)num;
+  // |num| 128 / (m 2^e) = |num| recip / 2^(24 + e) = (|num| >> (4 + e)) recip / 2^20; the
+  // shift by whole bytes first (a bit at a time costs a loop).
+  int8_t r = (int8_t)(4 + d.e);
+  for (; r < 0; ++r) {
+    if (x >= 0x8000u) return sat;
+    x <<= 1;
+  }
+  if (r >= 16) {
+    x >>= 16;
+    r = (int8_t)(r - 16);
+  }
+  if (r >= 8) {
+    x >>= 8;
+    r = (int8_t)(r - 8);
+  }
+  for (; r > 0; --r) x >>= 1;
+  uint16_t q;
+  if (x < 0x10000u) {
+    q = (uint16_t)((uint16_t)(((uint32_t)(uint16_t)x * d.recip + 0x80000u) >> 16) >> 4);
+  } else {
+    x >>= 4;
+    if (x >= 0x10000u) return sat;
+    q = (uint16_t)(((uint32_t)(uint16_t)x * d.recip + 0x8000u) >> 16);
+    if (q > 32767u) q = 32767u;
+  }
+  return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
 }
 
 }  // namespace
 
 void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]) {
   // theta1' = (v . L2) / (P1 x L2), theta2' = -(v . P2) / (P1 x L2), where v = dP2/dpsi =
-  // l3 (sin psi, -cos psi) and L2 = P2 - P1 (Cramer's rule on the two-link Jacobian).
+  // l3 (sin psi, -cos psi) and L2 = P2 - P1 (Cramer's rule on the two-link Jacobian). The
+  // model needs a percent: one reciprocal of the determinant and products, no quotients.
   const fx::SinCos s1 = fx::sincos_q15(c.q[0]);
   const int16_t px = c.px, py = c.py;
   const int16_t vx = (int16_t)(t.wy - py), vy = (int16_t)(px - t.wx);  // W - P2 = l3 e(psi), turned
   const int16_t p1x = shr15((int32_t)a.l1 * s1.c), p1y = shr15((int32_t)a.l1 * s1.s);
-  const int16_t lx = (int16_t)(px - p1x), ly = (int16_t)(py - p1y);
-  const fx::Divisor d = fx::divisor_of((int32_t)p1x * ly - (int32_t)p1y * lx);
-  rate[0] = fx::quotient_sat((int32_t)vx * lx + (int32_t)vy * ly, d, 7);
-  rate[1] = fx::quotient_sat(-((int32_t)vx * px + (int32_t)vy * py), d, 7);
-  rate[2] = (int16_t)(2 * kProbeBam - rate[0] - rate[1]);  // the three sum to psi
-  rate[3] = t.has_phi ? (int16_t)(-2 * kProbeBam) : 0;     // theta4 = phi - psi
+  const int32_t vp2 = (int32_t)vx * px + (int32_t)vy * py;
+  const int32_t vp1 = (int32_t)vx * p1x + (int32_t)vy * p1y;
+  const fx::Divisor d = fx::divisor_of((int32_t)p1x * py - (int32_t)p1y * px);  // P1 x L2
+  rate[0] = rate_of(vp2 - vp1, d);
+  rate[1] = rate_of(-vp2, d);
+  // The three sum to psi (saturated rates near full stretch must not wrap).
+  const int32_t r2 = 2 * kProbeBam - (int32_t)rate[0] - rate[1];
+  rate[2] = (int16_t)(r2 > 32767 ? 32767 : r2 < -32767 ? -32767 : r2);
+  rate[3] = t.has_phi ? (int16_t)(-2 * kProbeBam) : 0;  // theta4 = phi - psi
 }
 
 bool polish(const FxArm& a, const Target& t, Cand* best) {
   const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
   const uint8_t joints = t.has_phi ? 4 : 3;
-  int16_t rate[4], q[4], d[4];
+  int16_t rate[4], d[4];
   rates_at(a, t, *best, rate);
   int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
-  for (uint8_t i = 0; i < 4; ++i) {
-    q[i] = (int16_t)best->q[i];
+  for (uint8_t i = 0; i < joints; ++i) {
     d[i] = (int16_t)(Bam)(best->q[i] - t.cur[i]);
-    if (i < joints) slope += d[i] > 0 ? rate[i] : d[i] < 0 ? -rate[i] : (rate[i] < 0 ? -rate[i] : rate[i]);
+    const int16_t r = rate[i];
+    slope += d[i] > 0 ? r : d[i] < 0 ? -r : (r < 0 ? -r : r);
   }
   // Downhill: toward -x when the cost rises with x. Walk the model's events in that
-  // direction: a joint reaching its current value (the slope rises by twice its rate) or a
-  // limit or theta3 = 0 (the type's edge: stop).
+  // direction: a joint reaching its current value (the fall slows by twice its rate), or a
+  // limit or theta3 leaving the type's sign (stop). Only events within the trust count.
   const bool forward = slope < 0;
-  int16_t stop = kTrustBam;
-  const bool r3 = !(best->type & 1);  // theta3 >= 0 wanted
-  for (uint8_t i = 0; i < joints; ++i) {  // only the limit it moves toward
-    const int16_t x = reach_at(q[i], rate[i], (rate[i] > 0) == forward ? a.hi[i] : a.lo[i], forward);
-    if (x < stop) stop = x;
-  }
-  const int16_t x3 = reach_at(q[2], rate[2], r3 ? 0 : -1, forward);
-  if (x3 < stop) stop = x3;
-  // Breakpoints before the stop, sorted, each with the slope it costs: at joint i's its term
-  // turns from falling to rising, so the fall slows by 2 |rate_i|.
-  int16_t bp[4];
-  int16_t bp_rate[4];
+  int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
+  const bool r3 = !(best->type & 1);        // theta3 >= 0 wanted
+  Event stop = kTrustEvent, bp[4];
   uint8_t nb = 0;
   for (uint8_t i = 0; i < joints; ++i) {
-    const int16_t x = reach_at(q[i], rate[i], (int16_t)t.cur[i], forward);
-    if (x <= 0 || x >= stop) continue;
-    uint8_t j = nb++;
-    for (; j > 0 && bp[j - 1] > x; --j) {
-      bp[j] = bp[j - 1];
-      bp_rate[j] = bp_rate[j - 1];
+    const int16_t r = forward ? rate[i] : (int16_t)-rate[i];
+    if (r == 0) continue;
+    const bool up = r > 0;
+    const uint16_t ar = (uint16_t)(up ? r : -r);
+    const uint16_t reach = ar < 0x2000 ? (uint16_t)(ar << 3) : 0xFFFFu;  // gap at the trust
+    const uint16_t q = best->q[i];  // unsigned: the gaps wrap, never overflow
+    Event ev = {(uint16_t)(up ? (uint16_t)a.hi[i] - q : q - (uint16_t)a.lo[i]), ar};  // its limit ahead
+    if (ev.gap <= reach && before(ev, stop)) stop = ev;
+    if (i == 2 && up != r3) {  // toward theta3 = 0 from above, or -1 from below
+      ev.gap = (uint16_t)(r3 ? q : 0xFFFFu - q);
+      if (ev.gap <= reach && before(ev, stop)) stop = ev;
     }
-    bp[j] = x;
-    bp_rate[j] = rate[i] < 0 ? (int16_t)-rate[i] : rate[i];
+    if (d[i] != 0 && (d[i] < 0) == up) {  // toward its current value
+      ev.gap = (uint16_t)(d[i] < 0 ? 0u - (uint16_t)d[i] : (uint16_t)d[i]);
+      if (ev.gap <= reach) bp[nb++] = ev;
+    }
   }
-  int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
-  int16_t x = stop;
+  // The breakpoints before the stop; sorted only when they can end the walk there.
+  int32_t slows = 0;
+  uint8_t n = 0;
   for (uint8_t k = 0; k < nb; ++k) {
-    down -= 2 * (int32_t)bp_rate[k];
-    if (down <= 0) {
-      x = bp[k];
-      break;
+    if (!before(bp[k], stop)) continue;
+    slows += 2 * (int32_t)bp[k].rate;
+    bp[n++] = bp[k];
+  }
+  Event at = stop;
+  if (slows >= down) {
+    for (uint8_t k = 1; k < n; ++k) {
+      const Event ev = bp[k];
+      uint8_t j = k;
+      for (; j > 0 && before(ev, bp[j - 1]); --j) bp[j] = bp[j - 1];
+      bp[j] = ev;
+    }
+    for (uint8_t k = 0; k < n; ++k) {
+      down -= 2 * (int32_t)bp[k].rate;
+      if (down <= 0) {
+        at = bp[k];
+        break;
+      }
     }
   }
+  int16_t x = (int16_t)x_of(at);
   // The model is linear and a limit is a hard edge: when its step lands just outside, back
   // off a little (the joints curve); near the edge of reach, where they curve hard, by half.
   for (uint8_t attempt = 0; attempt < 3 && x > 1; ++attempt) {
