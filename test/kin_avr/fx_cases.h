@@ -7,6 +7,7 @@
 
 #include "kinematics/fx_math.h"
 #include "kinematics/kinematics.h"
+#include "fx_dense.h"
 
 namespace fxcases {
 
@@ -14,13 +15,14 @@ using namespace redarm::kin;
 
 struct Hashes {
   uint32_t trig, atan_sqrt, two_link, ik;
+  uint32_t dense;     // fx_dense.h: each primitive and multiply over a dense input set
   uint16_t ik_cases;  // answered by the fast path (the rest went to solve_nearest: libm differs)
 };
 
 inline uint32_t mix(uint32_t h, uint32_t v) { return h * 31u + v; }
 
 inline Hashes run() {
-  Hashes r = {0, 0, 0, 0, 0};
+  Hashes r = {0, 0, 0, 0, 0, 0};
   uint32_t lcg = 7;
   auto next = [&lcg]() {
     lcg = lcg * 1664525u + 1013904223u;
@@ -70,6 +72,7 @@ inline Hashes run() {
     r.ik = mix(r.ik, (uint8_t)res.status);
     for (int k = 0; k < 4; ++k) r.ik = mix(r.ik, fx::bam_of_rad(res.q.rad[k]));
   }
+  r.dense = dense_hash();
   return r;
 }
 

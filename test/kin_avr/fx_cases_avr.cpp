@@ -15,6 +15,8 @@ int main() {
   print_u32(h.two_link);
   avr_uart::put(' ');
   print_u32(h.ik);
+  avr_uart::put(' ');
+  print_u32(h.dense);
   print(" over ");
   print_u32(h.ik_cases);
   print(" fast-path IK cases\n");

@@ -1,11 +1,13 @@
 // Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h).
-// Written for the AVR: products of at most 16 x 16 bits and shifts by whole bytes where it
-// counts (-Os turns other constant shifts of 32-bit values into loops).
+// Written for the AVR: products of at most 16 x 16 bits by the inline multiplies of fx_mul.h,
+// shifts by whole bytes, and variable shifts as multiplies by 2^n (-Os turns shifts of 32-bit
+// values into loops).
 #pragma GCC optimize("O3")
 #include "kinematics/fx_math.h"
 
 #include <string.h>
 
+#include "kinematics/fx_mul.h"
 #include "kinematics/fx_tables.h"
 
 namespace redarm {
@@ -14,67 +16,90 @@ namespace fx {
 
 namespace {
 
-// x >> 15 of a product that fits 31 bits, by a shift left and whole bytes.
-inline uint16_t shr15(uint32_t x) { return (uint16_t)((x << 1) >> 16); }
+inline uint16_t shr15(uint32_t x) { return shr15_u32(x); }
 
 // Entry i of a rising table plus frac/256 of its step (steps below 2^16).
 inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
   const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + (uint16_t)(((uint32_t)(uint16_t)(b - a) * frac) >> 8));
+  return (uint16_t)(a + mulhi_u16_u8((uint16_t)(b - a), frac));
+}
+
+// The same for a table whose steps are below 256 (the atan table): one 8 x 8 multiply.
+inline uint16_t lerp8_small(const uint16_t* tab, uint8_t i, uint8_t frac) {
+  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
+  return (uint16_t)(a + mulhi_u8_u8((uint8_t)(b - a), frac));
 }
 
 // The same for a table that may fall (steps of either sign, below 2^15).
 inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
   const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + (int16_t)(((int32_t)(int16_t)(b - a) * frac) >> 8));
+  return (uint16_t)(a + mulhi_s16_u8((int16_t)(b - a), frac));
 }
 
-// sin of x in [0, quarter] (x in 1/65536 turn), Q15; the table's steps are below 256.
+// sin of x in [0, quarter) (x in 1/65536 turn), Q15; the table's steps are below 256, so
+// step * frac6 >> 6 is the high byte of step * (frac6 << 2).
 inline int16_t quarter_sin(uint16_t x) {
-  if (x >= 0x4000) return 32767;  // the table's last entry has no successor
-  const uint8_t i = (uint8_t)(x >> 6), frac = (uint8_t)(x & 63);
-  const uint16_t a = ra_pgm_word(kSinQ15 + i), b = ra_pgm_word(kSinQ15 + i + 1);
-  return (int16_t)(a + (uint16_t)((uint16_t)((uint8_t)(b - a) * frac) >> 6));
+  const uint16_t x4 = (uint16_t)(x << 2);
+  return (int16_t)lerp8_small(kSinQ15, (uint8_t)(x4 >> 8), (uint8_t)x4);
 }
 
-// 2^31 / d for d in [2^15, 2^16), from the table: its steps are at most 256, the fraction
-// has 7 bits.
+// 2^31 / d for d in [2^15, 2^16), from the table: its steps are below 256, the fraction
+// has 7 bits (taken as 8 with a zero below).
 inline uint16_t recip31(uint16_t d) {
-  const uint8_t i = (uint8_t)(d >> 7), frac7 = (uint8_t)(d & 0x7F);
-  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
-  return (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));
+  const uint16_t d2 = (uint16_t)(d << 1);
+  const uint16_t* p = kRecip31 + (uint8_t)(d2 >> 8);
+  const uint16_t r0 = ra_pgm_word(p), r1 = ra_pgm_word(p + 1);
+  return (uint16_t)(r0 - mulhi_u8_u8((uint8_t)(r0 - r1), (uint8_t)d2));
+}
+
+// 2^n for the n leading zero bits of hb (not 0), and n: shifts become multiplies.
+struct Pow2 {
+  uint8_t m, n;
+};
+inline Pow2 lead_zeros8(uint8_t hb) {
+  if (hb >= 16) {
+    if (hb >= 64) return hb >= 128 ? Pow2{1, 0} : Pow2{2, 1};
+    return hb >= 32 ? Pow2{4, 2} : Pow2{8, 3};
+  }
+  if (hb >= 4) return hb >= 8 ? Pow2{16, 4} : Pow2{32, 5};
+  return hb >= 2 ? Pow2{64, 6} : Pow2{128, 7};
 }
 
 // x (not 0) as m * 2^e with m in [2^15, 2^16); e is added to *e.
 inline uint16_t normalize16(uint32_t x, int8_t* e) {
-  while (x >= 0x1000000u) {
-    x >>= 8;
-    *e += 8;
-  }
-  while (x >= 0x10000u) {
-    x >>= 1;
-    ++*e;
+  if (x >= 0x10000u) {
+    if (x >= 0x1000000u) {
+      x >>= 8;
+      *e += 8;
+    }
+    const Pow2 p = lead_zeros8((uint8_t)(x >> 16));  // x >> (8 - n) is in [2^15, 2^16)
+    *e = (int8_t)(*e + 8 - p.n);
+    return mid16_u24_u8(x, p.m);
   }
   uint16_t m = (uint16_t)x;
-  if (m < 0x80u) {
+  if (m < 0x100u) {
     m = (uint16_t)(m << 8);
     *e -= 8;
   }
-  while (m < 0x8000u) {
-    m = (uint16_t)(m << 1);
-    --*e;
-  }
-  return m;
+  const Pow2 p = lead_zeros8((uint8_t)(m >> 8));
+  *e = (int8_t)(*e - p.n);
+  return (uint16_t)(m * p.m);
 }
 
-// cos and sin of a from those of its angle within the quadrant.
+// cos and sin of a from those of its angle within the quadrant: a quarter turn swaps them
+// (one negated), a half turn negates both.
 inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
   SinCos r;
-  switch ((uint8_t)(a >> 8) >> 6) {
-    case 0: r.c = c; r.s = s; break;
-    case 1: r.c = (int16_t)-s; r.s = c; break;
-    case 2: r.c = (int16_t)-c; r.s = (int16_t)-s; break;
-    default: r.c = s; r.s = (int16_t)-c; break;
+  if (a & 0x4000) {
+    r.c = (int16_t)-s;
+    r.s = c;
+  } else {
+    r.c = c;
+    r.s = s;
+  }
+  if (a & 0x8000) {
+    r.c = (int16_t)-r.c;
+    r.s = (int16_t)-r.s;
   }
   return r;
 }
@@ -132,7 +157,7 @@ Bam bam_of_rad(float rad) {
 SinCos sincos_q15(Bam a) {
   const uint16_t x = a & 0x3FFF;
   const int16_t s = quarter_sin(x);
-  const int16_t c = quarter_sin((uint16_t)(0x4000 - x));
+  const int16_t c = x ? quarter_sin((uint16_t)(0x4000 - x)) : 32767;  // the table ends at 256
   return by_quadrant(a, c, s);
 }
 
@@ -140,10 +165,10 @@ namespace {
 
 // atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
 inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
-  const uint32_t t = (uint32_t)ay * recip31(ax);  // ay / ax in Q31
+  const uint32_t t = mul_u16_u16(ay, recip31(ax));  // ay / ax in Q31
   if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
   const uint16_t q16 = shr15(t);        // Q16
-  return lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
+  return lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
 }
 
 }  // namespace
@@ -158,30 +183,26 @@ Bam atan2_bam(int32_t y, int32_t x) {
     ax = ay;
     ay = t;
   }
-  // ax into [2^15, 2^16), ay along (only the ratio counts).
+  // ax into [2^15, 2^16), ay along (only the ratio counts; ay <= ax, so it fits).
   uint16_t ax16, ay16;
   if (ax >= 0x10000u) {
-    while (ax >= 0x1000000u) {
+    if (ax >= 0x1000000u) {
       ax >>= 8;
       ay >>= 8;
     }
-    while (ax >= 0x10000u) {
-      ax >>= 1;
-      ay >>= 1;
-    }
-    ax16 = (uint16_t)ax;
-    ay16 = (uint16_t)ay;
+    const uint8_t m = lead_zeros8((uint8_t)(ax >> 16)).m;  // >> (8 - n) as * 2^n >> 8
+    ax16 = mid16_u24_u8(ax, m);
+    ay16 = mid16_u24_u8(ay, m);
   } else {
     ax16 = (uint16_t)ax;
     ay16 = (uint16_t)ay;
-    if (ax16 < 0x80u) {
+    if (ax16 < 0x100u) {
       ax16 = (uint16_t)(ax16 << 8);
       ay16 = (uint16_t)(ay16 << 8);
     }
-    while (ax16 < 0x8000u) {
-      ax16 = (uint16_t)(ax16 << 1);
-      ay16 = (uint16_t)(ay16 << 1);
-    }
+    const uint8_t m = lead_zeros8((uint8_t)(ax16 >> 8)).m;
+    ax16 = (uint16_t)(ax16 * m);
+    ay16 = (uint16_t)(ay16 * m);
   }
   const uint16_t quarter_bam = atan_ratio(ax16, ay16);
   return unfold_octant(quarter_bam, swap, x < 0, y < 0);
@@ -201,7 +222,7 @@ uint32_t sqrt_u32(uint32_t x) {
   const uint8_t top = (uint8_t)(x >> 24);  // 64..255
   const uint16_t lo = ra_pgm_word(kSqrtTop + top - 64);
   const uint32_t hi = top == 255 ? 65536u : ra_pgm_word(kSqrtTop + top - 63);  // 2^16 is no uint16
-  const uint32_t s = lo + (uint16_t)(((hi - lo) * (uint16_t)(x >> 8)) >> 16);
+  const uint32_t s = lo + mulhi_u16_u16((uint16_t)(hi - lo), (uint16_t)(x >> 8));  // step <= 2^8
   if (half_shift >= 17) return 0;
   return half_shift ? (s + (1u << (half_shift - 1))) >> half_shift : s;
 }
@@ -263,22 +284,21 @@ Bam atan2_coarse(int16_t y, int16_t x) {
     ax = ay;
     ay = t;
   }
-  if (ax < 0x80u) {
+  if (ax < 0x100u) {
     ax = (uint16_t)(ax << 8);
     ay = (uint16_t)(ay << 8);
   }
-  while (ax < 0x8000u) {
-    ax = (uint16_t)(ax << 1);
-    ay = (uint16_t)(ay << 1);
-  }
-  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)(ax >> 7));  // 2^31 / ax within 1/256
-  const uint32_t t = (uint32_t)ay * r;                            // ay / ax in Q31
+  const uint8_t m = lead_zeros8((uint8_t)(ax >> 8)).m;
+  ax = (uint16_t)(ax * m);
+  ay = (uint16_t)(ay * m);
+  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(ax << 1) >> 8));  // 2^31 / ax within 1/256
+  const uint32_t t = mul_u16_u16(ay, r);  // ay / ax in Q31
   uint16_t quarter_bam;
   if (t >= 0x7FFF8000u) {
     quarter_bam = 32768u;
   } else {
     const uint16_t q16 = shr15(t);
-    quarter_bam = lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
+    quarter_bam = lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
   }
   return unfold_octant(quarter_bam, swap, x < 0, y < 0);
 }
@@ -300,7 +320,7 @@ int16_t ratio_q15(int32_t num, int32_t den) {
   }
   const uint16_t r = recip31((uint16_t)d);  // 2^31 / d
   const uint16_t an = (uint16_t)(n < 0 ? -n : n);
-  uint32_t k = ((uint32_t)an * r) >> 16;  // |n| / d in Q15
+  uint32_t k = mulhi_u16_u16(an, r);  // |n| / d in Q15
   if (k > 32767u) k = 32767u;
   return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
 }
@@ -321,7 +341,7 @@ int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
   int8_t e = (int8_t)k;  // the quotient is nn / dn * 2^e
   const uint16_t nn = normalize16(num < 0 ? (uint32_t)0 - (uint32_t)num : (uint32_t)num, &e);
   e = (int8_t)(e - d.e);
-  const uint32_t q31 = (uint32_t)nn * d.recip;  // nn / dn in Q31, below 2^32
+  const uint32_t q31 = mul_u16_u16(nn, d.recip);  // nn / dn in Q31, below 2^32
   uint32_t q;
   if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
   else if (e < -1) q = 0;
