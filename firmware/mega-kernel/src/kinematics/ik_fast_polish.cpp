@@ -2,6 +2,7 @@
 // least sum |dtheta| of a linear model of the joints (their rates from the Jacobian): the
 // optimum mostly lies where a joint stays put or meets its limit, which sampling only nears.
 #pragma GCC optimize("O3")
+#include "kinematics/fx_mul.h"
 #include "kinematics/ik_fast.h"
 
 namespace redarm {
@@ -14,6 +15,7 @@ constexpr int16_t kProbeBam = 64;    // rates are per 2 kProbeBam of psi (once a
 constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
 constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)
 constexpr uint16_t kLocalMinTheta2Bam = 2086;  // |theta2| below 0.2 rad: nearly stretched
+constexpr int16_t kRateMax = 32767;  // rates saturate (near full stretch)
 
 // Where the model meets a value: at x = 2 kProbe gap / rate of psi. Events are ordered by
 // cross products (16 x 16 bits, exact), so a walk divides once, for the event it ends at.
@@ -23,7 +25,7 @@ struct Event {
 constexpr Event kTrustEvent = {kTrustBam / (2 * kProbeBam), 1};
 
 inline bool before(const Event& a, const Event& b) {
-  return (uint32_t)a.gap * b.rate < (uint32_t)b.gap * a.rate;
+  return fx::mul_u16_u16(a.gap, b.rate) < fx::mul_u16_u16(b.gap, a.rate);
 }
 
 // An event's x (below 2^11, as gap <= 8 rate), by long division in 16 bits: the integer
@@ -45,39 +47,34 @@ uint16_t x_of(const Event& ev) {
   return q;
 }
 
-// |num| 2 kProbe / |den| (den as fx::divisor_of's reciprocal), signed, saturated to +-32767:
-// within 1e-3 relative up to 16 per unit of psi, 16 times coarser beyond.
+// |num| 2 kProbe / |den| (den as fx::divisor_of's reciprocal), signed, within 1e-3 relative
+// up to 16 per unit of psi, 16 times coarser beyond, saturated to +-kRateMax.
 int16_t rate_of(int32_t num, const fx::Divisor& d) {
   if (num == 0) return 0;
   const bool neg = (num < 0) != d.neg;
-  const int16_t sat = neg ? -32767 : 32767;
+  const int16_t sat = neg ? (int16_t)-kRateMax : kRateMax;
   if (d.zero) return sat;
   uint32_t x = num < 0 ? 0u - (uint32_t)num : (uint32_t)num;
-  // |num| 128 / (m 2^e) = |num| recip / 2^(24 + e) = (|num| >> (4 + e)) recip / 2^20; the
-  // shift by whole bytes first (a bit at a time costs a loop).
+  // |num| 128 / (m 2^e) = |num| recip / 2^(24 + e) = (|num| >> (4 + e)) recip / 2^20: the
+  // shift by whole bytes, then by 4, 2 and 1 (a variable shift loops a bit at a time).
   int8_t r = (int8_t)(4 + d.e);
-  for (; r < 0; ++r) {
+  for (; r < 0; ++r) {  // a determinant below 2^11: stretched, all but saturated
     if (x >= 0x8000u) return sat;
     x <<= 1;
   }
-  if (r >= 16) {
-    x >>= 16;
-    r = (int8_t)(r - 16);
-  }
-  if (r >= 8) {
-    x >>= 8;
-    r = (int8_t)(r - 8);
-  }
-  for (; r > 0; --r) x >>= 1;
+  for (; r >= 8; r = (int8_t)(r - 8)) x >>= 8;
+  if (r & 4) x >>= 4;
+  if (r & 2) x >>= 2;
+  if (r & 1) x >>= 1;
   uint16_t q;
   if (x < 0x10000u) {
-    q = (uint16_t)((uint16_t)(((uint32_t)(uint16_t)x * d.recip + 0x80000u) >> 16) >> 4);
-  } else {
+    q = (uint16_t)(fx::mulhi_u16_u16((uint16_t)x, d.recip) + 8u) >> 4;  // rounded
+  } else {  // above 2048 (16 per unit of psi): 4 bits coarser
     x >>= 4;
     if (x >= 0x10000u) return sat;
-    q = (uint16_t)(((uint32_t)(uint16_t)x * d.recip + 0x8000u) >> 16);
-    if (q > 32767u) q = 32767u;
+    q = (uint16_t)((fx::mul_u16_u16((uint16_t)x, d.recip) + 0x8000u) >> 16);
   }
+  if (q > (uint16_t)kRateMax) return sat;
   return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
 }
 
@@ -90,26 +87,30 @@ void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]) {
   const fx::SinCos s1 = fx::sincos_q15(c.q[0]);
   const int16_t px = c.px, py = c.py;
   const int16_t vx = (int16_t)(t.wy - py), vy = (int16_t)(px - t.wx);  // W - P2 = l3 e(psi), turned
-  const int16_t p1x = shr15((int32_t)a.l1 * s1.c), p1y = shr15((int32_t)a.l1 * s1.s);
-  const int32_t vp2 = (int32_t)vx * px + (int32_t)vy * py;
-  const int32_t vp1 = (int32_t)vx * p1x + (int32_t)vy * p1y;
-  const fx::Divisor d = fx::divisor_of((int32_t)p1x * py - (int32_t)p1y * px);  // P1 x L2
+  const int16_t p1x = shr15(fx::mul_s16_s16(a.l1, s1.c)), p1y = shr15(fx::mul_s16_s16(a.l1, s1.s));
+  const int32_t vp2 = fx::mul_s16_s16(vx, px) + fx::mul_s16_s16(vy, py);
+  const int32_t vp1 = fx::mul_s16_s16(vx, p1x) + fx::mul_s16_s16(vy, p1y);
+  const fx::Divisor d = fx::divisor_of(fx::mul_s16_s16(p1x, py) - fx::mul_s16_s16(p1y, px));  // P1 x L2
   rate[0] = rate_of(vp2 - vp1, d);
   rate[1] = rate_of(-vp2, d);
-  // The three sum to psi (saturated rates near full stretch must not wrap).
-  const int32_t r2 = 2 * kProbeBam - (int32_t)rate[0] - rate[1];
-  rate[2] = (int16_t)(r2 > 32767 ? 32767 : r2 < -32767 ? -32767 : r2);
+  // The three sum to psi.
+  const int32_t r2 = 2 * kProbeBam - (int32_t)rate[0] - rate[1];  // saturated ones must not wrap
+  rate[2] = (int16_t)(r2 > kRateMax ? kRateMax : r2 < -kRateMax ? -kRateMax : r2);
   rate[3] = t.has_phi ? (int16_t)(-2 * kProbeBam) : 0;  // theta4 = phi - psi
 }
 
-bool polish(const FxArm& a, const Target& t, Cand* best) {
-  const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
+namespace {
+
+// The model's step from a solved candidate: where along psi (signed binary angles from it)
+// the linear model's sum |dtheta| is least within the trust; 0 when nowhere downhill. Out of
+// line so that its frame stays small (the AVR reaches 64 bytes of it directly).
+__attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, const Cand& best) {
   const uint8_t joints = t.has_phi ? 4 : 3;
   int16_t rate[4], d[4];
-  rates_at(a, t, *best, rate);
+  rates_at(a, t, best, rate);
   int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
   for (uint8_t i = 0; i < joints; ++i) {
-    d[i] = (int16_t)(Bam)(best->q[i] - t.cur[i]);
+    d[i] = (int16_t)(Bam)(best.q[i] - t.cur[i]);
     const int16_t r = rate[i];
     slope += d[i] > 0 ? r : d[i] < 0 ? -r : (r < 0 ? -r : r);
   }
@@ -118,7 +119,7 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
   // limit or theta3 leaving the type's sign (stop). Only events within the trust count.
   const bool forward = slope < 0;
   int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
-  const bool r3 = !(best->type & 1);        // theta3 >= 0 wanted
+  const bool r3 = !(best.type & 1);         // theta3 >= 0 wanted
   Event stop = kTrustEvent, bp[4];
   uint8_t nb = 0;
   for (uint8_t i = 0; i < joints; ++i) {
@@ -126,8 +127,8 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
     if (r == 0) continue;
     const bool up = r > 0;
     const uint16_t ar = (uint16_t)(up ? r : -r);
-    const uint16_t reach = ar < 0x2000 ? (uint16_t)(ar << 3) : 0xFFFFu;  // gap at the trust
-    const uint16_t q = best->q[i];  // unsigned: the gaps wrap, never overflow
+    const uint16_t reach = ar < 0x2000 ? (uint16_t)(ar << 3) : 0xFFFFu;  // the gap at the trust
+    const uint16_t q = best.q[i];  // unsigned: the gaps wrap, never overflow
     Event ev = {(uint16_t)(up ? (uint16_t)a.hi[i] - q : q - (uint16_t)a.lo[i]), ar};  // its limit ahead
     if (ev.gap <= reach && before(ev, stop)) stop = ev;
     if (i == 2 && up != r3) {  // toward theta3 = 0 from above, or -1 from below
@@ -163,7 +164,17 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
       }
     }
   }
-  int16_t x = (int16_t)x_of(at);
+  const int16_t x = (int16_t)x_of(at);
+  return forward ? x : (int16_t)-x;
+}
+
+}  // namespace
+
+bool polish(const FxArm& a, const Target& t, Cand* best) {
+  const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
+  const int16_t step = model_step(a, t, *best);
+  const bool forward = step > 0;
+  int16_t x = forward ? step : (int16_t)-step;
   // The model is linear and a limit is a hard edge: when its step lands just outside, back
   // off a little (the joints curve); near the edge of reach, where they curve hard, by half.
   for (uint8_t attempt = 0; attempt < 3 && x > 1; ++attempt) {
