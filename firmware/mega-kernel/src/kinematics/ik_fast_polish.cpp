@@ -118,25 +118,37 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   // direction: a joint reaching its current value (the fall slows by twice its rate), or a
   // limit or theta3 leaving the type's sign (stop). Only events within the trust count.
   const bool forward = slope < 0;
-  int32_t down = forward ? -slope : slope;  // > 0: how fast the cost falls
+  const int32_t fall = forward ? -slope : slope;  // > 0: how fast the cost falls
+  int32_t down = fall;
   const bool r3 = !(best.type & 1);         // theta3 >= 0 wanted
+  // The stop: the nearest limit (or theta3's edge) within the trust. Until one is found the
+  // trust itself, which the reach test below already is (no products needed).
   Event stop = kTrustEvent, bp[4];
+  bool limited = false;
   uint8_t nb = 0;
   for (uint8_t i = 0; i < joints; ++i) {
     const int16_t r = forward ? rate[i] : (int16_t)-rate[i];
     if (r == 0) continue;
     const bool up = r > 0;
     const uint16_t ar = (uint16_t)(up ? r : -r);
-    const uint16_t reach = ar < 0x2000 ? (uint16_t)(ar << 3) : 0xFFFFu;  // the gap at the trust
+    // Within the trust: gap < 8 ar, i.e. before kTrustEvent.
+    const uint16_t reach = ar < 0x2000 ? (uint16_t)((ar << 3) - 1) : 0xFFFFu;
     const uint16_t q = best.q[i];  // unsigned: the gaps wrap, never overflow
     Event ev = {(uint16_t)(up ? (uint16_t)a.hi[i] - q : q - (uint16_t)a.lo[i]), ar};  // its limit ahead
-    if (ev.gap <= reach && before(ev, stop)) stop = ev;
+    if (ev.gap <= reach && (!limited || before(ev, stop))) {
+      stop = ev;
+      limited = true;
+    }
     if (i == 2 && up != r3) {  // toward theta3 = 0 from above, or -1 from below
       ev.gap = (uint16_t)(r3 ? q : 0xFFFFu - q);
-      if (ev.gap <= reach && before(ev, stop)) stop = ev;
+      if (ev.gap <= reach && (!limited || before(ev, stop))) {
+        stop = ev;
+        limited = true;
+      }
     }
-    if (d[i] != 0 && (d[i] < 0) == up) {  // toward its current value
-      ev.gap = (uint16_t)(d[i] < 0 ? 0u - (uint16_t)d[i] : (uint16_t)d[i]);
+    const int16_t di = d[i];
+    if (di != 0 && (di < 0) == up) {  // toward its current value
+      ev.gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
       if (ev.gap <= reach) bp[nb++] = ev;
     }
   }
@@ -144,7 +156,7 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   int32_t slows = 0;
   uint8_t n = 0;
   for (uint8_t k = 0; k < nb; ++k) {
-    if (!before(bp[k], stop)) continue;
+    if (limited && !before(bp[k], stop)) continue;
     slows += 2 * (int32_t)bp[k].rate;
     bp[n++] = bp[k];
   }
@@ -165,6 +177,9 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
     }
   }
   const int16_t x = (int16_t)x_of(at);
+  // The model's gain is at most fall x / (2 kProbe): below a binary angle, a precise solve
+  // there (1,500 cycles) is not worth it.
+  if (fall < 2 * kProbeBam && (uint16_t)((uint16_t)fall * (uint16_t)x) < 2 * kProbeBam) return 0;
   return forward ? x : (int16_t)-x;
 }
 
