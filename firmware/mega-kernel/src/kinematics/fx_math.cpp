@@ -18,28 +18,47 @@ namespace {
 
 inline uint16_t shr15(uint32_t x) { return shr15_u32(x); }
 
+// Entries i and i + 1 of a table in flash: one address, four `lpm Z+` on the AVR.
+struct Pair {
+  uint16_t a, b;
+};
+inline Pair pgm_pair(const uint16_t* p) {
+  Pair r;
+#if defined(__AVR__)
+  __asm__(
+      "lpm  %A0, Z+\n\t"
+      "lpm  %B0, Z+\n\t"
+      "lpm  %A1, Z+\n\t"
+      "lpm  %B1, Z\n\t"
+      : "=&r"(r.a), "=r"(r.b), "+z"(p));
+#else
+  r.a = p[0];
+  r.b = p[1];
+#endif
+  return r;
+}
+
 // Entry i of a rising table plus frac/256 of its step (steps below 2^16).
 inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_u16_u8((uint16_t)(b - a), frac));
+  const Pair e = pgm_pair(tab + i);
+  return (uint16_t)(e.a + mulhi_u16_u8((uint16_t)(e.b - e.a), frac));
 }
 
 // The same for a table whose steps are below 256 (the atan table): one 8 x 8 multiply.
 inline uint16_t lerp8_small(const uint16_t* tab, uint8_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_u8_u8((uint8_t)(b - a), frac));
+  const Pair e = pgm_pair(tab + i);
+  return (uint16_t)(e.a + mulhi_u8_u8((uint8_t)(e.b - e.a), frac));
 }
 
 // The same for a table that may fall (steps of either sign, below 2^15).
 inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_s16_u8((int16_t)(b - a), frac));
+  const Pair e = pgm_pair(tab + i);
+  return (uint16_t)(e.a + mulhi_s16_u8((int16_t)(e.b - e.a), frac));
 }
 
-// sin of x in [0, quarter) (x in 1/65536 turn), Q15; the table's steps are below 256, so
+// sin of x in [0, quarter) (x in 1/65536 turn, given as x4 = 4 x), Q15; the table's steps are below 256, so
 // step * frac6 >> 6 is the high byte of step * (frac6 << 2).
-inline int16_t quarter_sin(uint16_t x) {
-  const uint16_t x4 = (uint16_t)(x << 2);
+inline int16_t quarter_sin4(uint16_t x4) {
   return (int16_t)lerp8_small(kSinQ15, (uint8_t)(x4 >> 8), (uint8_t)x4);
 }
 
@@ -48,21 +67,36 @@ inline int16_t quarter_sin(uint16_t x) {
 inline uint16_t recip31(uint16_t d) {
   const uint16_t d2 = (uint16_t)(d << 1);
   const uint16_t* p = kRecip31 + (uint8_t)(d2 >> 8);
-  const uint16_t r0 = ra_pgm_word(p), r1 = ra_pgm_word(p + 1);
-  return (uint16_t)(r0 - mulhi_u8_u8((uint8_t)(r0 - r1), (uint8_t)d2));
+  const Pair r = pgm_pair(p);
+  return (uint16_t)(r.a - mulhi_u8_u8((uint8_t)(r.a - r.b), (uint8_t)d2));
 }
 
-// 2^n for the n leading zero bits of hb (not 0), and n: shifts become multiplies.
-struct Pow2 {
-  uint8_t m, n;
-};
-inline Pow2 lead_zeros8(uint8_t hb) {
+// The n leading zero bits of hb (not 0); kPow2[n] = 2^n: shifts become multiplies.
+inline uint8_t lead_zeros8(uint8_t hb) {
   if (hb >= 16) {
-    if (hb >= 64) return hb >= 128 ? Pow2{1, 0} : Pow2{2, 1};
-    return hb >= 32 ? Pow2{4, 2} : Pow2{8, 3};
+    if (hb >= 64) return hb >= 128 ? 0 : 1;
+    return hb >= 32 ? 2 : 3;
   }
-  if (hb >= 4) return hb >= 8 ? Pow2{16, 4} : Pow2{32, 5};
-  return hb >= 2 ? Pow2{64, 6} : Pow2{128, 7};
+  if (hb >= 4) return hb >= 8 ? 4 : 5;
+  return hb >= 2 ? 6 : 7;
+}
+const uint8_t kPow2[8] RA_PROGMEM = {1, 2, 4, 8, 16, 32, 64, 128};
+
+// 2^n alone, for a pair shifted along (the struct return costs moves).
+inline uint8_t lead_pow2(uint8_t hb) {
+  if (hb >= 16) {
+    if (hb >= 64) return hb >= 128 ? 1 : 2;
+    return hb >= 32 ? 4 : 8;
+  }
+  if (hb >= 4) return hb >= 8 ? 16 : 32;
+  return hb >= 2 ? 64 : 128;
+}
+
+// h >> s for s < 16: a byte move and a multiply by 2^(8 - s) in place of a loop of s.
+inline uint16_t shr16_by(uint16_t h, uint8_t s) {
+  if (s & 8) h = (uint16_t)(h >> 8);
+  s &= 7;
+  return s ? mulhi_u16_u8(h, ra_pgm_byte(kPow2 + 8 - s)) : h;
 }
 
 // x (not 0) as m * 2^e with m in [2^15, 2^16); e is added to *e.
@@ -72,18 +106,18 @@ inline uint16_t normalize16(uint32_t x, int8_t* e) {
       x >>= 8;
       *e += 8;
     }
-    const Pow2 p = lead_zeros8((uint8_t)(x >> 16));  // x >> (8 - n) is in [2^15, 2^16)
-    *e = (int8_t)(*e + 8 - p.n);
-    return mid16_u24_u8(x, p.m);
+    const uint8_t n = lead_zeros8((uint8_t)(x >> 16));  // x >> (8 - n) is in [2^15, 2^16)
+    *e = (int8_t)(*e + 8 - n);
+    return mid16_u24_u8(x, ra_pgm_byte(kPow2 + n));
   }
   uint16_t m = (uint16_t)x;
   if (m < 0x100u) {
     m = (uint16_t)(m << 8);
     *e -= 8;
   }
-  const Pow2 p = lead_zeros8((uint8_t)(m >> 8));
-  *e = (int8_t)(*e - p.n);
-  return (uint16_t)(m * p.m);
+  const uint8_t n = lead_zeros8((uint8_t)(m >> 8));
+  *e = (int8_t)(*e - n);
+  return mullo_u16_u8(m, ra_pgm_byte(kPow2 + n));
 }
 
 // cos and sin of a from those of its angle within the quadrant: a quarter turn swaps them
@@ -104,13 +138,29 @@ inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
   return r;
 }
 
+// The octant's flips, in one byte (three bools cost registers).
+enum : uint8_t { kSwap = 1, kXNeg = 2, kYNeg = 4 };
+
 // The full angle from atan of the reduced ratio (1/4 binary angle) and the octant's flips.
-inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg) {
+inline Bam unfold_octant(uint16_t quarter_bam, uint8_t flips) {
   Bam a = (Bam)((quarter_bam + 2u) >> 2);
-  if (swap) a = (Bam)(kBamQuarter - a);
-  if (x_neg) a = (Bam)(kBamHalf - a);
-  if (y_neg) a = (Bam)(0u - a);
+  if (flips & kSwap) a = (Bam)(kBamQuarter - a);
+  if (flips & kXNeg) a = (Bam)(kBamHalf - a);
+  if (flips & kYNeg) a = (Bam)(0u - a);
   return a;
+}
+
+// ax (not 0) shifted left into [2^15, 2^16), ay >= 0 along (ay <= ax, so it fits).
+struct Pair16 {
+  uint16_t x, y;
+};
+inline Pair16 normalize_pair16(uint16_t ax, uint16_t ay) {
+  if (ax < 0x100u) {
+    ax = (uint16_t)(ax << 8);
+    ay = (uint16_t)(ay << 8);
+  }
+  const uint8_t m = lead_pow2((uint8_t)(ax >> 8));
+  return Pair16{mullo_u16_u8(ax, m), mullo_u16_u8(ay, m)};
 }
 
 }  // namespace
@@ -155,9 +205,10 @@ Bam bam_of_rad(float rad) {
 }
 
 SinCos sincos_q15(Bam a) {
-  const uint16_t x = a & 0x3FFF;
-  const int16_t s = quarter_sin(x);
-  const int16_t c = x ? quarter_sin((uint16_t)(0x4000 - x)) : 32767;  // the table ends at 256
+  const uint16_t x4 = (uint16_t)(a << 2);  // the angle in the quadrant, times 4
+  const int16_t s = quarter_sin4(x4);
+  // cos is sin of quarter - x: times 4, 2^16 - x4 (the table ends at 256: x = 0 apart)
+  const int16_t c = x4 ? quarter_sin4((uint16_t)(0u - x4)) : 32767;
   return by_quadrant(a, c, s);
 }
 
@@ -174,38 +225,37 @@ inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
 }  // namespace
 
 Bam atan2_bam(int32_t y, int32_t x) {
-  uint32_t ax = x < 0 ? (uint32_t)0 - (uint32_t)x : (uint32_t)x;
-  uint32_t ay = y < 0 ? (uint32_t)0 - (uint32_t)y : (uint32_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
+  uint8_t flips = 0;
+  uint32_t ax = (uint32_t)x, ay = (uint32_t)y;
+  if (x < 0) {
+    ax = 0u - ax;
+    flips = kXNeg;
+  }
+  if (y < 0) {
+    ay = 0u - ay;
+    flips |= kYNeg;
+  }
+  if (ay > ax) {
     const uint32_t t = ax;
     ax = ay;
     ay = t;
+    flips |= kSwap;
   }
-  // ax into [2^15, 2^16), ay along (only the ratio counts; ay <= ax, so it fits).
-  uint16_t ax16, ay16;
+  if (ax == 0) return 0;  // and ay, below it
+  // ax into [2^15, 2^16), ay along (only the ratio counts).
+  Pair16 p;
   if (ax >= 0x10000u) {
     if (ax >= 0x1000000u) {
       ax >>= 8;
       ay >>= 8;
     }
-    const uint8_t m = lead_zeros8((uint8_t)(ax >> 16)).m;  // >> (8 - n) as * 2^n >> 8
-    ax16 = mid16_u24_u8(ax, m);
-    ay16 = mid16_u24_u8(ay, m);
+    const uint8_t m = lead_pow2((uint8_t)(ax >> 16));  // >> (8 - n) as * 2^n >> 8
+    p.x = mid16_u24_u8(ax, m);
+    p.y = mid16_u24_u8(ay, m);
   } else {
-    ax16 = (uint16_t)ax;
-    ay16 = (uint16_t)ay;
-    if (ax16 < 0x100u) {
-      ax16 = (uint16_t)(ax16 << 8);
-      ay16 = (uint16_t)(ay16 << 8);
-    }
-    const uint8_t m = lead_zeros8((uint8_t)(ax16 >> 8)).m;
-    ax16 = (uint16_t)(ax16 * m);
-    ay16 = (uint16_t)(ay16 * m);
+    p = normalize_pair16((uint16_t)ax, (uint16_t)ay);
   }
-  const uint16_t quarter_bam = atan_ratio(ax16, ay16);
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
+  return unfold_octant(atan_ratio(p.x, p.y), flips);
 }
 
 uint32_t sqrt_u32(uint32_t x) {
@@ -275,24 +325,26 @@ SinCos sincos_coarse(Bam a) {
 }
 
 Bam atan2_coarse(int16_t y, int16_t x) {
-  uint16_t ax = x < 0 ? (uint16_t)(0 - (uint16_t)x) : (uint16_t)x;
-  uint16_t ay = y < 0 ? (uint16_t)(0 - (uint16_t)y) : (uint16_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
+  uint8_t flips = 0;
+  uint16_t ax = (uint16_t)x, ay = (uint16_t)y;
+  if (x < 0) {
+    ax = (uint16_t)(0u - ax);
+    flips = kXNeg;
+  }
+  if (y < 0) {
+    ay = (uint16_t)(0u - ay);
+    flips |= kYNeg;
+  }
+  if (ay > ax) {
     const uint16_t t = ax;
     ax = ay;
     ay = t;
+    flips |= kSwap;
   }
-  if (ax < 0x100u) {
-    ax = (uint16_t)(ax << 8);
-    ay = (uint16_t)(ay << 8);
-  }
-  const uint8_t m = lead_zeros8((uint8_t)(ax >> 8)).m;
-  ax = (uint16_t)(ax * m);
-  ay = (uint16_t)(ay * m);
-  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(ax << 1) >> 8));  // 2^31 / ax within 1/256
-  const uint32_t t = mul_u16_u16(ay, r);  // ay / ax in Q31
+  if (ax == 0) return 0;  // and ay, below it
+  const Pair16 p = normalize_pair16(ax, ay);
+  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));  // 2^31 / ax within 1/256
+  const uint32_t t = mul_u16_u16(p.y, r);  // ay / ax in Q31
   uint16_t quarter_bam;
   if (t >= 0x7FFF8000u) {
     quarter_bam = 32768u;
@@ -300,7 +352,7 @@ Bam atan2_coarse(int16_t y, int16_t x) {
     const uint16_t q16 = shr15(t);
     quarter_bam = lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
   }
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
+  return unfold_octant(quarter_bam, flips);
 }
 
 int16_t ratio_q15(int32_t num, int32_t den) {
@@ -346,7 +398,7 @@ int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
   if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
   else if (e < -1) q = 0;
   else if (e == 15) q = ((q31 >> 15) + 1u) >> 1;  // rounded
-  else q = ((uint16_t)((uint16_t)(q31 >> 16) >> (uint8_t)(14 - e)) + 1u) >> 1;  // by 16 bits
+  else q = ((uint32_t)shr16_by((uint16_t)(q31 >> 16), (uint8_t)(14 - e)) + 1u) >> 1;
   if (q > 32767u) q = 32767u;
   return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
 }

@@ -179,9 +179,38 @@ static inline uint16_t mid16_u24_u8(uint32_t v, uint8_t m) {
 #endif
 }
 
-// (a * b) >> 8, unsigned 8 x 8: the high byte of the product.
+// (a * b) >> 8, unsigned 8 x 8: the high byte of the product (avr-gcc makes it 16 x 16).
 static inline uint8_t mulhi_u8_u8(uint8_t a, uint8_t b) {
-  return (uint8_t)((uint16_t)((uint16_t)a * b) >> 8);  // avr-gcc: one mul, r1 taken
+#if defined(__AVR__)
+  uint8_t p;
+  __asm__(
+      "mul  %1, %2\n\t"
+      "mov  %0, r1\n\t"
+      "clr  __zero_reg__\n\t"
+      : "=r"(p)
+      : "r"(a), "r"(b));
+  return p;
+#else
+  return (uint8_t)((uint16_t)((uint16_t)a * b) >> 8);
+#endif
+}
+
+// a * b in 16 bits (the low word), unsigned 16 x 8: a shift left by n as a * 2^n.
+static inline uint16_t mullo_u16_u8(uint16_t a, uint8_t b) {
+#if defined(__AVR__)
+  uint16_t p;
+  __asm__(
+      "mul  %A1, %2\n\t"
+      "movw %A0, r0\n\t"
+      "mul  %B1, %2\n\t"
+      "add  %B0, r0\n\t"
+      "clr  __zero_reg__\n\t"
+      : "=&r"(p)
+      : "r"(a), "r"(b));
+  return p;
+#else
+  return (uint16_t)((uint32_t)a * b);
+#endif
 }
 
 // (a * b) >> 16, unsigned 16 x 16: the high word of the product.
