@@ -1,4 +1,5 @@
-// Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h).
+// Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h);
+// the ratios (atan2, quotients) are in fx_ratio.cpp.
 // Written for the AVR: products of at most 16 x 16 bits by the inline multiplies of fx_mul.h,
 // shifts by whole bytes, and variable shifts as multiplies by 2^n (-Os turns shifts of 32-bit
 // values into loops).
@@ -7,6 +8,7 @@
 
 #include <string.h>
 
+#include "kinematics/fx_lookup.h"
 #include "kinematics/fx_mul.h"
 #include "kinematics/fx_tables.h"
 
@@ -16,74 +18,12 @@ namespace fx {
 
 namespace {
 
-inline uint16_t shr15(uint32_t x) { return shr15_u32(x); }
+using namespace lookup;
 
-// Entry i of a rising table plus frac/256 of its step (steps below 2^16).
-inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_u16_u8((uint16_t)(b - a), frac));
-}
-
-// The same for a table whose steps are below 256 (the atan table): one 8 x 8 multiply.
-inline uint16_t lerp8_small(const uint16_t* tab, uint8_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_u8_u8((uint8_t)(b - a), frac));
-}
-
-// The same for a table that may fall (steps of either sign, below 2^15).
-inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + mulhi_s16_u8((int16_t)(b - a), frac));
-}
-
-// sin of x in [0, quarter) (x in 1/65536 turn), Q15; the table's steps are below 256, so
+// sin of x in [0, quarter) (x in 1/65536 turn, given as x4 = 4 x), Q15; the table's steps are below 256, so
 // step * frac6 >> 6 is the high byte of step * (frac6 << 2).
-inline int16_t quarter_sin(uint16_t x) {
-  const uint16_t x4 = (uint16_t)(x << 2);
+inline int16_t quarter_sin4(uint16_t x4) {
   return (int16_t)lerp8_small(kSinQ15, (uint8_t)(x4 >> 8), (uint8_t)x4);
-}
-
-// 2^31 / d for d in [2^15, 2^16), from the table: its steps are below 256, the fraction
-// has 7 bits (taken as 8 with a zero below).
-inline uint16_t recip31(uint16_t d) {
-  const uint16_t d2 = (uint16_t)(d << 1);
-  const uint16_t* p = kRecip31 + (uint8_t)(d2 >> 8);
-  const uint16_t r0 = ra_pgm_word(p), r1 = ra_pgm_word(p + 1);
-  return (uint16_t)(r0 - mulhi_u8_u8((uint8_t)(r0 - r1), (uint8_t)d2));
-}
-
-// 2^n for the n leading zero bits of hb (not 0), and n: shifts become multiplies.
-struct Pow2 {
-  uint8_t m, n;
-};
-inline Pow2 lead_zeros8(uint8_t hb) {
-  if (hb >= 16) {
-    if (hb >= 64) return hb >= 128 ? Pow2{1, 0} : Pow2{2, 1};
-    return hb >= 32 ? Pow2{4, 2} : Pow2{8, 3};
-  }
-  if (hb >= 4) return hb >= 8 ? Pow2{16, 4} : Pow2{32, 5};
-  return hb >= 2 ? Pow2{64, 6} : Pow2{128, 7};
-}
-
-// x (not 0) as m * 2^e with m in [2^15, 2^16); e is added to *e.
-inline uint16_t normalize16(uint32_t x, int8_t* e) {
-  if (x >= 0x10000u) {
-    if (x >= 0x1000000u) {
-      x >>= 8;
-      *e += 8;
-    }
-    const Pow2 p = lead_zeros8((uint8_t)(x >> 16));  // x >> (8 - n) is in [2^15, 2^16)
-    *e = (int8_t)(*e + 8 - p.n);
-    return mid16_u24_u8(x, p.m);
-  }
-  uint16_t m = (uint16_t)x;
-  if (m < 0x100u) {
-    m = (uint16_t)(m << 8);
-    *e -= 8;
-  }
-  const Pow2 p = lead_zeros8((uint8_t)(m >> 8));
-  *e = (int8_t)(*e - p.n);
-  return (uint16_t)(m * p.m);
 }
 
 // cos and sin of a from those of its angle within the quadrant: a quarter turn swaps them
@@ -102,15 +42,6 @@ inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
     r.s = (int16_t)-r.s;
   }
   return r;
-}
-
-// The full angle from atan of the reduced ratio (1/4 binary angle) and the octant's flips.
-inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg) {
-  Bam a = (Bam)((quarter_bam + 2u) >> 2);
-  if (swap) a = (Bam)(kBamQuarter - a);
-  if (x_neg) a = (Bam)(kBamHalf - a);
-  if (y_neg) a = (Bam)(0u - a);
-  return a;
 }
 
 }  // namespace
@@ -155,58 +86,13 @@ Bam bam_of_rad(float rad) {
 }
 
 SinCos sincos_q15(Bam a) {
-  const uint16_t x = a & 0x3FFF;
-  const int16_t s = quarter_sin(x);
-  const int16_t c = x ? quarter_sin((uint16_t)(0x4000 - x)) : 32767;  // the table ends at 256
+  const uint16_t x4 = (uint16_t)(a << 2);  // the angle in the quadrant, times 4
+  const int16_t s = quarter_sin4(x4);
+  // cos is sin of quarter - x: times 4, 2^16 - x4 (the table ends at 256: x = 0 apart)
+  const int16_t c = x4 ? quarter_sin4((uint16_t)(0u - x4)) : 32767;
   return by_quadrant(a, c, s);
 }
 
-namespace {
-
-// atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
-inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
-  const uint32_t t = mul_u16_u16(ay, recip31(ax));  // ay / ax in Q31
-  if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
-  const uint16_t q16 = shr15(t);        // Q16
-  return lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-}
-
-}  // namespace
-
-Bam atan2_bam(int32_t y, int32_t x) {
-  uint32_t ax = x < 0 ? (uint32_t)0 - (uint32_t)x : (uint32_t)x;
-  uint32_t ay = y < 0 ? (uint32_t)0 - (uint32_t)y : (uint32_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
-    const uint32_t t = ax;
-    ax = ay;
-    ay = t;
-  }
-  // ax into [2^15, 2^16), ay along (only the ratio counts; ay <= ax, so it fits).
-  uint16_t ax16, ay16;
-  if (ax >= 0x10000u) {
-    if (ax >= 0x1000000u) {
-      ax >>= 8;
-      ay >>= 8;
-    }
-    const uint8_t m = lead_zeros8((uint8_t)(ax >> 16)).m;  // >> (8 - n) as * 2^n >> 8
-    ax16 = mid16_u24_u8(ax, m);
-    ay16 = mid16_u24_u8(ay, m);
-  } else {
-    ax16 = (uint16_t)ax;
-    ay16 = (uint16_t)ay;
-    if (ax16 < 0x100u) {
-      ax16 = (uint16_t)(ax16 << 8);
-      ay16 = (uint16_t)(ay16 << 8);
-    }
-    const uint8_t m = lead_zeros8((uint8_t)(ax16 >> 8)).m;
-    ax16 = (uint16_t)(ax16 * m);
-    ay16 = (uint16_t)(ay16 * m);
-  }
-  const uint16_t quarter_bam = atan_ratio(ax16, ay16);
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
-}
 
 uint32_t sqrt_u32(uint32_t x) {
   if (x == 0) return 0;
@@ -274,82 +160,7 @@ SinCos sincos_coarse(Bam a) {
   return by_quadrant(a, c, s);
 }
 
-Bam atan2_coarse(int16_t y, int16_t x) {
-  uint16_t ax = x < 0 ? (uint16_t)(0 - (uint16_t)x) : (uint16_t)x;
-  uint16_t ay = y < 0 ? (uint16_t)(0 - (uint16_t)y) : (uint16_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
-    const uint16_t t = ax;
-    ax = ay;
-    ay = t;
-  }
-  if (ax < 0x100u) {
-    ax = (uint16_t)(ax << 8);
-    ay = (uint16_t)(ay << 8);
-  }
-  const uint8_t m = lead_zeros8((uint8_t)(ax >> 8)).m;
-  ax = (uint16_t)(ax * m);
-  ay = (uint16_t)(ay * m);
-  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(ax << 1) >> 8));  // 2^31 / ax within 1/256
-  const uint32_t t = mul_u16_u16(ay, r);  // ay / ax in Q31
-  uint16_t quarter_bam;
-  if (t >= 0x7FFF8000u) {
-    quarter_bam = 32768u;
-  } else {
-    const uint16_t q16 = shr15(t);
-    quarter_bam = lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-  }
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
-}
 
-int16_t ratio_q15(int32_t num, int32_t den) {
-  uint32_t d = (uint32_t)den;
-  int32_t n = num;
-  while (d >= 0x1000000u) {
-    d >>= 8;
-    n >>= 8;
-  }
-  while (d >= 0x10000u) {
-    d >>= 1;
-    n >>= 1;
-  }
-  while (d < 0x8000u) {
-    d <<= 1;
-    n <<= 1;
-  }
-  const uint16_t r = recip31((uint16_t)d);  // 2^31 / d
-  const uint16_t an = (uint16_t)(n < 0 ? -n : n);
-  uint32_t k = mulhi_u16_u16(an, r);  // |n| / d in Q15
-  if (k > 32767u) k = 32767u;
-  return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
-}
-
-Divisor divisor_of(int32_t den) {
-  Divisor d;
-  d.neg = den < 0;
-  d.zero = den == 0;
-  d.e = 0;
-  d.recip = d.zero ? 0 : recip31(normalize16(d.neg ? (uint32_t)0 - (uint32_t)den : (uint32_t)den, &d.e));
-  return d;
-}
-
-int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
-  if (num == 0) return 0;
-  const bool neg = (num < 0) != d.neg;
-  if (d.zero) return neg ? -32767 : 32767;
-  int8_t e = (int8_t)k;  // the quotient is nn / dn * 2^e
-  const uint16_t nn = normalize16(num < 0 ? (uint32_t)0 - (uint32_t)num : (uint32_t)num, &e);
-  e = (int8_t)(e - d.e);
-  const uint32_t q31 = mul_u16_u16(nn, d.recip);  // nn / dn in Q31, below 2^32
-  uint32_t q;
-  if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
-  else if (e < -1) q = 0;
-  else if (e == 15) q = ((q31 >> 15) + 1u) >> 1;  // rounded
-  else q = ((uint16_t)((uint16_t)(q31 >> 16) >> (uint8_t)(14 - e)) + 1u) >> 1;  // by 16 bits
-  if (q > 32767u) q = 32767u;
-  return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
-}
 
 Bam acos_coarse(int16_t k_q15) {
   const uint16_t u = (uint16_t)(k_q15 + 32768);  // 0..65535 for k in [-1, 1)
