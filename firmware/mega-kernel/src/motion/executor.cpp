@@ -37,9 +37,11 @@ void Executor::reset(const PlanPose& at) {
   active_ = false;
 }
 
-void Executor::send(const kin::Joints& q, float ms) {
+void Executor::send(const kin::Joints& q, float ms) { send(q.rad, ms); }
+
+void Executor::send(const float* joint_rad, float ms) {
   if (!sink_) return;
-  Err e = sink_->move(q.rad, ms);
+  Err e = sink_->move(joint_rad, ms);
   if (e != Err::Ok && err_ == Err::Ok) {
     err_ = e;
     err_port_ = cur_.port;
@@ -53,10 +55,8 @@ void Executor::start(const Block& b, uint32_t at_us) {
   const bool one_jog = b.kind == BlockKind::Joint && (b.flags & kBlkJoints) &&
                        float_bits(b.duration_ms) <= float_bits(kMaxPieceMs);
   if (one_jog) {
-    kin::Joints q;
-    for (uint8_t j = 0; j < 4; ++j) q.rad[j] = b.a[j];
     cur_.port = b.port;  // for an error of the send
-    send(q, b.duration_ms);
+    send(b.a, b.duration_ms);  // the block's targets as they are: no copy first
   }
   cur_ = b;
   active_ = true;

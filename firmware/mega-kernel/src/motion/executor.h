@@ -60,6 +60,7 @@ class Executor {
   kin::IkStatus segment_ik(uint16_t k, const kin::Joints& prev, kin::Joints* out);
   void fail(proto::Err e, Queue* q);
   void send(const kin::Joints& q, float ms);
+  void send(const float* joint_rad, float ms);
 
   JointSink* sink_;
   bool active_;

@@ -64,13 +64,32 @@ float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const S
   return float_bits(factor) == float_bits(1.0f) ? worst : worst / factor;
 }
 
-// kin::within_limits on the floats' order keys (eight float compares are ~600 cycles on the
-// AVR, on the path from a joint G0's newline to its jog); the same answer for every input,
-// NaN included.
-bool joints_within_limits(const kin::ArmModel& arm, const kin::Joints& q) {
+// The default arm's joint limits as order keys, worked out once: computed in the loop below
+// they were ~70 cycles of every move's limit test.
+struct LimitKeys {
+  int32_t lo[4], hi[4];
+};
+LimitKeys make_limit_keys() {
+  const kin::ArmModel& arm = kin::default_arm();
+  LimitKeys k;
+  for (uint8_t j = 0; j < 4; ++j) {
+    k.lo[j] = float_order(arm.min_rad[j]);
+    k.hi[j] = float_order(arm.max_rad[j]);
+  }
+  return k;
+}
+// At start-up (the arm is a constant, initialised before any constructor runs): no guard
+// test on every use.
+const LimitKeys kLimitKeys = make_limit_keys();
+
+// kin::within_limits(default_arm(), q) on the floats' order keys (eight float compares are
+// ~600 cycles on the AVR, on the path from a G0's newline to its jog); the same answer for
+// every input, NaN included.
+bool joints_within_limits(const kin::Joints& q) {
+  const LimitKeys& k = kLimitKeys;
   for (uint8_t j = 0; j < 4; ++j) {
     const int32_t v = float_order(q.rad[j]);
-    if (v < float_order(arm.min_rad[j]) || v > float_order(arm.max_rad[j])) return false;
+    if (v < k.lo[j] || v > k.hi[j]) return false;
   }
   return true;
 }
@@ -104,6 +123,7 @@ float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
 float wrist_for_phi(float phi_rad, const kin::Joints& q) {
   const kin::ArmModel& arm = kin::default_arm();
   float t4 = wrap_pi(phi_rad - q.rad[0] - q.rad[1] - q.rad[2]);
+  // (The limits' keys fold into constants here: the arm is a constant and the joint fixed.)
   if (float_order(t4) < float_order(arm.min_rad[3])) t4 = arm.min_rad[3];
   if (float_order(t4) > float_order(arm.max_rad[3])) t4 = arm.max_rad[3];
   return t4;
@@ -145,7 +165,7 @@ Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, u
   if (r.status != kin::IkStatus::Ok) return ik_error(r.status);
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
-  return joints_within_limits(arm, *out) ? Err::Ok : Err::joint_limits;
+  return joints_within_limits(*out) ? Err::Ok : Err::joint_limits;
 }
 
 Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
@@ -189,7 +209,6 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
                        bool check_only, Queue* q) {
   if ((m.has & kHasCartesian) && (m.has & kHasJoints)) return Err::mixed_coordinates;
   if (m.type_override != kNoOverride) policy = m.type_override;
-  const kin::ArmModel& arm = kin::default_arm();
   float factor = clamp_factor(m.speed_factor);
   PlanPose target = pose_;
   // Built in place in the queue's next slot (committed only once it is valid): no 32-byte
@@ -227,7 +246,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     for (uint8_t j = 0; j < 4; ++j) {
       if (m.has & (kHasA << j)) target.q.rad[j] = deg_to_rad(m.joint_deg[j]);
     }
-    if (!joints_within_limits(arm, target.q)) return Err::joint_limits;
+    if (!joints_within_limits(target.q)) return Err::joint_limits;
   }
   if (m.has & kHasZ) {
     if (!z_in_range(m.z_mm)) return Err::bad_value;
