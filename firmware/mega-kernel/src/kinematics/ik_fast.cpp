@@ -40,6 +40,10 @@ struct Best {
   }
 };
 
+// Static, as the search below: on the AVR a stack frame past 64 bytes costs four extra
+// instructions per access, a static two cycles.
+Cand g_out[2];
+
 struct Search {
   const FxArm* a;
   Target t;
@@ -56,7 +60,7 @@ struct Search {
   uint16_t miss_step;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    Cand out[2];
+    Cand* out = g_out;
     ++evals;
     if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
       last[0] = last[1] = kNoCost;
@@ -103,6 +107,8 @@ struct Search {
     }
   }
 };
+
+Search g_search;  // one solve at a time (the kernel's loop); static for the addressing
 
 uint8_t elbows_of(TypeMask m) {
   return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
@@ -199,7 +205,8 @@ uint8_t pieces(const Search& s, uint8_t elbows, uint16_t bound, Arc* out, uint8_
   return n;
 }
 
-void search(Search& s, uint8_t elbows, uint8_t grid_points) {
+void search(uint8_t elbows, uint8_t grid_points) {
+  Search& s = g_search;
   const FxArm& a = *s.a;
   Target& t = s.t;
   // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one
@@ -214,8 +221,8 @@ void search(Search& s, uint8_t elbows, uint8_t grid_points) {
   const uint16_t bound = s.pref.n ? (s.pref.c[0].cost < fx::kBamHalf ? (uint16_t)s.pref.c[0].cost
                                                                       : fx::kBamHalf)
                                   : fx::kBamHalf;
-  Arc pc[kMaxPieces];
-  uint8_t pe[kMaxPieces];
+  static Arc pc[kMaxPieces];
+  static uint8_t pe[kMaxPieces];
   const uint8_t np = pieces(s, elbows, bound, pc, pe);
   uint32_t total = 0;
   for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
@@ -271,7 +278,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
            IkResult* out) {
   const FxArm& a = prepared_arm(arm);
   if (!a.usable) return false;
-  Search s;
+  Search& s = g_search;
   s.a = &a;
   s.pref.n = s.other.n = 0;
   s.evals = 0;
@@ -294,7 +301,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.by_violation = false;
   s.miss_score = kNoCost;
-  search(s, elbows_of(s.prefer), kGridPoints);
+  search(elbows_of(s.prefer), kGridPoints);
   // Near the edge of the workspace a type may be feasible only on a sliver of psi that the
   // grid stepped over: when the best-looking miss could beat what was found, close in on it
   // (golden section on the violation).
@@ -328,7 +335,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     if (!s.pref.n) {  // the type must change
       s.t.allowed = req.allowed;
       s.held_elbows = 0;  // solved for the preferred types only
-      search(s, elbows_of(req.allowed), kGridPoints);
+      search(elbows_of(req.allowed), kGridPoints);
     }
   }
   fast_ik_stats().last_evals = s.evals;
