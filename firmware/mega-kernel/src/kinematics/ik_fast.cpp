@@ -31,18 +31,19 @@ struct Pick {
 struct Best {
   Pick c[kKeep];
   uint8_t n;
-  void offer(const Cand& x) {
-    const uint8_t i = least_slot(c, &n, kKeep, x.cost);
+  void offer(uint32_t cost, Bam psi, uint8_t type) {
+    const uint8_t i = least_slot(c, &n, kKeep, cost);
     if (i == kKeep) return;
-    c[i].cost = x.cost;
-    c[i].psi = x.psi;
-    c[i].type = x.type;
+    c[i].cost = cost;
+    c[i].psi = psi;
+    c[i].type = type;
   }
+  void offer(const Cand& x) { offer(x.cost, x.psi, x.type); }
 };
 
 // Static, as the search below: on the AVR a stack frame past 64 bytes costs four extra
 // instructions per access, a static two cycles.
-Cand g_out[2];
+Sample g_sample;
 
 struct Search {
   const FxArm* a;
@@ -60,26 +61,26 @@ struct Search {
   uint16_t miss_step;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    Cand* out = g_out;
+    Sample& out = g_sample;
     ++evals;
     if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
       last[0] = last[1] = kNoCost;
       return;
     }
-    evaluate(*a, t, psi, elbows, false, out);
+    sample(*a, t, psi, elbows, &out);
     for (uint8_t e = 0; e < 2; ++e) {
-      last[e] = by_violation ? out[e].violation : out[e].cost;
-      if (out[e].cost == kNoCost) {
-        if (out[e].violation != kNoCost && out[e].miss_score < miss_score && step) {
-          miss_score = out[e].miss_score;
+      last[e] = by_violation ? out.violation[e] : out.cost[e];
+      if (out.cost[e] == kNoCost) {
+        if (out.violation[e] != kNoCost && out.miss[e] < miss_score && step) {
+          miss_score = out.miss[e];
           miss_psi = psi;
           miss_elbow = e;
           miss_step = step;
         }
         continue;
       }
-      if ((prefer >> out[e].type) & 1) pref.offer(out[e]);
-      else other.offer(out[e]);
+      if ((prefer >> out.type[e]) & 1) pref.offer(out.cost[e], psi, out.type[e]);
+      else other.offer(out.cost[e], psi, out.type[e]);
     }
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.

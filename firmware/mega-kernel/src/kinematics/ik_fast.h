@@ -87,6 +87,13 @@ uint8_t least_slot(T* c, uint8_t* n, uint8_t cap, uint32_t cost) {
   return i;
 }
 
+// How far v lies outside [lo, hi] (0 inside).
+inline uint16_t outside(int16_t v, int16_t lo, int16_t hi) {
+  if (v < lo) return (uint16_t)(lo - v);
+  if (v > hi) return (uint16_t)(v - hi);
+  return 0;
+}
+
 // |a - b| of two binary angles, the short way round.
 inline uint16_t bam_distance(Bam a, Bam b) {
   const int16_t d = (int16_t)(Bam)(a - b);
@@ -133,6 +140,20 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
 
 // The current psi, brought into the theta4 window when phi is asked for.
 Bam held_psi(const FxArm& a, const Target& t);
+
+// |theta2| and beta from |P2|^2 exactly (law of cosines with the sine from the square root).
+void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta);
+
+// What the search keeps of a sample, per elbow: its cost (kNoCost where unreachable, out of
+// limits or of a type not allowed), violation (0 when feasible, kNoCost when unreachable),
+// type and, when violated, miss (cost + 2 violation: what a feasible point nearby might cost).
+struct Sample {
+  uint32_t cost[2], violation[2], miss[2];
+  uint8_t type[2];
+};
+// The sampling evaluate (ik_fast_sample.cpp): as evaluate(..., exact = false, ...) with only
+// what the search keeps; the table even at its coarse ends, atan2 within 2e-3 rad.
+void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample* out);
 
 // Both elbows at psi (elbow_mask bit 0: R, bit 1: L); fills out[0..1] (cost kNoCost where
 // unreachable, out of limits or of a type not allowed). exact: the precise two-link solve

@@ -70,7 +70,8 @@ void prepare(const ArmModel& arm, FxArm* a) {
   a->usable = true;
 }
 
-// |theta2| and beta from |P2|^2 exactly (law of cosines with the sine from the square root).
+}  // namespace
+
 void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
   const int32_t d = a.two_l1l2;
   int32_t n = r2 - a.l1l2_sq;
@@ -83,14 +84,6 @@ void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
   *beta = atan2_bam(k2, k1);
 }
 
-// How far v lies outside [lo, hi] (0 inside).
-inline uint16_t outside(int16_t v, int16_t lo, int16_t hi) {
-  if (v < lo) return (uint16_t)(lo - v);
-  if (v > hi) return (uint16_t)(v - hi);
-  return 0;
-}
-
-}  // namespace
 
 const FxArm& prepared_arm(const ArmModel& arm) {
   static ArmModel cached;

@@ -1,0 +1,55 @@
+// The search's sample: both elbows at a psi, coarse (table, atan2 within 2e-3 rad), keeping
+// only cost, violation and type: called about ten times a solve, it is the selector's loop.
+// Speed over size here: on the AVR -Os turns every constant shift into a loop.
+#pragma GCC optimize("O3")
+#include "kinematics/ik_fast.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample* out) {
+  out->cost[0] = out->cost[1] = out->violation[0] = out->violation[1] = kNoCost;
+  int16_t px, py;
+  p2_at(a, t, psi, &px, &py);
+  const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
+  uint8_t m = 0;
+  if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
+  if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
+  if (!m) return;
+  Bam t2, beta;
+  // The limits are narrowed by kCoarseMarginBam so that what passes here passes the precise
+  // solve that finishes the search.
+  if (!a.table) precise_two_link(a, r2, &t2, &beta);
+  else if (!fx::two_link_table(r2, &t2, &beta)) fx::two_link_coarse(r2, &t2, &beta);
+  const Bam ang = fx::atan2_coarse(py, px);
+  const int16_t* lo = a.lo_coarse;
+  const int16_t* hi = a.hi_coarse;
+  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
+  const uint16_t viol3 = t.has_phi ? outside((int16_t)q3, lo[3], hi[3]) : 0;
+  const uint16_t cost3 = bam_distance(q3, t.cur[3]);
+  for (uint8_t e = 0; e < 2; ++e) {
+    if (!((m >> e) & 1)) continue;
+    const Bam q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
+    const Bam q1 = e == 0 ? t2 : (Bam)(0u - t2);
+    const Bam q2 = (Bam)(psi - q0 - q1);
+    uint32_t viol = (uint32_t)viol3 + outside((int16_t)q0, lo[0], hi[0]) +
+                    outside((int16_t)q1, lo[1], hi[1]) + outside((int16_t)q2, lo[2], hi[2]);
+    // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
+    const uint8_t type = (uint8_t)((e ? 2 : 0) | ((int16_t)q2 < 0 ? 1 : 0));
+    if (!((t.allowed >> type) & 1)) {
+      // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
+      viol += (int16_t)q2 < 0 ? (uint16_t)(0 - (uint16_t)q2) : (uint16_t)(q2 + 1);
+    }
+    const uint32_t cost = (uint32_t)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
+                          bam_distance(q2, t.cur[2]) + cost3;
+    out->type[e] = type;
+    out->violation[e] = viol;
+    if (viol) out->miss[e] = cost + 2 * viol;
+    else out->cost[e] = cost;
+  }
+}
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm
