@@ -125,7 +125,7 @@ struct BamCache {
 BamCache g_cache;
 
 void current_bam(const Joints& q, Bam out[kJointCount]) {
-  if (g_cache.valid && memcmp(g_cache.rad, q.rad, sizeof(q.rad)) == 0) {
+  if (g_cache.valid && same_words(g_cache.rad, q.rad, sizeof(q.rad) / 4)) {
     memcpy(out, g_cache.bam, sizeof(g_cache.bam));
     return;
   }
@@ -216,7 +216,7 @@ void search(uint8_t elbows, uint8_t grid_points) {
   if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
   const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
   Bam bp[2];
-  const int32_t r2_now = a.l1l2_sq + (a.two_l1l2 >> 15) * c2.c;
+  const int32_t r2_now = a.l1l2_sq + (int32_t)shr15(a.two_l1l2) * c2.c;  // 2 l1 l2 < 2^31
   for (uint8_t i = psi_at_r2(a, t, r2_now, bp); i-- > 0;) s.eval(bp[i], elbows);
   // The grid over what is left to search.
   const uint16_t bound = s.pref.n ? (s.pref.c[0].cost < fx::kBamHalf ? (uint16_t)s.pref.c[0].cost

@@ -2,6 +2,8 @@
 // binary angles and 1/64 mm, one evaluation of both elbows at a psi, the feasible psi arcs.
 #pragma once
 
+#include <string.h>
+
 #include "kinematics/fx_math.h"
 #include "kinematics/kinematics.h"
 
@@ -85,6 +87,20 @@ uint8_t least_slot(T* c, uint8_t* n, uint8_t cap, uint32_t cost) {
   }
   for (; i > 0 && c[i - 1].cost > cost; --i) c[i] = c[i - 1];
   return i;
+}
+
+// Equal bytes, compared 32 bits at a time: on the AVR half the cycles of memcmp's byte loop,
+// on a path taken every solve (the arm and the current pose against their caches).
+inline bool same_words(const void* x, const void* y, uint8_t words) {
+  const uint8_t* a = (const uint8_t*)x;
+  const uint8_t* b = (const uint8_t*)y;
+  for (uint8_t i = 0; i < words; ++i, a += 4, b += 4) {
+    uint32_t u, v;
+    memcpy(&u, a, 4);
+    memcpy(&v, b, 4);
+    if (u != v) return false;
+  }
+  return true;
 }
 
 // How far v lies outside [lo, hi] (0 inside).

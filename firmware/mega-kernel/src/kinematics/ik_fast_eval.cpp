@@ -89,7 +89,7 @@ const FxArm& prepared_arm(const ArmModel& arm) {
   static ArmModel cached;
   static FxArm fx_arm;
   static bool have = false;
-  if (!have || memcmp(&cached, &arm, sizeof(arm)) != 0) {
+  if (!have || !same_words(&cached, &arm, sizeof(arm) / 4)) {
     cached = arm;
     prepare(arm, &fx_arm);
     have = true;
