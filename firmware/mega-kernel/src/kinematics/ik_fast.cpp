@@ -346,6 +346,28 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   return emit(arm, req, current, s.t, c, out);
 }
 
+namespace {
+
+// A key whose signed order is the float order (-0 = +0; NaN beyond the infinities, so that
+// `lo <= v && v <= hi` fails for it as on floats).
+inline int32_t order_key(float f) {
+  uint32_t b;
+  memcpy(&b, &f, sizeof(b));
+  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
+}
+
+// within_limits for an arm that prepared (its limits finite): the same answer on integer
+// keys, where eight soft-float compares cost about 500 cycles on the AVR.
+bool within_limits_keys(const ArmModel& arm, const Joints& q) {
+  for (uint8_t i = 0; i < kJointCount; ++i) {
+    const int32_t v = order_key(q.rad[i]);
+    if (v < order_key(arm.min_rad[i]) || v > order_key(arm.max_rad[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 // The answer in floats; its float limit check is the arm's last line of defence.
 bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, const Target& t,
           const Cand& c, IkResult* out) {
@@ -354,7 +376,7 @@ bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, cons
   if (!req.has_phi && !t.t4_clamped) {
     out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
   }
-  if (!within_limits(arm, out->q)) return false;
+  if (!within_limits_keys(arm, out->q)) return false;
   out->type = (SolutionType)c.type;
   out->status = IkStatus::Ok;
   memcpy(g_cache.rad, out->q.rad, sizeof(out->q.rad));
