@@ -372,10 +372,9 @@ bool within_limits_keys(const ArmModel& arm, const Joints& q) {
 bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, const Target& t,
           const Cand& c, IkResult* out) {
   for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
-  out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(t.cur[3]);
-  if (!req.has_phi && !t.t4_clamped) {
-    out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
-  }
+  if (req.has_phi) out->q.rad[3] = fx::rad_of_bam(c.q[3]);
+  else if (t.t4_clamped) out->q.rad[3] = fx::rad_of_bam(t.cur[3]);
+  else out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
   if (!within_limits_keys(arm, out->q)) return false;
   out->type = (SolutionType)c.type;
   out->status = IkStatus::Ok;
