@@ -8,7 +8,8 @@ namespace redarm {
 namespace kin {
 namespace fast {
 
-void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample* out) {
+__attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask,
+                                      Sample* out) {
   out->cost[0] = out->cost[1] = out->violation[0] = out->violation[1] = kNoCost;
   int16_t px, py;
   p2_at(a, t, psi, &px, &py);
