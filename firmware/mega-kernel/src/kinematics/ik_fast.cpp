@@ -69,18 +69,17 @@ struct Search {
     }
     sample(*a, t, psi, elbows, &out);
     for (uint8_t e = 0; e < 2; ++e) {
-      last[e] = by_violation ? out.violation[e] : out.cost[e];
-      if (out.cost[e] == kNoCost) {
-        if (out.violation[e] != kNoCost && out.miss[e] < miss_score && step) {
-          miss_score = out.miss[e];
-          miss_psi = psi;
-          miss_elbow = e;
-          miss_step = step;
-        }
-        continue;
+      const uint32_t cost = out.cost[e];
+      last[e] = by_violation ? out.violation[e] : cost;
+      if (cost != kNoCost) {
+        const uint8_t type = out.type[e];
+        ((prefer >> type) & 1 ? pref : other).offer(cost, psi, type);
+      } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
+        miss_score = out.miss[e];
+        miss_psi = psi;
+        miss_elbow = e;
+        miss_step = step;
       }
-      if ((prefer >> out.type[e]) & 1) pref.offer(out.cost[e], psi, out.type[e]);
-      else other.offer(out.cost[e], psi, out.type[e]);
     }
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
@@ -233,7 +232,14 @@ void search(uint8_t elbows, uint8_t grid_points) {
   uint8_t best_elbow = 0;
   uint32_t best_cost = kNoCost;
   for (uint8_t i = 0; i < np; ++i) {
-    uint8_t k = (uint8_t)(((uint32_t)pc[i].len * grid_points + total / 2) / total);
+    // round(len * grid_points / total) (at most grid_points) by subtraction: a 32-bit
+    // division is about 600 cycles on the AVR.
+    uint32_t share = (uint32_t)pc[i].len * grid_points + total / 2;
+    uint8_t k = 0;
+    while (share >= total) {
+      share -= total;
+      ++k;
+    }
     if (k == 0) k = 1;
     const uint16_t step = (uint16_t)(pc[i].len / k);
     for (uint8_t j = 0; j < k; ++j) {
