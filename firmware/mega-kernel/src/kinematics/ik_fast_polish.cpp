@@ -216,16 +216,19 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   Cand c[2];
   evaluate(a, t, held, (uint8_t)(1u << e), true, c);
   *held_out = c[e];
-  // Far moves cannot end within the proof's reach: no polish for them (it costs 9,000 cycles).
-  if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam) return false;
-  Cand best = c[e];
-  polish_twice(a, t, &best);
   // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
-  // least |theta2| (and the model is poor near theta2 = 0 anyway).
+  // least |theta2| (and the model is poor near theta2 = 0 anyway). What the polish cannot
+  // change is tested before it (it costs 7,000 cycles): a nearly stretched start, a held psi
+  // off the current one, and far moves, which cannot end within the proof's reach.
   const uint16_t t2 = bam_distance(t.cur[1], 0), off = bam_distance(held, t.psi_cur);
-  if (best.cost + off > kLocalTrustBam || best.cost >= t2 || t2 < kLocalMinTheta2Bam) return false;
+  if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam || t2 < kLocalMinTheta2Bam ||
+      off > kLocalTrustBam)
+    return false;
+  Cand best = c[e];
+  polish_twice(a, t, &best);
+  if (best.cost + off > kLocalTrustBam || best.cost >= t2) return false;
   *out = best;
   return true;
 }
