@@ -160,8 +160,12 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
     slows += 2 * (int32_t)bp[k].rate;
     bp[n++] = bp[k];
   }
+  // Where the walk ends: the stop, unless the breakpoints slow the fall to nothing before it
+  // (then at one of them); the trust itself needs no division.
   Event at = stop;
+  bool divide = limited;
   if (slows >= down) {
+    divide = true;
     for (uint8_t k = 1; k < n; ++k) {
       const Event ev = bp[k];
       uint8_t j = k;
@@ -176,7 +180,7 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
       }
     }
   }
-  const int16_t x = (int16_t)x_of(at);
+  const int16_t x = divide ? (int16_t)x_of(at) : kTrustBam;
   // The model's gain is at most fall x / (2 kProbe): below a binary angle, a precise solve
   // there (1,500 cycles) is not worth it.
   if (fall < 2 * kProbeBam && (uint16_t)((uint16_t)fall * (uint16_t)x) < 2 * kProbeBam) return 0;
