@@ -183,7 +183,7 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   const int16_t x = divide ? (int16_t)x_of(at) : kTrustBam;
   // The model's gain is at most fall x / (2 kProbe): below a binary angle, a precise solve
   // there (1,500 cycles) is not worth it.
-  if (fall < 2 * kProbeBam && (uint16_t)((uint16_t)fall * (uint16_t)x) < 2 * kProbeBam) return 0;
+  if (fall < 2 * kProbeBam && fx::mul_u16_u16((uint16_t)fall, (uint16_t)x) < 2u * kProbeBam) return 0;
   return forward ? x : (int16_t)-x;
 }
 
