@@ -76,13 +76,52 @@ bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
   return true;
 }
 
-Bam bam_of_rad(float rad) {
-  // Twice the angle truncated, then halved with rounding (half away from 0): one soft-float
-  // multiply, no add or conversion.
+namespace {
+
+// Twice the angle truncated, then halved with rounding (half away from 0): one soft-float
+// multiply, no add or conversion. Out of line: inlined, its call costs bam_of_rad's fast path
+// a stack frame.
+__attribute__((noinline)) Bam bam_of_rad_by_float(float rad) {
   int32_t twice;
   if (!fixed_of_float(rad * kBamPerRad, 1, 0x7FFFFFFF, &twice)) return 0;  // not |rad| < 2e5
   const uint32_t mag = ((uint32_t)(twice < 0 ? -twice : twice) + 1u) >> 1;
   return (Bam)(twice < 0 ? 0u - mag : mag);
+}
+
+// kBamPerRad as a float: 0xA2F983 * 2^(140 - 150).
+constexpr uint32_t kBamPerRadMant = 0xA2F983u;
+
+}  // namespace
+
+Bam bam_of_rad(float rad) {
+  // The same bits as bam_of_rad_by_float without the soft float: for |rad| in [2^-15, 256)
+  // the product's ulp u is at most 1/4, so trunc(2 fl(rad K)) = floor(2 rad K + u) exactly
+  // (rounding to nearest moves 2 rad K past an integer k only from within u of it, and k / 2
+  // is the even neighbour on a tie); rad K's exact mantissa product P = M K gives it.
+  uint8_t b[4];  // little-endian on the AVR and natively; bytes keep 32-bit values out
+  memcpy(b, &rad, sizeof(b));
+  const uint8_t ex = (uint8_t)((uint8_t)(b[3] << 1) | (uint8_t)(b[2] >> 7));  // biased exponent
+  if (ex < 112) return 0;                         // |rad K| < 0.32
+  if (ex > 134) return bam_of_rad_by_float(rad);  // |rad| >= 256 (and inf, NaN)
+  uint32_t m;  // M, 24 bits with its leading 1
+  memcpy(&m, b, sizeof(m));
+  const uint32_t p16 = mulhi_u24_u24(m | 0x800000u, kBamPerRadMant);  // P >> 16
+  // 2 rad K + u = (P + u') 2^(ex - 159), u' = 2^23 for P >= 2^47, else 2^22: in P16, 128 or 64.
+  uint32_t v = p16 + ((p16 & 0x80000000u) ? 128u : 64u);
+  uint8_t sh = (uint8_t)(143 - ex);  // 9..31: T = trunc(2 fl(rad K)) = v >> sh
+  if (sh >= 16) {
+    v >>= 16;
+    sh = (uint8_t)(sh - 16);
+  }
+  if (sh >= 8) {
+    v >>= 8;
+    sh = (uint8_t)(sh - 8);
+  }
+  // (T + 1) >> 1 = (v + 2^sh) >> (sh + 1), of which the low 16 bits are the angle: they need
+  // v's low 24 only, and the shift is a multiply by 2^(7 - sh).
+  v += ra_pgm_byte(kPow2 + sh);
+  const uint16_t mag = mid16_u24_u8(v, ra_pgm_byte(kPow2 + 7 - sh));
+  return (Bam)((b[3] & 0x80) ? 0u - mag : mag);
 }
 
 SinCos sincos_q15(Bam a) {

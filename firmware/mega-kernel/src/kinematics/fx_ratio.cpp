@@ -78,13 +78,70 @@ inline Pair16 normalize_pair16(uint16_t ax, uint16_t ay) {
   return Pair16{mullo_u16_u8(ax, m), mullo_u16_u8(ay, m)};
 }
 
-// atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
-inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
-  const uint32_t t = mul_u16_u16(ay, recip31(ax));  // ay / ax in Q31
-  if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
-  const uint16_t q16 = shr15(t);        // Q16
+// atan(ay * r / 2^31) in 1/4 binary angle from the table: the ratio ay / ax with r the
+// reciprocal of ax in Q31. On the AVR in asm: the product's low byte is never needed, its
+// bits 15..30 are three bytes shifted once, and the table's steps are below 256.
+inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
+#if defined(__AVR__)
+  uint16_t q, t;
+  uint8_t t1;
+  const uint16_t* tab = kAtanQuarterBam;
+  __asm__(
+      "mul  %A[ay], %A[r]\n\t"
+      "mov  %[t1], r1\n\t"
+      "mul  %B[ay], %B[r]\n\t"
+      "movw %A[t], r0\n\t"
+      "mul  %B[ay], %A[r]\n\t"
+      "add  %[t1], r0\n\t"
+      "adc  %A[t], r1\n\t"
+      "clr  __zero_reg__\n\t"
+      "adc  %B[t], __zero_reg__\n\t"
+      "mul  %A[ay], %B[r]\n\t"
+      "add  %[t1], r0\n\t"
+      "adc  %A[t], r1\n\t"
+      "clr  __zero_reg__\n\t"
+      "adc  %B[t], __zero_reg__\n\t"
+      "lsl  %[t1]\n\t"  // t = bits 15..30 (Q16), C = bit 31
+      "rol  %A[t]\n\t"
+      "rol  %B[t]\n\t"
+      "brcs 1f\n\t"  // the ratio rounds to 1 or beyond: bit 31, or Q16 = 0xFFFF
+      "mov  r0, %A[t]\n\t"
+      "and  r0, %B[t]\n\t"
+      "com  r0\n\t"
+      "breq 1f\n\t"
+      "mov  r30, %B[t]\n\t"  // Z = tab + Q16 >> 8 words
+      "clr  r31\n\t"
+      "lsl  r30\n\t"
+      "rol  r31\n\t"
+      "add  r30, %A[tab]\n\t"
+      "adc  r31, %B[tab]\n\t"
+      "lpm  %A[q], Z+\n\t"
+      "lpm  %B[q], Z+\n\t"
+      "lpm  r0, Z\n\t"  // the next entry's low byte: the step, mod 256
+      "sub  r0, %A[q]\n\t"
+      "mul  r0, %A[t]\n\t"
+      "add  %A[q], r1\n\t"
+      "clr  __zero_reg__\n\t"
+      "adc  %B[q], __zero_reg__\n\t"
+      "rjmp 2f\n"
+      "1:\n\t"
+      "ldi  %A[q], 0\n\t"
+      "ldi  %B[q], 0x80\n"
+      "2:\n"
+      : [q] "=&d"(q), [t] "=&r"(t), [t1] "=&r"(t1)
+      : [ay] "r"(ay), [r] "r"(r), [tab] "r"(tab)
+      : "r30", "r31");
+  return q;
+#else
+  const uint32_t t = mul_u16_u16(ay, r);  // ay / ax in Q31
+  if (t >= 0x7FFF8000u) return 32768u;    // ratio 1 (and rounding beyond it)
+  const uint16_t q16 = shr15(t);          // Q16
   return lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
+#endif
 }
+
+// atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
+inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) { return atan_quarter_of(ay, recip31(ax)); }
 
 }  // namespace
 
@@ -142,15 +199,7 @@ Bam atan2_coarse(int16_t y, int16_t x) {
   if (ax == 0) return 0;  // and ay, below it
   const Pair16 p = normalize_pair16(ax, ay);
   const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));  // 2^31 / ax within 1/256
-  const uint32_t t = mul_u16_u16(p.y, r);  // ay / ax in Q31
-  uint16_t quarter_bam;
-  if (t >= 0x7FFF8000u) {
-    quarter_bam = 32768u;
-  } else {
-    const uint16_t q16 = shr15(t);
-    quarter_bam = lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-  }
-  return unfold_octant(quarter_bam, flips);
+  return unfold_octant(atan_quarter_of(p.y, r), flips);
 }
 
 int16_t ratio_q15(int32_t num, int32_t den) {
