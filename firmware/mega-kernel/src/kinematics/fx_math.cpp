@@ -1,11 +1,15 @@
-// Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h).
-// Written for the AVR: products of at most 16 x 16 bits and shifts by whole bytes where it
-// counts (-Os turns other constant shifts of 32-bit values into loops).
+// Fixed-point functions by table lookup and linear interpolation (tables in fx_tables.h);
+// the ratios (atan2, quotients) are in fx_ratio.cpp.
+// Written for the AVR: products of at most 16 x 16 bits by the inline multiplies of fx_mul.h,
+// shifts by whole bytes, and variable shifts as multiplies by 2^n (-Os turns shifts of 32-bit
+// values into loops).
 #pragma GCC optimize("O3")
 #include "kinematics/fx_math.h"
 
 #include <string.h>
 
+#include "kinematics/fx_lookup.h"
+#include "kinematics/fx_mul.h"
 #include "kinematics/fx_tables.h"
 
 namespace redarm {
@@ -14,78 +18,30 @@ namespace fx {
 
 namespace {
 
-// x >> 15 of a product that fits 31 bits, by a shift left and whole bytes.
-inline uint16_t shr15(uint32_t x) { return (uint16_t)((x << 1) >> 16); }
+using namespace lookup;
 
-// Entry i of a rising table plus frac/256 of its step (steps below 2^16).
-inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + (uint16_t)(((uint32_t)(uint16_t)(b - a) * frac) >> 8));
+// sin of x in [0, quarter) (x in 1/65536 turn, given as x4 = 4 x), Q15; the table's steps are below 256, so
+// step * frac6 >> 6 is the high byte of step * (frac6 << 2).
+inline int16_t quarter_sin4(uint16_t x4) {
+  return (int16_t)lerp8_small(kSinQ15, (uint8_t)(x4 >> 8), (uint8_t)x4);
 }
 
-// The same for a table that may fall (steps of either sign, below 2^15).
-inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
-  const uint16_t a = ra_pgm_word(tab + i), b = ra_pgm_word(tab + i + 1);
-  return (uint16_t)(a + (int16_t)(((int32_t)(int16_t)(b - a) * frac) >> 8));
-}
-
-// sin of x in [0, quarter] (x in 1/65536 turn), Q15; the table's steps are below 256.
-inline int16_t quarter_sin(uint16_t x) {
-  if (x >= 0x4000) return 32767;  // the table's last entry has no successor
-  const uint8_t i = (uint8_t)(x >> 6), frac = (uint8_t)(x & 63);
-  const uint16_t a = ra_pgm_word(kSinQ15 + i), b = ra_pgm_word(kSinQ15 + i + 1);
-  return (int16_t)(a + (uint16_t)((uint16_t)((uint8_t)(b - a) * frac) >> 6));
-}
-
-// 2^31 / d for d in [2^15, 2^16), from the table: its steps are at most 256, the fraction
-// has 7 bits.
-inline uint16_t recip31(uint16_t d) {
-  const uint8_t i = (uint8_t)(d >> 7), frac7 = (uint8_t)(d & 0x7F);
-  const uint16_t r0 = ra_pgm_word(kRecip31 + i), r1 = ra_pgm_word(kRecip31 + i + 1);
-  return (uint16_t)(r0 - (uint16_t)(((uint16_t)(r0 - r1) * frac7) >> 7));
-}
-
-// x (not 0) as m * 2^e with m in [2^15, 2^16); e is added to *e.
-inline uint16_t normalize16(uint32_t x, int8_t* e) {
-  while (x >= 0x1000000u) {
-    x >>= 8;
-    *e += 8;
-  }
-  while (x >= 0x10000u) {
-    x >>= 1;
-    ++*e;
-  }
-  uint16_t m = (uint16_t)x;
-  if (m < 0x80u) {
-    m = (uint16_t)(m << 8);
-    *e -= 8;
-  }
-  while (m < 0x8000u) {
-    m = (uint16_t)(m << 1);
-    --*e;
-  }
-  return m;
-}
-
-// cos and sin of a from those of its angle within the quadrant.
+// cos and sin of a from those of its angle within the quadrant: a quarter turn swaps them
+// (one negated), a half turn negates both.
 inline SinCos by_quadrant(Bam a, int16_t c, int16_t s) {
   SinCos r;
-  switch ((uint8_t)(a >> 8) >> 6) {
-    case 0: r.c = c; r.s = s; break;
-    case 1: r.c = (int16_t)-s; r.s = c; break;
-    case 2: r.c = (int16_t)-c; r.s = (int16_t)-s; break;
-    default: r.c = s; r.s = (int16_t)-c; break;
+  if (a & 0x4000) {
+    r.c = (int16_t)-s;
+    r.s = c;
+  } else {
+    r.c = c;
+    r.s = s;
+  }
+  if (a & 0x8000) {
+    r.c = (int16_t)-r.c;
+    r.s = (int16_t)-r.s;
   }
   return r;
-}
-
-// The full angle from atan of the reduced ratio (1/4 binary angle) and the octant's flips.
-inline Bam unfold_octant(uint16_t quarter_bam, bool swap, bool x_neg, bool y_neg) {
-  Bam a = (Bam)((quarter_bam + 2u) >> 2);
-  if (swap) a = (Bam)(kBamQuarter - a);
-  if (x_neg) a = (Bam)(kBamHalf - a);
-  if (y_neg) a = (Bam)(0u - a);
-  return a;
 }
 
 }  // namespace
@@ -120,72 +76,62 @@ bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
   return true;
 }
 
-Bam bam_of_rad(float rad) {
-  // Twice the angle truncated, then halved with rounding (half away from 0): one soft-float
-  // multiply, no add or conversion.
+namespace {
+
+// Twice the angle truncated, then halved with rounding (half away from 0): one soft-float
+// multiply, no add or conversion. Out of line: inlined, its call costs bam_of_rad's fast path
+// a stack frame.
+__attribute__((noinline)) Bam bam_of_rad_by_float(float rad) {
   int32_t twice;
   if (!fixed_of_float(rad * kBamPerRad, 1, 0x7FFFFFFF, &twice)) return 0;  // not |rad| < 2e5
   const uint32_t mag = ((uint32_t)(twice < 0 ? -twice : twice) + 1u) >> 1;
   return (Bam)(twice < 0 ? 0u - mag : mag);
 }
 
-SinCos sincos_q15(Bam a) {
-  const uint16_t x = a & 0x3FFF;
-  const int16_t s = quarter_sin(x);
-  const int16_t c = quarter_sin((uint16_t)(0x4000 - x));
-  return by_quadrant(a, c, s);
-}
-
-namespace {
-
-// atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
-inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) {
-  const uint32_t t = (uint32_t)ay * recip31(ax);  // ay / ax in Q31
-  if (t >= 0x7FFF8000u) return 32768u;  // ratio 1 (and rounding beyond it)
-  const uint16_t q16 = shr15(t);        // Q16
-  return lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-}
+// kBamPerRad as a float: 0xA2F983 * 2^(140 - 150).
+constexpr uint32_t kBamPerRadMant = 0xA2F983u;
 
 }  // namespace
 
-Bam atan2_bam(int32_t y, int32_t x) {
-  uint32_t ax = x < 0 ? (uint32_t)0 - (uint32_t)x : (uint32_t)x;
-  uint32_t ay = y < 0 ? (uint32_t)0 - (uint32_t)y : (uint32_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
-    const uint32_t t = ax;
-    ax = ay;
-    ay = t;
+Bam bam_of_rad(float rad) {
+  // The same bits as bam_of_rad_by_float without the soft float: for |rad| in [2^-15, 256)
+  // the product's ulp u is at most 1/4, so trunc(2 fl(rad K)) = floor(2 rad K + u) exactly
+  // (rounding to nearest moves 2 rad K past an integer k only from within u of it, and k / 2
+  // is the even neighbour on a tie); rad K's exact mantissa product P = M K gives it.
+  uint8_t b[4];  // little-endian on the AVR and natively; bytes keep 32-bit values out
+  memcpy(b, &rad, sizeof(b));
+  const uint8_t ex = (uint8_t)((uint8_t)(b[3] << 1) | (uint8_t)(b[2] >> 7));  // biased exponent
+  if (ex < 112) return 0;                         // |rad K| < 0.32
+  if (ex > 134) return bam_of_rad_by_float(rad);  // |rad| >= 256 (and inf, NaN)
+  uint32_t m;  // M, 24 bits with its leading 1
+  memcpy(&m, b, sizeof(m));
+  const uint32_t p16 = mulhi_u24_u24(m | 0x800000u, kBamPerRadMant);  // P >> 16
+  // 2 rad K + u = (P + u') 2^(ex - 159), u' = 2^23 for P >= 2^47, else 2^22: in P16, 128 or 64.
+  uint32_t v = p16 + ((p16 & 0x80000000u) ? 128u : 64u);
+  uint8_t sh = (uint8_t)(143 - ex);  // 9..31: T = trunc(2 fl(rad K)) = v >> sh
+  if (sh >= 16) {
+    v >>= 16;
+    sh = (uint8_t)(sh - 16);
   }
-  // ax into [2^15, 2^16), ay along (only the ratio counts).
-  uint16_t ax16, ay16;
-  if (ax >= 0x10000u) {
-    while (ax >= 0x1000000u) {
-      ax >>= 8;
-      ay >>= 8;
-    }
-    while (ax >= 0x10000u) {
-      ax >>= 1;
-      ay >>= 1;
-    }
-    ax16 = (uint16_t)ax;
-    ay16 = (uint16_t)ay;
-  } else {
-    ax16 = (uint16_t)ax;
-    ay16 = (uint16_t)ay;
-    if (ax16 < 0x80u) {
-      ax16 = (uint16_t)(ax16 << 8);
-      ay16 = (uint16_t)(ay16 << 8);
-    }
-    while (ax16 < 0x8000u) {
-      ax16 = (uint16_t)(ax16 << 1);
-      ay16 = (uint16_t)(ay16 << 1);
-    }
+  if (sh >= 8) {
+    v >>= 8;
+    sh = (uint8_t)(sh - 8);
   }
-  const uint16_t quarter_bam = atan_ratio(ax16, ay16);
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
+  // (T + 1) >> 1 = (v + 2^sh) >> (sh + 1), of which the low 16 bits are the angle: they need
+  // v's low 24 only, and the shift is a multiply by 2^(7 - sh).
+  v += ra_pgm_byte(kPow2 + sh);
+  const uint16_t mag = mid16_u24_u8(v, ra_pgm_byte(kPow2 + 7 - sh));
+  return (Bam)((b[3] & 0x80) ? 0u - mag : mag);
 }
+
+SinCos sincos_q15(Bam a) {
+  const uint16_t x4 = (uint16_t)(a << 2);  // the angle in the quadrant, times 4
+  const int16_t s = quarter_sin4(x4);
+  // cos is sin of quarter - x: times 4, 2^16 - x4 (the table ends at 256: x = 0 apart)
+  const int16_t c = x4 ? quarter_sin4((uint16_t)(0u - x4)) : 32767;
+  return by_quadrant(a, c, s);
+}
+
 
 uint32_t sqrt_u32(uint32_t x) {
   if (x == 0) return 0;
@@ -201,7 +147,7 @@ uint32_t sqrt_u32(uint32_t x) {
   const uint8_t top = (uint8_t)(x >> 24);  // 64..255
   const uint16_t lo = ra_pgm_word(kSqrtTop + top - 64);
   const uint32_t hi = top == 255 ? 65536u : ra_pgm_word(kSqrtTop + top - 63);  // 2^16 is no uint16
-  const uint32_t s = lo + (uint16_t)(((hi - lo) * (uint16_t)(x >> 8)) >> 16);
+  const uint32_t s = lo + mulhi_u16_u16((uint16_t)(hi - lo), (uint16_t)(x >> 8));  // step <= 2^8
   if (half_shift >= 17) return 0;
   return half_shift ? (s + (1u << (half_shift - 1))) >> half_shift : s;
 }
@@ -253,83 +199,7 @@ SinCos sincos_coarse(Bam a) {
   return by_quadrant(a, c, s);
 }
 
-Bam atan2_coarse(int16_t y, int16_t x) {
-  uint16_t ax = x < 0 ? (uint16_t)(0 - (uint16_t)x) : (uint16_t)x;
-  uint16_t ay = y < 0 ? (uint16_t)(0 - (uint16_t)y) : (uint16_t)y;
-  if (ax == 0 && ay == 0) return 0;
-  const bool swap = ay > ax;
-  if (swap) {
-    const uint16_t t = ax;
-    ax = ay;
-    ay = t;
-  }
-  if (ax < 0x80u) {
-    ax = (uint16_t)(ax << 8);
-    ay = (uint16_t)(ay << 8);
-  }
-  while (ax < 0x8000u) {
-    ax = (uint16_t)(ax << 1);
-    ay = (uint16_t)(ay << 1);
-  }
-  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)(ax >> 7));  // 2^31 / ax within 1/256
-  const uint32_t t = (uint32_t)ay * r;                            // ay / ax in Q31
-  uint16_t quarter_bam;
-  if (t >= 0x7FFF8000u) {
-    quarter_bam = 32768u;
-  } else {
-    const uint16_t q16 = shr15(t);
-    quarter_bam = lerp8_rising(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-  }
-  return unfold_octant(quarter_bam, swap, x < 0, y < 0);
-}
 
-int16_t ratio_q15(int32_t num, int32_t den) {
-  uint32_t d = (uint32_t)den;
-  int32_t n = num;
-  while (d >= 0x1000000u) {
-    d >>= 8;
-    n >>= 8;
-  }
-  while (d >= 0x10000u) {
-    d >>= 1;
-    n >>= 1;
-  }
-  while (d < 0x8000u) {
-    d <<= 1;
-    n <<= 1;
-  }
-  const uint16_t r = recip31((uint16_t)d);  // 2^31 / d
-  const uint16_t an = (uint16_t)(n < 0 ? -n : n);
-  uint32_t k = ((uint32_t)an * r) >> 16;  // |n| / d in Q15
-  if (k > 32767u) k = 32767u;
-  return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
-}
-
-Divisor divisor_of(int32_t den) {
-  Divisor d;
-  d.neg = den < 0;
-  d.zero = den == 0;
-  d.e = 0;
-  d.recip = d.zero ? 0 : recip31(normalize16(d.neg ? (uint32_t)0 - (uint32_t)den : (uint32_t)den, &d.e));
-  return d;
-}
-
-int16_t quotient_sat(int32_t num, const Divisor& d, uint8_t k) {
-  if (num == 0) return 0;
-  const bool neg = (num < 0) != d.neg;
-  if (d.zero) return neg ? -32767 : 32767;
-  int8_t e = (int8_t)k;  // the quotient is nn / dn * 2^e
-  const uint16_t nn = normalize16(num < 0 ? (uint32_t)0 - (uint32_t)num : (uint32_t)num, &e);
-  e = (int8_t)(e - d.e);
-  const uint32_t q31 = (uint32_t)nn * d.recip;  // nn / dn in Q31, below 2^32
-  uint32_t q;
-  if (e >= 16) q = 32767u;  // nn / dn > 1/2: at least 2^15
-  else if (e < -1) q = 0;
-  else if (e == 15) q = ((q31 >> 15) + 1u) >> 1;  // rounded
-  else q = ((uint16_t)((uint16_t)(q31 >> 16) >> (uint8_t)(14 - e)) + 1u) >> 1;  // by 16 bits
-  if (q > 32767u) q = 32767u;
-  return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
-}
 
 Bam acos_coarse(int16_t k_q15) {
   const uint16_t u = (uint16_t)(k_q15 + 32768);  // 0..65535 for k in [-1, 1)
