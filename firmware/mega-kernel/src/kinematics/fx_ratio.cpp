@@ -2,6 +2,9 @@
 // in Q15 and saturated quotients, with no division. Written for the AVR like fx_math.cpp.
 #pragma GCC optimize("O3")
 #include "kinematics/fx_math.h"
+
+#include <string.h>
+
 #include "kinematics/fx_lookup.h"
 #include "kinematics/fx_mul.h"
 #include "kinematics/fx_tables.h"
@@ -85,7 +88,6 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
 #if defined(__AVR__)
   uint16_t q, t;
   uint8_t t1;
-  const uint16_t* tab = kAtanQuarterBam;
   __asm__(
       "mul  %A[ay], %A[r]\n\t"
       "mov  %[t1], r1\n\t"
@@ -113,8 +115,8 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
       "clr  r31\n\t"
       "lsl  r30\n\t"
       "rol  r31\n\t"
-      "add  r30, %A[tab]\n\t"
-      "adc  r31, %B[tab]\n\t"
+      "subi r30, lo8(-(%[tab]))\n\t"
+      "sbci r31, hi8(-(%[tab]))\n\t"
       "lpm  %A[q], Z+\n\t"
       "lpm  %B[q], Z+\n\t"
       "lpm  r0, Z\n\t"  // the next entry's low byte: the step, mod 256
@@ -129,7 +131,7 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
       "ldi  %B[q], 0x80\n"
       "2:\n"
       : [q] "=&d"(q), [t] "=&r"(t), [t1] "=&r"(t1)
-      : [ay] "r"(ay), [r] "r"(r), [tab] "r"(tab)
+      : [ay] "r"(ay), [r] "r"(r), [tab] "i"(kAtanQuarterBam)
       : "r30", "r31");
   return q;
 #else
@@ -143,9 +145,42 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
 // atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
 inline uint16_t atan_ratio(uint16_t ax, uint16_t ay) { return atan_quarter_of(ay, recip31(ax)); }
 
-}  // namespace
+// v in int16_t: its two high bytes copy bit 15 (by bytes: avr-gcc compares 32 bits after a
+// sign extension otherwise).
+inline bool fits_s16(int32_t v) {
+  uint8_t b[4];
+  memcpy(b, &v, sizeof(b));  // little-endian on the AVR and natively
+  const uint8_t ext = (b[1] & 0x80) ? 0xFF : 0;
+  return b[2] == ext && b[3] == ext;
+}
 
-Bam atan2_bam(int32_t y, int32_t x) {
+// |x| and |y| folded into the first octant (ax >= ay), and the flips that undo it.
+struct Folded16 {
+  uint16_t ax, ay;
+  uint8_t flips;
+};
+inline Folded16 fold_octant16(int16_t y, int16_t x) {
+  Folded16 f = {(uint16_t)x, (uint16_t)y, 0};
+  if (x < 0) {
+    f.ax = (uint16_t)(0u - f.ax);
+    f.flips = kXNeg;
+  }
+  if (y < 0) {
+    f.ay = (uint16_t)(0u - f.ay);
+    f.flips |= kYNeg;
+  }
+  if (f.ay > f.ax) {
+    const uint16_t t = f.ax;
+    f.ax = f.ay;
+    f.ay = t;
+    f.flips |= kSwap;
+  }
+  return f;
+}
+
+// atan2_bam for any 32-bit x, y. Out of line: its 32-bit values would cost the 16-bit path
+// (atan2_bam's usual one) a frame of saved registers.
+__attribute__((noinline)) Bam atan2_bam_wide(int32_t y, int32_t x) {
   uint8_t flips = 0;
   uint32_t ax = (uint32_t)x, ay = (uint32_t)y;
   if (x < 0) {
@@ -179,27 +214,23 @@ Bam atan2_bam(int32_t y, int32_t x) {
   return unfold_octant(atan_ratio(p.x, p.y), flips);
 }
 
+}  // namespace
+
+Bam atan2_bam(int32_t y, int32_t x) {
+  if (!fits_s16(x) || !fits_s16(y)) return atan2_bam_wide(y, x);
+  // Both in int16_t: the same steps on 16 bits (atan2_bam_wide gives the same for them).
+  const Folded16 f = fold_octant16((int16_t)y, (int16_t)x);
+  if (f.ax == 0) return 0;  // and ay, below it
+  const Pair16 p = normalize_pair16(f.ax, f.ay);
+  return unfold_octant(atan_ratio(p.x, p.y), f.flips);
+}
+
 Bam atan2_coarse(int16_t y, int16_t x) {
-  uint8_t flips = 0;
-  uint16_t ax = (uint16_t)x, ay = (uint16_t)y;
-  if (x < 0) {
-    ax = (uint16_t)(0u - ax);
-    flips = kXNeg;
-  }
-  if (y < 0) {
-    ay = (uint16_t)(0u - ay);
-    flips |= kYNeg;
-  }
-  if (ay > ax) {
-    const uint16_t t = ax;
-    ax = ay;
-    ay = t;
-    flips |= kSwap;
-  }
-  if (ax == 0) return 0;  // and ay, below it
-  const Pair16 p = normalize_pair16(ax, ay);
+  const Folded16 f = fold_octant16(y, x);
+  if (f.ax == 0) return 0;  // and ay, below it
+  const Pair16 p = normalize_pair16(f.ax, f.ay);
   const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));  // 2^31 / ax within 1/256
-  return unfold_octant(atan_quarter_of(p.y, r), flips);
+  return unfold_octant(atan_quarter_of(p.y, r), f.flips);
 }
 
 int16_t ratio_q15(int32_t num, int32_t den) {
