@@ -31,14 +31,19 @@ struct Pick {
 struct Best {
   Pick c[kKeep];
   uint8_t n;
-  void offer(const Cand& x) {
-    const uint8_t i = least_slot(c, &n, kKeep, x.cost);
+  void offer(uint32_t cost, Bam psi, uint8_t type) {
+    const uint8_t i = least_slot(c, &n, kKeep, cost);
     if (i == kKeep) return;
-    c[i].cost = x.cost;
-    c[i].psi = x.psi;
-    c[i].type = x.type;
+    c[i].cost = cost;
+    c[i].psi = psi;
+    c[i].type = type;
   }
+  void offer(const Cand& x) { offer(x.cost, x.psi, x.type); }
 };
+
+// Static, as the search below: on the AVR a stack frame past 64 bytes costs four extra
+// instructions per access, a static two cycles.
+Sample g_sample;
 
 struct Search {
   const FxArm* a;
@@ -56,26 +61,25 @@ struct Search {
   uint16_t miss_step;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    Cand out[2];
+    Sample& out = g_sample;
     ++evals;
     if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
       last[0] = last[1] = kNoCost;
       return;
     }
-    evaluate(*a, t, psi, elbows, false, out);
+    sample(*a, t, psi, elbows, &out);
     for (uint8_t e = 0; e < 2; ++e) {
-      last[e] = by_violation ? out[e].violation : out[e].cost;
-      if (out[e].cost == kNoCost) {
-        if (out[e].violation != kNoCost && out[e].miss_score < miss_score && step) {
-          miss_score = out[e].miss_score;
-          miss_psi = psi;
-          miss_elbow = e;
-          miss_step = step;
-        }
-        continue;
+      const uint32_t cost = out.cost[e];
+      last[e] = by_violation ? out.violation[e] : cost;
+      if (cost != kNoCost) {
+        const uint8_t type = out.type[e];
+        ((prefer >> type) & 1 ? pref : other).offer(cost, psi, type);
+      } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
+        miss_score = out.miss[e];
+        miss_psi = psi;
+        miss_elbow = e;
+        miss_step = step;
       }
-      if ((prefer >> out[e].type) & 1) pref.offer(out[e]);
-      else other.offer(out[e]);
     }
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
@@ -104,6 +108,8 @@ struct Search {
   }
 };
 
+Search g_search;  // one solve at a time (the kernel's loop); static for the addressing
+
 uint8_t elbows_of(TypeMask m) {
   return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
 }
@@ -118,7 +124,7 @@ struct BamCache {
 BamCache g_cache;
 
 void current_bam(const Joints& q, Bam out[kJointCount]) {
-  if (g_cache.valid && memcmp(g_cache.rad, q.rad, sizeof(q.rad)) == 0) {
+  if (g_cache.valid && same_words(g_cache.rad, q.rad, sizeof(q.rad) / 4)) {
     memcpy(out, g_cache.bam, sizeof(g_cache.bam));
     return;
   }
@@ -199,7 +205,8 @@ uint8_t pieces(const Search& s, uint8_t elbows, uint16_t bound, Arc* out, uint8_
   return n;
 }
 
-void search(Search& s, uint8_t elbows, uint8_t grid_points) {
+void search(uint8_t elbows, uint8_t grid_points) {
+  Search& s = g_search;
   const FxArm& a = *s.a;
   Target& t = s.t;
   // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one
@@ -208,14 +215,14 @@ void search(Search& s, uint8_t elbows, uint8_t grid_points) {
   if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
   const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
   Bam bp[2];
-  const int32_t r2_now = a.l1l2_sq + (a.two_l1l2 >> 15) * c2.c;
+  const int32_t r2_now = a.l1l2_sq + (int32_t)shr15(a.two_l1l2) * c2.c;  // 2 l1 l2 < 2^31
   for (uint8_t i = psi_at_r2(a, t, r2_now, bp); i-- > 0;) s.eval(bp[i], elbows);
   // The grid over what is left to search.
   const uint16_t bound = s.pref.n ? (s.pref.c[0].cost < fx::kBamHalf ? (uint16_t)s.pref.c[0].cost
                                                                       : fx::kBamHalf)
                                   : fx::kBamHalf;
-  Arc pc[kMaxPieces];
-  uint8_t pe[kMaxPieces];
+  static Arc pc[kMaxPieces];
+  static uint8_t pe[kMaxPieces];
   const uint8_t np = pieces(s, elbows, bound, pc, pe);
   uint32_t total = 0;
   for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
@@ -225,7 +232,14 @@ void search(Search& s, uint8_t elbows, uint8_t grid_points) {
   uint8_t best_elbow = 0;
   uint32_t best_cost = kNoCost;
   for (uint8_t i = 0; i < np; ++i) {
-    uint8_t k = (uint8_t)(((uint32_t)pc[i].len * grid_points + total / 2) / total);
+    // round(len * grid_points / total) (at most grid_points) by subtraction: a 32-bit
+    // division is about 600 cycles on the AVR.
+    uint32_t share = (uint32_t)pc[i].len * grid_points + total / 2;
+    uint8_t k = 0;
+    while (share >= total) {
+      share -= total;
+      ++k;
+    }
     if (k == 0) k = 1;
     const uint16_t step = (uint16_t)(pc[i].len / k);
     for (uint8_t j = 0; j < k; ++j) {
@@ -271,7 +285,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
            IkResult* out) {
   const FxArm& a = prepared_arm(arm);
   if (!a.usable) return false;
-  Search s;
+  Search& s = g_search;
   s.a = &a;
   s.pref.n = s.other.n = 0;
   s.evals = 0;
@@ -294,7 +308,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.by_violation = false;
   s.miss_score = kNoCost;
-  search(s, elbows_of(s.prefer), kGridPoints);
+  search(elbows_of(s.prefer), kGridPoints);
   // Near the edge of the workspace a type may be feasible only on a sliver of psi that the
   // grid stepped over: when the best-looking miss could beat what was found, close in on it
   // (golden section on the violation).
@@ -328,7 +342,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
     if (!s.pref.n) {  // the type must change
       s.t.allowed = req.allowed;
       s.held_elbows = 0;  // solved for the preferred types only
-      search(s, elbows_of(req.allowed), kGridPoints);
+      search(elbows_of(req.allowed), kGridPoints);
     }
   }
   fast_ik_stats().last_evals = s.evals;
@@ -338,15 +352,36 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   return emit(arm, req, current, s.t, c, out);
 }
 
+namespace {
+
+// A key whose signed order is the float order (-0 = +0; NaN beyond the infinities, so that
+// `lo <= v && v <= hi` fails for it as on floats).
+inline int32_t order_key(float f) {
+  uint32_t b;
+  memcpy(&b, &f, sizeof(b));
+  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
+}
+
+// within_limits for an arm that prepared (its limits finite): the same answer on integer
+// keys, where eight soft-float compares cost about 500 cycles on the AVR.
+bool within_limits_keys(const ArmModel& arm, const Joints& q) {
+  for (uint8_t i = 0; i < kJointCount; ++i) {
+    const int32_t v = order_key(q.rad[i]);
+    if (v < order_key(arm.min_rad[i]) || v > order_key(arm.max_rad[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 // The answer in floats; its float limit check is the arm's last line of defence.
 bool emit(const ArmModel& arm, const IkRequest& req, const Joints& current, const Target& t,
           const Cand& c, IkResult* out) {
   for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
-  out->q.rad[3] = req.has_phi ? fx::rad_of_bam(c.q[3]) : fx::rad_of_bam(t.cur[3]);
-  if (!req.has_phi && !t.t4_clamped) {
-    out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
-  }
-  if (!within_limits(arm, out->q)) return false;
+  if (req.has_phi) out->q.rad[3] = fx::rad_of_bam(c.q[3]);
+  else if (t.t4_clamped) out->q.rad[3] = fx::rad_of_bam(t.cur[3]);
+  else out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
+  if (!within_limits_keys(arm, out->q)) return false;
   out->type = (SolutionType)c.type;
   out->status = IkStatus::Ok;
   memcpy(g_cache.rad, out->q.rad, sizeof(out->q.rad));
