@@ -181,6 +181,7 @@ class Bus {
   void refresh_bounds(uint8_t joint);
   void refresh_map(uint8_t joint);     // after cal_[joint] changes
   void refresh_rad_bounds(uint8_t joint);
+  int32_t edge_key(uint8_t joint, int32_t in, int32_t out, int32_t guess) const;
   bool count_ok(uint8_t joint, float rad) const;
   void to_counts(const float* joint_rad, uint16_t* counts) const;
   uint8_t jog_body();

@@ -43,27 +43,47 @@ bool Bus::count_ok(uint8_t i, float rad) const {
 void Bus::refresh_rad_bounds(uint8_t i) {
   rad_exact_all_ = (uint8_t)((1u << count_) - 1u);
   rad_exact_ &= (uint8_t)~(1u << i);
-  const float seed = ((lo_f_[i] + hi_f_[i]) * 0.5f - count_offset_[i]) / rad_scale_[i];
+  const float o = count_offset_[i], s = rad_scale_[i];
+  const float seed = ((lo_f_[i] + hi_f_[i]) * 0.5f - o) / s;
   uint32_t ob;
-  memcpy(&ob, &count_offset_[i], sizeof(ob));
+  memcpy(&ob, &o, sizeof(ob));
   if (ob == 0x80000000u || !(seed == seed) || !count_ok(i, seed)) return;
   const int32_t k0 = order_key(seed);
-  int32_t lo = -kKeyInf, hi = k0;  // count_ok(of_key(hi)), and lo fails or is -inf
-  while ((uint32_t)(hi - lo) > 1u) {
-    const int32_t mid = lo + (int32_t)((uint32_t)(hi - lo) / 2u);
-    if (count_ok(i, of_key(mid))) hi = mid;
-    else lo = mid;
-  }
-  rad_lo_key_[i] = count_ok(i, of_key(lo)) ? lo : hi;
-  lo = k0;
-  hi = kKeyInf;  // count_ok(of_key(lo)), and hi fails or is +inf
-  while ((uint32_t)(hi - lo) > 1u) {
-    const int32_t mid = lo + (int32_t)((uint32_t)(hi - lo) / 2u);
-    if (count_ok(i, of_key(mid))) lo = mid;
-    else hi = mid;
-  }
-  rad_hi_key_[i] = count_ok(i, of_key(hi)) ? hi : lo;
+  // Where the edges are about (a few keys off): brackets of a few keys around them save
+  // most of the bisection (~27,500 cycles a joint on the AVR from the whole key range, ~7 ms
+  // for the four of an init in one loop pass).
+  const float a = (lo_f_[i] - o) / s, b = (hi_f_[i] - o) / s;
+  const int32_t ka = order_key(a), kb = order_key(b);
+  rad_lo_key_[i] = edge_key(i, k0, -kKeyInf, ka < kb ? ka : kb);
+  rad_hi_key_[i] = edge_key(i, k0, kKeyInf, ka < kb ? kb : ka);
   rad_exact_ |= (uint8_t)(1u << i);
+}
+
+namespace {
+inline bool strictly_between(int32_t x, int32_t a, int32_t b) {
+  return a < b ? (a < x && x < b) : (b < x && x < a);
+}
+inline uint32_t key_distance(int32_t a, int32_t b) {
+  return a < b ? (uint32_t)b - (uint32_t)a : (uint32_t)a - (uint32_t)b;
+}
+}  // namespace
+
+// The last passing key going from `in` (passes) toward `out` (fails, or the infinity no
+// angle passes at), by bisection: `in` passes and `out` fails throughout, so on one interval
+// of passing keys the answer is exact. `guess` only narrows the start, when it checks out.
+int32_t Bus::edge_key(uint8_t i, int32_t in, int32_t out, int32_t guess) const {
+  constexpr int32_t kNear = 16;
+  const int32_t toward = out > in ? 1 : -1;
+  const int32_t g_in = guess - toward * kNear, g_out = guess + toward * kNear;
+  if (strictly_between(g_in, in, out) && count_ok(i, of_key(g_in))) in = g_in;
+  if (strictly_between(g_out, in, out) && !count_ok(i, of_key(g_out))) out = g_out;
+  while (key_distance(in, out) > 1u) {
+    const int32_t lo = in < out ? in : out;
+    const int32_t mid = (int32_t)((uint32_t)lo + key_distance(in, out) / 2u);
+    if (count_ok(i, of_key(mid))) in = mid;
+    else out = mid;
+  }
+  return in;
 }
 
 void Bus::queue_jog(const uint16_t* counts, float duration_ms, uint32_t now_us) {
