@@ -147,9 +147,12 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
       }
     }
     const int16_t di = d[i];
-    if (di != 0 && (di < 0) == up) {  // toward its current value
+    // Toward its current value, at least a binary angle of psi away: nearer ones are left
+    // out (their slope counts as falling; counting them as reached moves less and, in the
+    // small-move tests, ends slightly worse).
+    if (di != 0 && (di < 0) == up) {
       ev.gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
-      if (ev.gap <= reach) bp[nb++] = ev;
+      if (ev.gap <= reach && fx::mul_u16_u16(ev.gap, 2 * kProbeBam) >= ar) bp[nb++] = ev;
     }
   }
   // The breakpoints before the stop; sorted only when they can end the walk there.
