@@ -27,7 +27,7 @@ inline bool before(const Event& a, const Event& b) {
   return fx::mul_u16_u16(a.gap, b.rate) < fx::mul_u16_u16(b.gap, a.rate);
 }
 
-// An event's x (below 2^11, as gap <= 8 rate), by long division in 16 bits: the integer
+// An event's x (below 2^10, as gap < 8 rate), by long division in 16 bits: the integer
 // part by subtraction (at most 8), then 7 bits (the remainder stays below rate < 2^15).
 uint16_t x_of(const Event& ev) {
   uint16_t rem = ev.gap, q = 0;
@@ -130,7 +130,7 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   }
   const int16_t x = divide ? (int16_t)x_of(at) : kTrustBam;
   // The model's gain is at most fall x / (2 kProbe): below a binary angle, a precise solve
-  // there (1,500 cycles) is not worth it.
+  // there (over 1,000 cycles) is not worth it.
   if (fall < 2 * kProbeBam && fx::mul_u16_u16((uint16_t)fall, (uint16_t)x) < 2u * kProbeBam) return 0;
   return forward ? x : (int16_t)-x;
 }
@@ -172,7 +172,7 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
   // least |theta2| (and the model is poor near theta2 = 0 anyway). What the polish cannot
-  // change is tested before it (it costs 7,000 cycles): a nearly stretched start, a held psi
+  // change is tested before it (it costs 6,000 cycles): a nearly stretched start, a held psi
   // off the current one, and far moves, which cannot end within the proof's reach.
   const uint16_t t2 = bam_distance(t.cur[1], 0), off = bam_distance(held, t.psi_cur);
   if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam || t2 < kLocalMinTheta2Bam ||
