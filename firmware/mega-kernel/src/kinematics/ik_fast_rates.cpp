@@ -34,7 +34,9 @@ int16_t rate_of(int32_t num, const fx::Divisor& d) {
   if (r & 1) x >>= 1;
   uint16_t q;
   if (x < 0x10000u) {
-    q = (uint16_t)(fx::mulhi_u16_u16((uint16_t)x, d.recip) + 8u) >> 4;  // rounded
+    // Rounded by the bit below (q16 + 8 would wrap in 16 bits at the top).
+    const uint16_t q16 = fx::mulhi_u16_u16((uint16_t)x, d.recip);
+    q = (uint16_t)((q16 >> 4) + ((q16 >> 3) & 1u));
   } else {  // above 2048 (16 per unit of psi): 4 bits coarser
     x >>= 4;
     if (x >= 0x10000u) return sat;
@@ -59,8 +61,13 @@ void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]) {
   const fx::Divisor d = fx::divisor_of(fx::mul_s16_s16(p1x, py) - fx::mul_s16_s16(p1y, px));  // P1 x L2
   rate[0] = rate_of(vp2 - vp1, d);
   rate[1] = rate_of(-vp2, d);
-  // The three sum to psi.
-  const int32_t r2 = kPerPsi - (int32_t)rate[0] - rate[1];  // saturated ones must not wrap
+  // The three sum to psi, so theta3' = 1 + (v . P1) / (P1 x L2); by the difference, unless
+  // a saturated rate (near full stretch) would leave only the saturation.
+  int32_t r2;
+  if (rate[0] == kRateMax || rate[0] == -kRateMax || rate[1] == kRateMax || rate[1] == -kRateMax)
+    r2 = kPerPsi + (int32_t)rate_of(vp1, d);
+  else
+    r2 = kPerPsi - (int32_t)rate[0] - rate[1];
   rate[2] = (int16_t)(r2 > kRateMax ? kRateMax : r2 < -kRateMax ? -kRateMax : r2);
   rate[3] = t.has_phi ? (int16_t)(-kPerPsi) : 0;  // theta4 = phi - psi
 }
