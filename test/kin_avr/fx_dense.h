@@ -70,6 +70,7 @@ inline uint32_t dense_hash() {
     h = dense_mix(h, fx::sqrt_product((uint32_t)x, (uint32_t)y));
     const int32_t den = (x < 0 ? -x : x) | 1, num = (int32_t)(next() % (uint32_t)den) * ((i & 1) ? -1 : 1);
     h = dense_mix(h, (uint16_t)fx::ratio_q15(num, den));
+    if (x != 0) h = dense_mix(h, (uint16_t)fx::ratio_q15(y, x));  // beyond |num| <= den too
     const fx::Divisor d = fx::divisor_of(x);
     h = dense_mix(dense_mix(dense_mix(h, d.recip), (uint8_t)d.e), d.neg | d.zero << 1);
     h = dense_mix(h, (uint16_t)fx::quotient_sat(y, d, (uint8_t)(i % 32)));

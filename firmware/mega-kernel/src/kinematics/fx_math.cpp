@@ -105,7 +105,7 @@ Bam bam_of_rad(float rad) {
   if (ex > 134) return bam_of_rad_by_float(rad);  // |rad| >= 256 (and inf, NaN)
   uint32_t m;  // M, 24 bits with its leading 1
   memcpy(&m, b, sizeof(m));
-  const uint32_t p16 = mulhi_u24_u24(m | 0x800000u, kBamPerRadMant);  // P >> 16
+  const uint32_t p16 = mulhi_u24_k<kBamPerRadMant>(m | 0x800000u);  // P >> 16
   // 2 rad K + u = (P + u') 2^(ex - 159), u' = 2^23 for P >= 2^47, else 2^22: in P16, 128 or 64.
   uint32_t v = p16 + ((p16 & 0x80000000u) ? 128u : 64u);
   uint8_t sh = (uint8_t)(143 - ex);  // 9..31: T = trunc(2 fl(rad K)) = v >> sh

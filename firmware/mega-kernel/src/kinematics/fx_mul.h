@@ -179,60 +179,69 @@ static inline uint16_t mid16_u24_u8(uint32_t v, uint8_t m) {
 #endif
 }
 
-// (a * b) >> 16 for a, b < 2^24 (24 x 24 -> the top 32 of 48 bits, exact): 9 `mul`s.
-static inline uint32_t mulhi_u24_u24(uint32_t a, uint32_t b) {
+// (a * K) >> 16 for a, K < 2^24 (24 x 24 -> the top 32 of 48 bits, exact): 9 `mul`s, K's
+// bytes as immediates (one register for them, not three); every carry runs to the top byte,
+// as the partial sums may pass 2^32.
+template <uint32_t K>
+static inline uint32_t mulhi_u24_k(uint32_t a) {
 #if defined(__AVR__)
   uint32_t p;
-  uint8_t c1, zero;
+  uint8_t c1, zero, k;
   __asm__(
       "clr  %[z]\n\t"
-      "mul  %A[a], %A[b]\n\t"  // bytes 0..1: only its carries into byte 2 count
-      "mov  %[c1], r1\n\t"
-      "mul  %C[a], %C[b]\n\t"
-      "movw %C[p], r0\n\t"
       "clr  %A[p]\n\t"
       "clr  %B[p]\n\t"
-      "mul  %B[a], %A[b]\n\t"
+      "clr  %C[p]\n\t"
+      "clr  %D[p]\n\t"
+      "ldi  %[k], %[k0]\n\t"
+      "mul  %A[a], %[k]\n\t"  // bytes 0..1: only its carries into byte 2 count
+      "mov  %[c1], r1\n\t"
+      "mul  %B[a], %[k]\n\t"
       "add  %[c1], r0\n\t"
       "adc  %A[p], r1\n\t"
       "adc  %B[p], %[z]\n\t"
       "adc  %C[p], %[z]\n\t"
       "adc  %D[p], %[z]\n\t"
-      "mul  %A[a], %B[b]\n\t"
+      "mul  %C[a], %[k]\n\t"
+      "add  %A[p], r0\n\t"
+      "adc  %B[p], r1\n\t"
+      "adc  %C[p], %[z]\n\t"
+      "adc  %D[p], %[z]\n\t"
+      "ldi  %[k], %[k1]\n\t"
+      "mul  %A[a], %[k]\n\t"
       "add  %[c1], r0\n\t"
       "adc  %A[p], r1\n\t"
       "adc  %B[p], %[z]\n\t"
       "adc  %C[p], %[z]\n\t"
       "adc  %D[p], %[z]\n\t"
-      "mul  %C[a], %A[b]\n\t"
+      "mul  %B[a], %[k]\n\t"
       "add  %A[p], r0\n\t"
       "adc  %B[p], r1\n\t"
       "adc  %C[p], %[z]\n\t"
       "adc  %D[p], %[z]\n\t"
-      "mul  %B[a], %B[b]\n\t"
-      "add  %A[p], r0\n\t"
-      "adc  %B[p], r1\n\t"
-      "adc  %C[p], %[z]\n\t"
-      "adc  %D[p], %[z]\n\t"
-      "mul  %A[a], %C[b]\n\t"
-      "add  %A[p], r0\n\t"
-      "adc  %B[p], r1\n\t"
-      "adc  %C[p], %[z]\n\t"
-      "adc  %D[p], %[z]\n\t"
-      "mul  %C[a], %B[b]\n\t"
+      "mul  %C[a], %[k]\n\t"
       "add  %B[p], r0\n\t"
       "adc  %C[p], r1\n\t"
       "adc  %D[p], %[z]\n\t"
-      "mul  %B[a], %C[b]\n\t"
+      "ldi  %[k], %[k2]\n\t"
+      "mul  %A[a], %[k]\n\t"
+      "add  %A[p], r0\n\t"
+      "adc  %B[p], r1\n\t"
+      "adc  %C[p], %[z]\n\t"
+      "adc  %D[p], %[z]\n\t"
+      "mul  %B[a], %[k]\n\t"
       "add  %B[p], r0\n\t"
       "adc  %C[p], r1\n\t"
       "adc  %D[p], %[z]\n\t"
+      "mul  %C[a], %[k]\n\t"
+      "add  %C[p], r0\n\t"
+      "adc  %D[p], r1\n\t"
       "clr  __zero_reg__\n\t"
-      : [p] "=&r"(p), [c1] "=&r"(c1), [z] "=&r"(zero)
-      : [a] "r"(a), [b] "r"(b));
+      : [p] "=&r"(p), [c1] "=&r"(c1), [z] "=&r"(zero), [k] "=&d"(k)
+      : [a] "r"((__uint24)a), [k0] "M"(K & 0xFF), [k1] "M"((K >> 8) & 0xFF), [k2] "M"((K >> 16) & 0xFF));
   return p;
 #else
-  return (uint32_t)(((uint64_t)(a & 0xFFFFFFu) * (b & 0xFFFFFFu)) >> 16);
+  return (uint32_t)(((uint64_t)(a & 0xFFFFFFu) * (K & 0xFFFFFFu)) >> 16);
 #endif
 }
 

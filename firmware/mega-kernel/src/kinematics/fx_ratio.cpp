@@ -233,7 +233,11 @@ Bam atan2_coarse(int16_t y, int16_t x) {
   return unfold_octant(atan_quarter_of(p.y, r), f.flips);
 }
 
-int16_t ratio_q15(int32_t num, int32_t den) {
+namespace {
+
+// ratio_q15 by shift loops, for a 16-bit den with a num beyond int16_t (outside the contract
+// |num| <= den: its left shifts may overflow, and the fast path would not see where).
+__attribute__((noinline)) int16_t ratio_q15_by_loops(int32_t num, int32_t den) {
   uint32_t d = (uint32_t)den;
   int32_t n = num;
   while (d >= 0x1000000u) {
@@ -253,6 +257,44 @@ int16_t ratio_q15(int32_t num, int32_t den) {
   uint32_t k = mulhi_u16_u16(an, r);  // |n| / d in Q15
   if (k > 32767u) k = 32767u;
   return n < 0 ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
+}
+
+}  // namespace
+
+int16_t ratio_q15(int32_t num, int32_t den) {
+  // den into [2^15, 2^16), num along; only n's low 16 bits (two's complement) and sign count.
+  uint32_t d = (uint32_t)den;
+  int32_t n = num;
+  uint16_t d16, n16;
+  if (d >= 0x10000u) {
+    if (d >= 0x1000000u) {
+      d >>= 8;
+      n >>= 8;
+    }
+    // >> (8 - z) as * 2^z >> 8: n's bits 8 - z .. 23 - z are in its low 24, sign or not
+    const uint8_t m = lead_pow2((uint8_t)(d >> 16));
+    d16 = mid16_u24_u8(d, m);
+    n16 = mid16_u24_u8((uint32_t)n, m);
+  } else {
+    if (!fits_s16(n)) return ratio_q15_by_loops(num, den);
+    d16 = (uint16_t)d;
+    n16 = (uint16_t)n;
+    if (d16 < 0x8000u) {  // << z: n fits 16 bits, so n << z keeps its sign
+      if (d16 < 0x100u) {
+        d16 = (uint16_t)(d16 << 8);
+        n16 = (uint16_t)(n16 << 8);
+      }
+      const uint8_t m = lead_pow2((uint8_t)(d16 >> 8));
+      d16 = mullo_u16_u8(d16, m);
+      n16 = mullo_u16_u8(n16, m);
+    }
+  }
+  const bool neg = n < 0;  // shifts keep it
+  const uint16_t r = recip31(d16);  // 2^31 / d
+  const uint16_t an = neg ? (uint16_t)(0u - n16) : n16;
+  uint32_t k = mulhi_u16_u16(an, r);  // |n| / d in Q15
+  if (k > 32767u) k = 32767u;
+  return neg ? (int16_t)(0 - (int16_t)k) : (int16_t)k;
 }
 
 Divisor divisor_of(int32_t den) {
