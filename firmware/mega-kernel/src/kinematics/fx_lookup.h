@@ -32,6 +32,27 @@ inline Pair pgm_pair(const uint16_t* p) {
   return r;
 }
 
+// Entry i of a table in flash and the low byte of entry i + 1: all a step below 256 needs
+// ((b - a) mod 256 = b_lo - a_lo), three `lpm` instead of four.
+struct PairLo {
+  uint16_t a;
+  uint8_t b_lo;
+};
+inline PairLo pgm_pair_lo(const uint16_t* p) {
+  PairLo r;
+#if defined(__AVR__)
+  __asm__(
+      "lpm  %A0, Z+\n\t"
+      "lpm  %B0, Z+\n\t"
+      "lpm  %1, Z\n\t"
+      : "=&r"(r.a), "=r"(r.b_lo), "+z"(p));
+#else
+  r.a = p[0];
+  r.b_lo = (uint8_t)p[1];
+#endif
+  return r;
+}
+
 // Entry i of a rising table plus frac/256 of its step (steps below 2^16).
 inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
   const Pair e = pgm_pair(tab + i);
@@ -40,8 +61,8 @@ inline uint16_t lerp8_rising(const uint16_t* tab, uint16_t i, uint8_t frac) {
 
 // The same for a table whose steps are below 256 (the atan table): one 8 x 8 multiply.
 inline uint16_t lerp8_small(const uint16_t* tab, uint8_t i, uint8_t frac) {
-  const Pair e = pgm_pair(tab + i);
-  return (uint16_t)(e.a + mulhi_u8_u8((uint8_t)(e.b - e.a), frac));
+  const PairLo e = pgm_pair_lo(tab + i);
+  return (uint16_t)(e.a + mulhi_u8_u8((uint8_t)(e.b_lo - (uint8_t)e.a), frac));
 }
 
 // The same for a table that may fall (steps of either sign, below 2^15).

@@ -24,8 +24,8 @@ inline uint16_t shr15(uint32_t x) { return shr15_u32(x); }
 inline uint16_t recip31(uint16_t d) {
   const uint16_t d2 = (uint16_t)(d << 1);
   const uint16_t* p = kRecip31 + (uint8_t)(d2 >> 8);
-  const Pair r = pgm_pair(p);
-  return (uint16_t)(r.a - mulhi_u8_u8((uint8_t)(r.a - r.b), (uint8_t)d2));
+  const PairLo r = pgm_pair_lo(p);
+  return (uint16_t)(r.a - mulhi_u8_u8((uint8_t)((uint8_t)r.a - r.b_lo), (uint8_t)d2));
 }
 
 // h >> s for s < 16: a byte move and a multiply by 2^(8 - s) in place of a loop of s.
