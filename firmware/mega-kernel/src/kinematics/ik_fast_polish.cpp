@@ -15,7 +15,6 @@ constexpr int16_t kProbeBam = 64;    // rates are per 2 kProbeBam of psi (once a
 constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
 constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)
 constexpr uint16_t kLocalMinTheta2Bam = 2086;  // |theta2| below 0.2 rad: nearly stretched
-constexpr int16_t kRateMax = 32767;  // rates saturate (near full stretch)
 
 // Where the model meets a value: at x = 2 kProbe gap / rate of psi. Events are ordered by
 // cross products (16 x 16 bits, exact), so a walk divides once, for the event it ends at.
@@ -28,7 +27,7 @@ inline bool before(const Event& a, const Event& b) {
   return fx::mul_u16_u16(a.gap, b.rate) < fx::mul_u16_u16(b.gap, a.rate);
 }
 
-// An event's x (below 2^11, as gap <= 8 rate), by long division in 16 bits: the integer
+// An event's x (below 2^10, as gap < 8 rate), by long division in 16 bits: the integer
 // part by subtraction (at most 8), then 7 bits (the remainder stays below rate < 2^15).
 uint16_t x_of(const Event& ev) {
   uint16_t rem = ev.gap, q = 0;
@@ -46,60 +45,6 @@ uint16_t x_of(const Event& ev) {
   }
   return q;
 }
-
-// |num| 2 kProbe / |den| (den as fx::divisor_of's reciprocal), signed, within 1e-3 relative
-// up to 16 per unit of psi, 16 times coarser beyond, saturated to +-kRateMax.
-int16_t rate_of(int32_t num, const fx::Divisor& d) {
-  if (num == 0) return 0;
-  const bool neg = (num < 0) != d.neg;
-  const int16_t sat = neg ? (int16_t)-kRateMax : kRateMax;
-  if (d.zero) return sat;
-  uint32_t x = num < 0 ? 0u - (uint32_t)num : (uint32_t)num;
-  // |num| 128 / (m 2^e) = |num| recip / 2^(24 + e) = (|num| >> (4 + e)) recip / 2^20: the
-  // shift by whole bytes, then by 4, 2 and 1 (a variable shift loops a bit at a time).
-  int8_t r = (int8_t)(4 + d.e);
-  for (; r < 0; ++r) {  // a determinant below 2^11: stretched, all but saturated
-    if (x >= 0x8000u) return sat;
-    x <<= 1;
-  }
-  for (; r >= 8; r = (int8_t)(r - 8)) x >>= 8;
-  if (r & 4) x >>= 4;
-  if (r & 2) x >>= 2;
-  if (r & 1) x >>= 1;
-  uint16_t q;
-  if (x < 0x10000u) {
-    q = (uint16_t)(fx::mulhi_u16_u16((uint16_t)x, d.recip) + 8u) >> 4;  // rounded
-  } else {  // above 2048 (16 per unit of psi): 4 bits coarser
-    x >>= 4;
-    if (x >= 0x10000u) return sat;
-    q = (uint16_t)((fx::mul_u16_u16((uint16_t)x, d.recip) + 0x8000u) >> 16);
-  }
-  if (q > (uint16_t)kRateMax) return sat;
-  return neg ? (int16_t)(0 - (int16_t)q) : (int16_t)q;
-}
-
-}  // namespace
-
-void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]) {
-  // theta1' = (v . L2) / (P1 x L2), theta2' = -(v . P2) / (P1 x L2), where v = dP2/dpsi =
-  // l3 (sin psi, -cos psi) and L2 = P2 - P1 (Cramer's rule on the two-link Jacobian). The
-  // model needs a percent: one reciprocal of the determinant and products, no quotients.
-  const fx::SinCos s1 = fx::sincos_q15(c.q[0]);
-  const int16_t px = c.px, py = c.py;
-  const int16_t vx = (int16_t)(t.wy - py), vy = (int16_t)(px - t.wx);  // W - P2 = l3 e(psi), turned
-  const int16_t p1x = shr15(fx::mul_s16_s16(a.l1, s1.c)), p1y = shr15(fx::mul_s16_s16(a.l1, s1.s));
-  const int32_t vp2 = fx::mul_s16_s16(vx, px) + fx::mul_s16_s16(vy, py);
-  const int32_t vp1 = fx::mul_s16_s16(vx, p1x) + fx::mul_s16_s16(vy, p1y);
-  const fx::Divisor d = fx::divisor_of(fx::mul_s16_s16(p1x, py) - fx::mul_s16_s16(p1y, px));  // P1 x L2
-  rate[0] = rate_of(vp2 - vp1, d);
-  rate[1] = rate_of(-vp2, d);
-  // The three sum to psi.
-  const int32_t r2 = 2 * kProbeBam - (int32_t)rate[0] - rate[1];  // saturated ones must not wrap
-  rate[2] = (int16_t)(r2 > kRateMax ? kRateMax : r2 < -kRateMax ? -kRateMax : r2);
-  rate[3] = t.has_phi ? (int16_t)(-2 * kProbeBam) : 0;  // theta4 = phi - psi
-}
-
-namespace {
 
 // The model's step from a solved candidate: where along psi (signed binary angles from it)
 // the linear model's sum |dtheta| is least within the trust; 0 when nowhere downhill. Out of
@@ -147,9 +92,12 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
       }
     }
     const int16_t di = d[i];
-    if (di != 0 && (di < 0) == up) {  // toward its current value
+    // Toward its current value, at least a binary angle of psi away: nearer ones are left
+    // out (their slope counts as falling; counting them as reached moves less and, in the
+    // small-move tests, ends slightly worse).
+    if (di != 0 && (di < 0) == up) {
       ev.gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
-      if (ev.gap <= reach) bp[nb++] = ev;
+      if (ev.gap <= reach && fx::mul_u16_u16(ev.gap, 2 * kProbeBam) >= ar) bp[nb++] = ev;
     }
   }
   // The breakpoints before the stop; sorted only when they can end the walk there.
@@ -182,7 +130,7 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   }
   const int16_t x = divide ? (int16_t)x_of(at) : kTrustBam;
   // The model's gain is at most fall x / (2 kProbe): below a binary angle, a precise solve
-  // there (1,500 cycles) is not worth it.
+  // there (over 1,000 cycles) is not worth it.
   if (fall < 2 * kProbeBam && fx::mul_u16_u16((uint16_t)fall, (uint16_t)x) < 2u * kProbeBam) return 0;
   return forward ? x : (int16_t)-x;
 }
@@ -224,7 +172,7 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
   // least |theta2| (and the model is poor near theta2 = 0 anyway). What the polish cannot
-  // change is tested before it (it costs 7,000 cycles): a nearly stretched start, a held psi
+  // change is tested before it (it costs 6,000 cycles): a nearly stretched start, a held psi
   // off the current one, and far moves, which cannot end within the proof's reach.
   const uint16_t t2 = bam_distance(t.cur[1], 0), off = bam_distance(held, t.psi_cur);
   if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam || t2 < kLocalMinTheta2Bam ||
