@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "kinematics/fx_math.h"
+#include "kinematics/fx_mul.h"
 #include "kinematics/kinematics.h"
 
 namespace redarm {
@@ -72,8 +73,8 @@ inline int16_t shr15(int32_t x) { return (int16_t)((uint32_t)((uint32_t)x << 1) 
 // The end of link 2 at psi, 1/64 mm: P2 = W - l3 (cos psi, sin psi).
 inline void p2_at(const FxArm& a, const Target& t, Bam psi, int16_t* px, int16_t* py) {
   const fx::SinCos u = fx::sincos_q15(psi);
-  *px = (int16_t)(t.wx - shr15((int32_t)a.l3 * u.c));
-  *py = (int16_t)(t.wy - shr15((int32_t)a.l3 * u.s));
+  *px = (int16_t)(t.wx - shr15(fx::mul_s16_s16(a.l3, u.c)));
+  *py = (int16_t)(t.wy - shr15(fx::mul_s16_s16(a.l3, u.s)));
 }
 
 // Where a candidate of this cost goes among the cap least kept in c[0..*n), least first: its

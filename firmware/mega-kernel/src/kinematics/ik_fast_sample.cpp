@@ -13,7 +13,7 @@ __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, 
   out->cost[0] = out->cost[1] = out->violation[0] = out->violation[1] = kNoCost;
   int16_t px, py;
   p2_at(a, t, psi, &px, &py);
-  const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
+  const int32_t r2 = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py);
   uint8_t m = 0;
   if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
   if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;

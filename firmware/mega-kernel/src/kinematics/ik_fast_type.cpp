@@ -27,7 +27,7 @@ void sort_bam(Bam* v, uint8_t n) {  // insertion sort: n <= kMaxBoundaries + 2
 uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e) {
   int16_t px, py;
   p2_at(a, t, psi, &px, &py);
-  const int32_t r2 = (int32_t)px * px + (int32_t)py * py;
+  const int32_t r2 = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py);
   const int32_t out = r2 < a.r2_lo[e] ? a.r2_lo[e] - r2 : r2 > a.r2_hi[e] ? r2 - a.r2_hi[e] : 0;
   const int32_t unit = 2 * ((px < 0 ? -(int32_t)px : px) + (py < 0 ? -(int32_t)py : py)) + 64;
   return out >= 255 * unit ? 255 : (uint8_t)(out / unit);
