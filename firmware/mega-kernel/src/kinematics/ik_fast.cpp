@@ -86,7 +86,7 @@ struct Search {
   void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
     const uint8_t e = elbow == 1 ? 0 : 1;
     uint16_t lo = 0, hi = len;
-    uint16_t x1 = (uint16_t)(((uint32_t)len * 25033u) >> 16), x2 = (uint16_t)(len - x1);
+    uint16_t x1 = fx::mulhi_u16_u16(len, 25033u), x2 = (uint16_t)(len - x1);
     eval((Bam)(from + x1), elbow);
     uint32_t f1 = last[e];
     eval((Bam)(from + x2), elbow);
@@ -95,12 +95,12 @@ struct Search {
       if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
       if (f1 <= f2) {
         hi = x2, x2 = x1, f2 = f1;
-        x1 = (uint16_t)(lo + (((uint32_t)(hi - lo) * 25033u) >> 16));
+        x1 = (uint16_t)(lo + fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
         eval((Bam)(from + x1), elbow);
         f1 = last[e];
       } else {
         lo = x1, x1 = x2, f1 = f2;
-        x2 = (uint16_t)(hi - (((uint32_t)(hi - lo) * 25033u) >> 16));
+        x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
         eval((Bam)(from + x2), elbow);
         f2 = last[e];
       }
@@ -152,7 +152,7 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
     return false;
   t->wx = (int16_t)wx_q6;
   t->wy = (int16_t)wy_q6;
-  t->w2_q12 = (int32_t)t->wx * t->wx + (int32_t)t->wy * t->wy;
+  t->w2_q12 = fx::mul_s16_s16(t->wx, t->wx) + fx::mul_s16_s16(t->wy, t->wy);
   if (t->w2_q12 > (a.reach_q6 + 64) * (a.reach_q6 + 64)) return false;
   t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
   t->psi_w = fx::atan2_coarse(t->wy, t->wx);
@@ -215,7 +215,7 @@ void search(uint8_t elbows, uint8_t grid_points) {
   if (t.has_phi) s.eval((Bam)(t.phi - t.cur[3]), elbows);
   const fx::SinCos c2 = fx::sincos_q15(t.cur[1]);
   Bam bp[2];
-  const int32_t r2_now = a.l1l2_sq + (int32_t)shr15(a.two_l1l2) * c2.c;  // 2 l1 l2 < 2^31
+  const int32_t r2_now = a.l1l2_sq + fx::mul_s16_s16(shr15(a.two_l1l2), c2.c);  // 2 l1 l2 < 2^31
   for (uint8_t i = psi_at_r2(a, t, r2_now, bp); i-- > 0;) s.eval(bp[i], elbows);
   // The grid over what is left to search.
   const uint16_t bound = s.pref.n ? (s.pref.c[0].cost < fx::kBamHalf ? (uint16_t)s.pref.c[0].cost
@@ -234,7 +234,7 @@ void search(uint8_t elbows, uint8_t grid_points) {
   for (uint8_t i = 0; i < np; ++i) {
     // round(len * grid_points / total) (at most grid_points) by subtraction: a 32-bit
     // division is about 600 cycles on the AVR.
-    uint32_t share = (uint32_t)pc[i].len * grid_points + total / 2;
+    uint32_t share = fx::mul_u16_u16(pc[i].len, grid_points) + total / 2;
     uint8_t k = 0;
     while (share >= total) {
       share -= total;

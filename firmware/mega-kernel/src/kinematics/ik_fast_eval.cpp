@@ -186,7 +186,8 @@ uint8_t reach_arcs(const FxArm& a, const Target& t, int32_t r2_lo, int32_t r2_hi
     return 1;
   }
   // |P2|^2 = |W|^2 + l3^2 - 2 l3 |W| cos(psi - psi_W): bounds on it are bounds on |delta|.
-  const int32_t den = 2 * (int32_t)a.l3 * t.w_q6, base = t.w2_q12 + a.l3_sq;
+  // |W| < 2^15: prepare_target bounds it by the reach.
+  const int32_t den = 2 * fx::mul_s16_s16(a.l3, (int16_t)t.w_q6), base = t.w2_q12 + a.l3_sq;
   const Bam d_lo = acos_ratio(base - r2_lo, den), d_hi = acos_ratio(base - r2_hi, den);
   if (d_lo >= d_hi) return 0;
   if (d_lo == 0 && d_hi == fx::kBamHalf) {
@@ -212,7 +213,7 @@ uint8_t reach_arcs(const FxArm& a, const Target& t, int32_t r2_lo, int32_t r2_hi
 
 uint8_t psi_at_r2(const FxArm& a, const Target& t, int32_t r2, Bam out[2]) {
   if (t.w_q6 == 0) return 0;
-  const int32_t den = 2 * (int32_t)a.l3 * t.w_q6, num = t.w2_q12 + a.l3_sq - r2;
+  const int32_t den = 2 * fx::mul_s16_s16(a.l3, (int16_t)t.w_q6), num = t.w2_q12 + a.l3_sq - r2;
   if (num > den || num < -den) return 0;
   const Bam d = acos_ratio(num, den);
   out[0] = (Bam)(t.psi_w - d);
