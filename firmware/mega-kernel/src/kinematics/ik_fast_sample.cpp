@@ -31,23 +31,11 @@ __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, 
   const uint16_t cost3 = bam_distance(q3, t.cur[3]);
   for (uint8_t e = 0; e < 2; ++e) {
     if (!((m >> e) & 1)) continue;
-    const Bam q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
-    const Bam q1 = e == 0 ? t2 : (Bam)(0u - t2);
-    const Bam q2 = (Bam)(psi - q0 - q1);
-    uint32_t viol = (uint32_t)viol3 + outside((int16_t)q0, lo[0], hi[0]) +
-                    outside((int16_t)q1, lo[1], hi[1]) + outside((int16_t)q2, lo[2], hi[2]);
-    // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
-    const uint8_t type = (uint8_t)((e ? 2 : 0) | ((int16_t)q2 < 0 ? 1 : 0));
-    if (!((t.allowed >> type) & 1)) {
-      // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
-      viol += (int16_t)q2 < 0 ? (uint16_t)(0 - (uint16_t)q2) : (uint16_t)(q2 + 1);
-    }
-    const uint32_t cost = (uint32_t)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
-                          bam_distance(q2, t.cur[2]) + cost3;
-    out->type[e] = type;
-    out->violation[e] = viol;
-    if (viol) out->miss[e] = cost + 2 * viol;
-    else out->cost[e] = cost;
+    const ElbowJoints j = elbow_joints(t, psi, e, ang, t2, beta, lo, hi, viol3, cost3);
+    out->type[e] = j.type;
+    out->violation[e] = j.violation;
+    if (j.violation) out->miss[e] = j.cost + 2 * j.violation;
+    else out->cost[e] = j.cost;
   }
 }
 
