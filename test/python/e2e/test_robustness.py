@@ -243,8 +243,11 @@ def test_ten_thousand_lines_of_garbage(robot):
 
 
 def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
-    """A G0 that needs a type change runs the type check (about 18 ms on the AVR): a `!`
-    right behind it ends that IK early, the G0 gets error:26 and nothing of it moves."""
+    """A G0 that needs a type change runs the type check (about 9 ms on the AVR): a `!`
+    right behind it ends that IK early, the G0 gets error:26 and nothing of it moves. When the
+    loop is still busy with the bus as the newline comes in (up to a pass, ~0.1 ms; the `!` is
+    one byte, 87 us, behind), the `!` is taken first: then the G0 is read once the arm is
+    stopped and refused with error:16. Either way nothing moves and the stop is not held up."""
     robot.ok("M999")
     robot.ok("M17")
     robot.ok("G0 A17.19 B34.38 C-22.92 D5.73")  # type RL; RL cannot reach X-180 Y-160
@@ -255,7 +258,11 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     robot.usb.write(b"G0 X-180 Y-160\n!")
     lines = robot.usb.read_until(lambda l: l.startswith("@stop"), 10) or []
     replies = [l for l in lines if l.startswith("ok") or l.startswith("error")]
-    assert replies and replies[0].startswith("error:26"), lines
+    if not replies:  # the stop was taken first: the G0's reply follows it
+        after = robot.usb.read_until(lambda l: l.startswith("ok") or l.startswith("error"), 5)
+        assert after and after[-1].startswith("error:16"), (lines, after)
+    else:
+        assert replies[0].startswith("error:26"), lines
     time.sleep(0.3)
     robot.trace.poll()
     ev = robot.trace.events[mark:]
