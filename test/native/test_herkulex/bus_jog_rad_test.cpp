@@ -7,22 +7,14 @@
 #include <random>
 #include <vector>
 
+#include "common/float_bits.h"
 #include "hx_bus_fixture.h"
 
 namespace hxtest {
 namespace {
 
-float of_key(int32_t k) {
-  const uint32_t b = k < 0 ? (0x80000000u | (uint32_t)-k) : (uint32_t)k;
-  float f;
-  memcpy(&f, &b, sizeof(f));
-  return f;
-}
-int32_t key_of(float f) {
-  uint32_t b;
-  memcpy(&b, &f, sizeof(b));
-  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
-}
+using redarm::float_of_order;
+using redarm::float_order;
 
 // The count test move_rad made before the header-first path (refresh_map's scale and
 // offset, refresh_bounds' [min, max + 1] on the bits).
@@ -47,7 +39,7 @@ struct CountTest {
     int32_t step = 1 << 20, k = from;
     while (step) {
       const int32_t n = k + dir * step;
-      if (ok(of_key(n))) k = n;
+      if (ok(float_of_order(n))) k = n;
       else step >>= 1;
     }
     return k;
@@ -58,12 +50,12 @@ struct JogRad : BusFixture {
   // Angles at and next to each joint's edges, and random ones, one joint at a time (the
   // others at 0): move_rad accepts exactly what the count test accepts.
   void check_edges(int joint, const CountTest& ct, int* checked) {
-    const int32_t k0 = key_of(0.0f);
+    const int32_t k0 = float_order(0.0f);
     ASSERT_TRUE(ct.ok(0.0f));
     std::vector<float> angles;
     for (int dir : {-1, 1}) {
       const int32_t e = ct.edge(k0, dir);
-      for (int32_t d = -300; d <= 300; ++d) angles.push_back(of_key(e + d));
+      for (int32_t d = -300; d <= 300; ++d) angles.push_back(float_of_order(e + d));
     }
     std::mt19937 rng(7 + joint);
     std::uniform_real_distribution<float> wide(-4.0f, 4.0f);

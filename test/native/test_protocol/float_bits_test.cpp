@@ -1,4 +1,4 @@
-// The integer stand-ins for float compares on the G0 path (motion/float_bits.h) and the
+// The integer stand-ins for float compares on the G0 path (common/float_bits.h) and the
 // byte-wise Words::has answer exactly as the float compares and the 32-bit mask do.
 #include <gtest/gtest.h>
 
@@ -6,12 +6,13 @@
 
 #include <vector>
 
-#include "motion/float_bits.h"
+#include "common/float_bits.h"
 #include "protocol/gcode.h"
 
-using redarm::motion::float_bits;
-using redarm::motion::float_order;
-using redarm::motion::nonneg_greater;
+using redarm::float_bits;
+using redarm::float_of_order;
+using redarm::float_order;
+using redarm::nonneg_greater;
 
 namespace {
 
@@ -43,6 +44,16 @@ TEST(FloatBits, OrderKeysOfNumbersSortAsTheNumbers) {
       ASSERT_EQ(a < b, float_order(a) < float_order(b)) << a << " " << b;
       ASSERT_EQ(a == b, float_order(a) == float_order(b)) << a << " " << b;
     }
+}
+
+TEST(FloatBits, FloatOfOrderUndoesTheKey) {
+  for (float x : samples()) {
+    if (isnan(x)) continue;
+    const float back = float_of_order(float_order(x));
+    ASSERT_EQ(float_bits(back), float_bits(x == 0.0f ? 0.0f : x)) << x;  // -0 comes back +0
+  }
+  EXPECT_EQ(float_of_order(redarm::kOrderInf), INFINITY);
+  EXPECT_EQ(float_of_order(-redarm::kOrderInf), -INFINITY);
 }
 
 TEST(FloatBits, NonNegativeGreaterIsTheFloatGreater) {

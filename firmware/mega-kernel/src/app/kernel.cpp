@@ -14,7 +14,7 @@
 #include "board/pwm.h"
 #include "board/serial.h"
 #include "board/system.h"
-#include "motion/float_bits.h"
+#include "common/float_bits.h"
 #include "motion/ft90m.h"
 #include "protocol/out.h"
 #include "settings/seq_clear.h"
@@ -61,7 +61,7 @@ void apply_pwm() {
   static bool last_on = false;
   Kernel& k = the_kernel;
   const motion::PlanPose& p = k.exec.now();
-  const uint32_t z = motion::float_bits(p.z_mm), g = motion::float_bits(p.grip_pct);
+  const uint32_t z = float_bits(p.z_mm), g = float_bits(p.grip_pct);
   if (z == last_z && g == last_g && k.torque_on == last_on) return;
   last_z = z;
   last_g = g;
@@ -112,9 +112,9 @@ const motion::SpeedLimits& speed_limits() {
   // the speed settings change. The tests on the bits (memcmp's and a float compare's
   // answers; ~250 cycles less on every move): +0 is the only zero fill_joint_rates writes.
   static motion::SpeedLimits l = {};
-  bool same = motion::float_bits(l.joint_ms_per_rad[0]) != 0;
+  bool same = float_bits(l.joint_ms_per_rad[0]) != 0;
   for (uint8_t j = 0; j < 4; ++j)
-    same = same && motion::float_bits(l.joint_deg_s[j]) == motion::float_bits(s.max_speed_deg_s[j]);
+    same = same && float_bits(l.joint_deg_s[j]) == float_bits(s.max_speed_deg_s[j]);
   if (!same) {
     memcpy(l.joint_deg_s, s.max_speed_deg_s, sizeof(l.joint_deg_s));
     motion::fill_joint_rates(&l);

@@ -2,6 +2,7 @@
 // while its body is computed, and the pending jog sent when the bus frees.
 #include <string.h>
 
+#include "common/float_bits.h"
 #include "herkulex/hx_bus.h"
 
 namespace redarm {
@@ -11,19 +12,6 @@ namespace {
 inline bool reached(uint32_t now_us, uint32_t t_us) { return (int32_t)(now_us - t_us) >= 0; }
 constexpr uint8_t kJogHeaderBytes = 5;  // FF FF size id cmd: the same for every jog of count_
 
-// A key whose signed order is the float order (-0 == +0, NaN beyond the infinities).
-inline int32_t order_key(float f) {
-  uint32_t b;
-  memcpy(&b, &f, sizeof(b));
-  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
-}
-inline float of_key(int32_t k) {
-  const uint32_t b = k < 0 ? (0x80000000u | (uint32_t)-k) : (uint32_t)k;
-  float f;
-  memcpy(&f, &b, sizeof(f));
-  return f;
-}
-constexpr int32_t kKeyInf = 0x7F800000;  // +inf; -kKeyInf is -inf
 }  // namespace
 
 // The count test of move_rad's conversion (below), for one angle.
@@ -48,14 +36,14 @@ void Bus::refresh_rad_bounds(uint8_t i) {
   uint32_t ob;
   memcpy(&ob, &o, sizeof(ob));
   if (ob == 0x80000000u || !(seed == seed) || !count_ok(i, seed)) return;
-  const int32_t k0 = order_key(seed);
+  const int32_t k0 = float_order(seed);
   // Where the edges are about (a few keys off): brackets of a few keys around them save
   // most of the bisection (~27,500 cycles a joint on the AVR from the whole key range, ~7 ms
   // for the four of an init in one loop pass).
   const float a = (lo_f_[i] - o) / s, b = (hi_f_[i] - o) / s;
-  const int32_t ka = order_key(a), kb = order_key(b);
-  rad_lo_key_[i] = edge_key(i, k0, -kKeyInf, ka < kb ? ka : kb);
-  rad_hi_key_[i] = edge_key(i, k0, kKeyInf, ka < kb ? kb : ka);
+  const int32_t ka = float_order(a), kb = float_order(b);
+  rad_lo_key_[i] = edge_key(i, k0, -kOrderInf, ka < kb ? ka : kb);
+  rad_hi_key_[i] = edge_key(i, k0, kOrderInf, ka < kb ? kb : ka);
   rad_exact_ |= (uint8_t)(1u << i);
 }
 
@@ -75,12 +63,12 @@ int32_t Bus::edge_key(uint8_t i, int32_t in, int32_t out, int32_t guess) const {
   constexpr int32_t kNear = 16;
   const int32_t toward = out > in ? 1 : -1;
   const int32_t g_in = guess - toward * kNear, g_out = guess + toward * kNear;
-  if (strictly_between(g_in, in, out) && count_ok(i, of_key(g_in))) in = g_in;
-  if (strictly_between(g_out, in, out) && !count_ok(i, of_key(g_out))) out = g_out;
+  if (strictly_between(g_in, in, out) && count_ok(i, float_of_order(g_in))) in = g_in;
+  if (strictly_between(g_out, in, out) && !count_ok(i, float_of_order(g_out))) out = g_out;
   while (key_distance(in, out) > 1u) {
     const int32_t lo = in < out ? in : out;
     const int32_t mid = (int32_t)((uint32_t)lo + key_distance(in, out) / 2u);
-    if (count_ok(i, of_key(mid))) in = mid;
+    if (count_ok(i, float_of_order(mid))) in = mid;
     else out = mid;
   }
   return in;
@@ -102,7 +90,7 @@ HxError Bus::move_rad(const float* joint_rad, float duration_ms, uint32_t now_us
     // The same answer as count_ok (refresh_rad_bounds): NaN's key lies beyond both infinities.
     bool ok;
     if (exact || (rad_exact_ & bit)) {
-      const int32_t k = order_key(joint_rad[i]);
+      const int32_t k = float_order(joint_rad[i]);
       ok = k >= rad_lo_key_[i] && k <= rad_hi_key_[i];
     } else {
       ok = count_ok(i, joint_rad[i]);

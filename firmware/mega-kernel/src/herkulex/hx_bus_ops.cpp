@@ -2,6 +2,7 @@
 // round-robin polling; start_next() picks what goes on the wire when it is free.
 #include <string.h>
 
+#include "common/float_bits.h"
 #include "herkulex/hx_bus.h"
 
 namespace redarm {
@@ -13,14 +14,6 @@ constexpr uint8_t kStatusLen = 8;                     // RAM 52..59: torque .. p
 constexpr uint8_t kStatusAckLen = 11 + kStatusLen;    // 19 bytes
 constexpr uint8_t kRangeLen = 4;                      // RAM 20..23: min, max position
 constexpr float kMaxDurationMs = kMaxPlaytimeTicks * kTickMs + kTickMs / 2;
-// A key whose signed order is the float order (-0 == +0; NaN beyond the infinities, so a
-// range test fails for it as the float one does): two float compares are ~120 cycles on the
-// AVR, on every jog.
-inline int32_t order_key(float f) {
-  uint32_t b;
-  memcpy(&b, &f, sizeof(b));
-  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
-}
 }  // namespace
 
 HxError Bus::start_op(Op op, uint32_t now_us) {
@@ -107,8 +100,8 @@ HxError Bus::write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t
 }
 
 HxError Bus::move_check(float duration_ms) const {
-  const int32_t d = order_key(duration_ms);
-  if (!(d >= 0 && d <= order_key(kMaxDurationMs))) return HxError::BadArgument;
+  const int32_t d = float_order(duration_ms);
+  if (!(d >= 0 && d <= float_order(kMaxDurationMs))) return HxError::BadArgument;
   if (!ready_) return HxError::NotReady;
   if (faulted()) return HxError::Faulted;
   if (op_ != kOpNone) return HxError::Busy;

@@ -7,6 +7,7 @@
 
 #include <string.h>
 
+#include "common/float_bits.h"
 #include "kinematics/ik_select.h"
 
 namespace redarm {
@@ -354,20 +355,12 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
 
 namespace {
 
-// A key whose signed order is the float order (-0 = +0; NaN beyond the infinities, so that
-// `lo <= v && v <= hi` fails for it as on floats).
-inline int32_t order_key(float f) {
-  uint32_t b;
-  memcpy(&b, &f, sizeof(b));
-  return (b & 0x80000000u) ? -(int32_t)(b & 0x7FFFFFFFu) : (int32_t)b;
-}
-
 // within_limits for an arm that prepared (its limits finite): the same answer on integer
 // keys, where eight soft-float compares cost about 500 cycles on the AVR.
 bool within_limits_keys(const ArmModel& arm, const Joints& q) {
   for (uint8_t i = 0; i < kJointCount; ++i) {
-    const int32_t v = order_key(q.rad[i]);
-    if (v < order_key(arm.min_rad[i]) || v > order_key(arm.max_rad[i])) return false;
+    const int32_t v = float_order(q.rad[i]);
+    if (v < float_order(arm.min_rad[i]) || v > float_order(arm.max_rad[i])) return false;
   }
   return true;
 }

@@ -5,7 +5,7 @@
 #include <math.h>
 
 #include "board/clock.h"
-#include "motion/float_bits.h"
+#include "common/float_bits.h"
 #include "motion/line_ik.h"
 
 namespace redarm {

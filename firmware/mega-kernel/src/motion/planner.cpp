@@ -4,7 +4,7 @@
 #include <math.h>
 
 #include "board/system.h"
-#include "motion/float_bits.h"
+#include "common/float_bits.h"
 #include "motion/ft90m.h"
 #include "motion/line_ik.h"
 
