@@ -77,6 +77,17 @@ inline void p2_at(const FxArm& a, const Target& t, Bam psi, int16_t* px, int16_t
   *py = (int16_t)(t.wy - shr15(fx::mul_s16_s16(a.l3, u.s)));
 }
 
+// P2 at psi, |P2|^2 (Q12), and which elbows of elbow_mask reach it: within their |P2|^2 bounds.
+inline uint8_t reaching_elbows(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask,
+                               int16_t* px, int16_t* py, int32_t* r2) {
+  p2_at(a, t, psi, px, py);
+  *r2 = fx::mul_s16_s16(*px, *px) + fx::mul_s16_s16(*py, *py);
+  uint8_t m = 0;
+  if ((elbow_mask & 1) && *r2 >= a.r2_lo[0] && *r2 <= a.r2_hi[0]) m |= 1;
+  if ((elbow_mask & 2) && *r2 >= a.r2_lo[1] && *r2 <= a.r2_hi[1]) m |= 2;
+  return m;
+}
+
 // Where a candidate of this cost goes among the cap least kept in c[0..*n), least first: its
 // slot, freed by moving the costlier ones up, or cap when it is not among them.
 template <typename T>

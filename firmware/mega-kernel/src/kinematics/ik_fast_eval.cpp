@@ -112,11 +112,8 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, b
   out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
   out[0].type = out[1].type = 0;  // read only where reached; set for the compiler's sake
   int16_t px, py;
-  p2_at(a, t, psi, &px, &py);
-  const int32_t r2 = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py);
-  uint8_t m = 0;
-  if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
-  if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
+  int32_t r2;
+  const uint8_t m = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
   if (!m) return 0;
   Bam t2, beta, ang;
   if (exact) {

@@ -12,11 +12,8 @@ __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, 
                                       Sample* out) {
   out->cost[0] = out->cost[1] = out->violation[0] = out->violation[1] = kNoCost;
   int16_t px, py;
-  p2_at(a, t, psi, &px, &py);
-  const int32_t r2 = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py);
-  uint8_t m = 0;
-  if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
-  if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
+  int32_t r2;
+  const uint8_t m = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
   if (!m) return;
   Bam t2, beta;
   // The limits are narrowed by kCoarseMarginBam so that what passes here passes the precise
