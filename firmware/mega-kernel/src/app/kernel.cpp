@@ -188,6 +188,7 @@ void begin() {
   if (lr != settings::LoadResult::Ok) {
     o.pstr(RA_PSTR("@warn settings:defaults reason:")).str(settings::load_result_name(lr)).end();
   }
+  kin::prepare_fast_ik(kin::default_arm());  // not in the first Cartesian G0's latency
   board::watchdog_begin();
 }
 

@@ -391,6 +391,8 @@ FastIkStats& fast_ik_stats() {
   return stats;
 }
 
+void prepare_fast_ik(const ArmModel& arm) { (void)fast::prepared_arm(arm); }
+
 IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
                             TypeMask prefer) {
   IkResult out;

@@ -148,7 +148,8 @@ struct IkResult {
 IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& current);
 
 // The same selection by a bounded fixed-point search, for the kernel's Cartesian targets
-// (ik_fast*.cpp; about 1 ms on the ATmega2560 where solve_nearest takes up to 100): psi held,
+// (ik_fast*.cpp; about 1.7 ms for a far target on the ATmega2560, where solve_nearest takes
+// up to 300): psi held,
 // the breakpoints where theta2 or theta4 stay put, a grid over the psi arcs where the arm
 // reaches (closed form) within the theta4 window and the |dpsi| bound, golden section about
 // the best, then one precise solve of it (binary angles, within 1e-4 rad). Near the least
@@ -157,6 +158,9 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 // types up it solves every psi piece between the closed-form boundaries where feasibility
 // can change (ik_boundaries.cpp) at its middle, so the type changes only when it must. When
 // it finds nothing it returns solve_nearest's result, so reachability is never lost.
+// The arm in fixed point for solve_nearest_fast, worked out now (about 20,000 cycles of float
+// on the AVR, once per arm) rather than in the first solve: the kernel calls it at boot.
+void prepare_fast_ik(const ArmModel& arm);
 IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
                             TypeMask prefer = 0);
 // What solve_nearest_fast did (for tests and benchmarks; not reentrant).
