@@ -269,7 +269,7 @@ def main():
         usb.send("M400")
         wait_reply(usb)
         # latency: a G0's last byte to its S_JOG's first byte
-        lat, lat_end = [], []
+        lat, lat_end, g0_ik = [], [], []
         for k, (x, y) in enumerate([(250, 40), (200, 100), (260, -50), (180, 60), (230, 0)]):
             trace.poll()
             mark = len(trace.events)
@@ -288,6 +288,8 @@ def main():
             jogs = [c for c in sjog_times(ev, done)]
             if jogs:
                 lat.append((jogs[0] - done) / CPU_HZ)
+            # The IK of this G0 itself ("cycles ik" below averages every call, M2301's too).
+            g0_ik += [e["cycles"] for e in ev if e["kind"] == "profile" and e["name"] == "ik"]
             ends = sjog_ends(ev, done)
             if ends:
                 lat_end.append((ends[0] - done) / CPU_HZ)
@@ -296,6 +298,8 @@ def main():
         result["g0_to_sjog_end_ms"] = {"min": min(lat_end) * 1e3, "max": max(lat_end) * 1e3,
                                        "mean": sum(lat_end) / len(lat_end) * 1e3,
                                        "n": len(lat_end)} if lat_end else None
+        result["g0_ik_cycles"] = {"min": min(g0_ik), "max": max(g0_ik), "mean": sum(g0_ik) / len(g0_ik),
+                                  "n": len(g0_ik)} if g0_ik else None
         result["g0_joint_to_sjog_ms"] = joint_g0_latency(usb, trace)
         # G1 segment rate on a long line
         usb.send("G0 X180 Y-80")
@@ -368,6 +372,9 @@ def print_table(r):
     g = r.get("g0_to_sjog_ms")
     rows.append(("G0 last byte -> S_JOG first byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
                  if g else "no S_JOG seen"))
+    g = r.get("g0_ik_cycles")
+    rows.append(("  of which the IK of those G0s", f"{g['mean']:.0f} cycles mean (min {g['min']}, max {g['max']}, "
+                 f"{g['n']} calls) = {g['mean'] / 16000:.3f} ms" if g else "not measured"))
     g = r.get("g0_to_sjog_end_ms")
     rows.append(("G0 last byte -> S_JOG last byte", f"{g['mean']:.3f} ms (min {g['min']:.3f}, max {g['max']:.3f})"
                  if g else "no S_JOG seen"))
