@@ -135,21 +135,41 @@ SinCos sincos_q15(Bam a) {
 
 uint32_t sqrt_u32(uint32_t x) {
   if (x == 0) return 0;
-  uint8_t half_shift = 0;  // x was shifted left by 2 * half_shift
-  while (x < 0x00400000u) {
+  // x << 2 half_shift into [2^30, 2^32) (the least such shift): whole bytes first, then 0..3
+  // pairs of bits as a multiply by 4^k, of which only bits 8..31 are read.
+  uint8_t half_shift = 0;
+  while (x < 0x01000000u) {
     x <<= 8;
     half_shift += 4;
   }
-  while (x < 0x40000000u) {
-    x <<= 2;
-    ++half_shift;
+  const uint8_t tb = (uint8_t)(x >> 24);
+  uint8_t m = 1;
+  if (tb < 64) {
+    if (tb >= 16) {
+      m = 4;
+      half_shift += 1;
+    } else if (tb >= 4) {
+      m = 16;
+      half_shift += 2;
+    } else {
+      m = 64;
+      half_shift += 3;
+    }
   }
-  const uint8_t top = (uint8_t)(x >> 24);  // 64..255
+  const uint8_t top = (uint8_t)mulhi_u16_u8((uint16_t)(x >> 16), m);  // 64..255
+  const uint16_t frac = mid16_u24_u8(x, m);                           // the bits below it
   const uint16_t lo = ra_pgm_word(kSqrtTop + top - 64);
   const uint32_t hi = top == 255 ? 65536u : ra_pgm_word(kSqrtTop + top - 63);  // 2^16 is no uint16
-  const uint32_t s = lo + mulhi_u16_u16((uint16_t)(hi - lo), (uint16_t)(x >> 8));  // step <= 2^8
-  if (half_shift >= 17) return 0;
-  return half_shift ? (s + (1u << (half_shift - 1))) >> half_shift : s;
+  const uint32_t s = lo + mulhi_u16_u16((uint16_t)(hi - lo), frac);  // step <= 2^8
+  if (half_shift == 0) return s;
+  // (s + 2^(h - 1)) >> h, rounded, for h <= 15 (x >= 1): by a byte move and a multiply.
+  uint8_t h = half_shift;
+  uint32_t v = s + (h <= 8 ? (uint32_t)ra_pgm_byte(kPow2 + h - 1) : (uint32_t)ra_pgm_byte(kPow2 + h - 9) << 8);
+  if (h >= 8) {
+    v >>= 8;
+    h = (uint8_t)(h - 8);
+  }
+  return h ? mid16_u24_u8(v, ra_pgm_byte(kPow2 + 8 - h)) : v;
 }
 
 // sqrt(x * y) with 16 significant bits whatever the sizes of x and y.
@@ -163,7 +183,8 @@ uint32_t sqrt_product(uint32_t x, uint32_t y) {
     y <<= 2;
     ++shift;
   }
-  const uint32_t p = sqrt_u32(x) * sqrt_u32(y);  // each < 2^16
+  // sqrt_u32 is below 2^16 for every x (checked over all of them): a 16 x 16 product.
+  const uint32_t p = mul_u16_u16((uint16_t)sqrt_u32(x), (uint16_t)sqrt_u32(y));
   return shift >= 32 ? 0 : p >> shift;
 }
 
