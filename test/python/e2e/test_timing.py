@@ -57,3 +57,26 @@ def test_g1_segments_come_faster_than_the_servo_period(robot):
     # the servos get a new target within each of their 11.2 ms periods
     assert 1e3 / median >= 89.3 + 1.0, median
     assert gaps[-1] < 11.3, gaps[-1]
+
+
+def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
+    """Ten queued G1 lines of about 17 mm: at each junction the next line's first segment was
+    worked out while the line before ran, so it goes out on time like any other."""
+    robot.ok("M17")
+    robot.ok("G0 X180 Y-80")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    for i in range(10):
+        robot.ok(f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bench.sjog_times(robot.trace.events, start)
+    assert len(jogs) > 250
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))  # after the first
+    median = gaps[len(gaps) // 2]
+    print(f"G1 stream: {len(jogs)} S_JOG, median period {median:.2f} ms, max {gaps[-1]:.2f} ms")
+    # measured: median 10.96 ms, max 11.13 ms (13.9 to 14.0 ms at every junction before: the
+    # next line's FK and first IK, ~3 ms, were worked out there)
+    assert 1e3 / median >= 89.3 + 1.0, median
+    assert gaps[-1] < 11.3, gaps[-1]

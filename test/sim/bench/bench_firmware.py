@@ -322,6 +322,28 @@ def main():
                                      "max_period_ms": max(gaps) * 1e3}
         else:
             result["g1_segments"] = {"count": len(jogs)}
+        # the same from a host streaming ten short G1 lines (each sent on the last one's ok):
+        # planned while the line before runs, started at its junction
+        usb.send("G0 X180 Y-80")
+        wait_reply(usb)
+        usb.send("M400")
+        wait_reply(usb)
+        trace.poll()
+        start_cyc = trace.events[-1]["cyc"]
+        for i in range(10):
+            usb.send(f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000")
+            wait_reply(usb)
+        usb.send("M400")
+        wait_reply(usb, 60)
+        trace.poll()
+        jogs = sjog_times(trace.events, start_cyc)
+        if len(jogs) >= 3:
+            gaps = sorted((b - a) / CPU_HZ for a, b in zip(jogs[1:], jogs[2:]))  # after the first
+            med = gaps[len(gaps) // 2]
+            result["g1_stream"] = {"count": len(jogs), "rate_hz": 1 / med, "median_period_ms": med * 1e3,
+                                   "max_period_ms": gaps[-1] * 1e3}
+        else:
+            result["g1_stream"] = {"count": len(jogs)}
         # acceptance of a stream of short queued lines (check mode: validated, never moved),
         # sent all at once, then with GRBL-style character counting (at most 64 bytes unanswered)
         usb.send("M2303 S1")
@@ -383,6 +405,10 @@ def print_table(r):
                  f"{g['n']} samples, {g['poll_in_flight']} with a poll in flight)" if g else "no S_JOG seen"))
     s = r.get("g1_segments", {})
     rows.append(("G1 segment rate", f"{s['rate_hz']:.1f} Hz (median {s['median_period_ms']:.2f} ms, max "
+                 f"{s['max_period_ms']:.2f} ms, {s['count']} S_JOG)" if "rate_hz" in s else
+                 f"{s.get('count', 0)} S_JOG seen"))
+    s = r.get("g1_stream", {})
+    rows.append(("G1 stream of 10 short lines", f"{s['rate_hz']:.1f} Hz (median {s['median_period_ms']:.2f} ms, max "
                  f"{s['max_period_ms']:.2f} ms, {s['count']} S_JOG)" if "rate_hz" in s else
                  f"{s.get('count', 0)} S_JOG seen"))
     for label, t in r.get("line_turnaround", {}).items():

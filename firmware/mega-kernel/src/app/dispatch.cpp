@@ -50,6 +50,22 @@ const ErrRow kErrRows[] RA_PROGMEM = {REDARM_ERRORS(RA_ERR_ROW)};
 #undef RA_ERR_ROW
 
 constexpr uint8_t kBytesPerPass = 96;
+// A move is planned (its IK: a G1's checks up to about 7 ms on the AVR, a Cartesian G0's 2)
+// only when the executor's next jog is not due sooner than this: planned just before a
+// segment of the line that runs, it held that segment up (14.8 ms between two S_JOGs while a
+// host streamed G1 lines, against the servos' 11.2 ms period). A type change's check (about
+// 9 ms) is longer: rare, and then a segment may still wait.
+constexpr int32_t kPlanWindowUs = 8000;
+
+// The executor's next jog is due within the plan window, or due already (the executor sends
+// it later in this pass; a move planned first would make it later still). Overdue by more than
+// a few segments means no jog is coming: then nothing is held.
+bool jog_due_soon() {
+  const Kernel& k = kernel();
+  if (!k.exec.active()) return false;
+  const int32_t until_us = (int32_t)(k.exec.next_due_us() - board::micros_now());
+  return until_us > -40000 && until_us < kPlanWindowUs;
+}
 
 struct PortState {
   LineAssembler lines;
@@ -144,6 +160,7 @@ void run(uint8_t port, PortState& p) {
       return finish(port, p, Err::motors_off, false);
     }
     if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
+    if ((d.flags & kQueued) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};

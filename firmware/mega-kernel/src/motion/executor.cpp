@@ -17,6 +17,13 @@ namespace {
 
 float lerp(float a, float b, float f) { return a + (b - a) * f; }
 
+float inverse(float ms) { return ms > 0 ? 1.0f / ms : 0.0f; }  // 0 for no duration
+
+uint16_t segments_of(const Block& b) {  // segments of 11.2 ms or less
+  const uint16_t n = (uint16_t)ceilf(b.duration_ms / kSegmentMs);
+  return n < 1 ? 1 : n;
+}
+
 constexpr uint32_t kPoseEveryUs = 4000;  // a line's pose estimate: 250 Hz is plenty
 
 void lerp_joints(const kin::Joints& a, const kin::Joints& b, float f, kin::Joints* out) {
@@ -35,6 +42,7 @@ float wrap(float a) {
 void Executor::reset(const PlanPose& at) {
   now_ = from_ = to_ = at;
   active_ = false;
+  next_.block = nullptr;
 }
 
 void Executor::send(const kin::Joints& q, float ms) { send(q.rad, ms); }
@@ -54,15 +62,20 @@ void Executor::start(const Block& b, uint32_t at_us) {
   // (duration_ms >= 0: compared on the bits, NaN failing as with the float compare)
   const bool one_jog = b.kind == BlockKind::Joint && (b.flags & kBlkJoints) &&
                        float_bits(b.duration_ms) <= float_bits(kMaxPieceMs);
-  if (one_jog) {
+  // A line prepared while the block before it ran (prepare_next): its first segment goes out
+  // first too, so that it is not later at the junction than any other segment.
+  const bool prepared = next_.block == &b;
+  const bool first_out = prepared && next_.st == kin::IkStatus::Ok;
+  if (one_jog || first_out) {
     cur_.port = b.port;  // for an error of the send
-    send(b.a, b.duration_ms);  // the block's targets as they are: no copy first
+    if (one_jog) send(b.a, b.duration_ms);  // the block's targets as they are: no copy first
+    else send(next_.q, next_.seg_dt_ms);
   }
   cur_ = b;
   active_ = true;
   start_us_ = at_us;
   next_due_us_ = at_us + (uint32_t)(b.duration_ms * 1000.0f);
-  inv_duration_ms_ = b.duration_ms > 0 ? 1.0f / b.duration_ms : 0.0f;
+  inv_duration_ms_ = prepared ? next_.inv_duration_ms : inverse(b.duration_ms);
   from_ = now_;
   to_ = now_;
   if (b.flags & kBlkZ) to_.z_mm = b.z_mm;
@@ -81,18 +94,54 @@ void Executor::start(const Block& b, uint32_t at_us) {
       send(first, piece_ms_);
     }
   } else if (b.kind == BlockKind::Line) {
-    line_from_ = kin::forward(kin::default_arm(), from_.q);
-    segs_ = (uint16_t)ceilf(b.duration_ms / kSegmentMs);  // segments of 11.2 ms or less
-    if (segs_ < 1) segs_ = 1;
-    seg_dt_ms_ = b.duration_ms / segs_;
-    inv_seg_dt_ms_ = seg_dt_ms_ > 0 ? 1.0f / seg_dt_ms_ : 0.0f;
     seg_ = 0;
     ahead_seg_ = 0;
+    if (prepared) {
+      line_from_ = next_.from;
+      segs_ = next_.segs;
+      seg_dt_ms_ = next_.seg_dt_ms;
+      inv_seg_dt_ms_ = next_.inv_seg_dt_ms;
+      ahead_seg_ = 1;
+      ahead_st_ = next_.st;
+      ahead_q_ = next_.q;
+    } else {
+      line_from_ = kin::forward(kin::default_arm(), from_.q);
+      segs_ = segments_of(b);
+      seg_dt_ms_ = b.duration_ms / segs_;
+      inv_seg_dt_ms_ = inverse(seg_dt_ms_);
+    }
     pose_us_ = 0;
     seg_prev_ = seg_next_ = from_.q;
     seg_count_ = 0;
     seg_first_us_ = at_us;
+    if (first_out) {  // as step_line does after a send
+      seg_ = 1;
+      seg_next_ = next_.q;
+      seg_count_ = 1;
+      seg_last_us_ = at_us;
+      ahead_seg_ = 0;
+      if (segs_ == 1) {
+        to_.q = seg_next_;
+      } else {
+        next_due_us_ = at_us + (uint32_t)(seg_dt_ms_ * 1000.0f);
+        ahead_st_ = segment_ik(cur_, line_from_, segs_, 2, seg_next_, &ahead_q_);
+        ahead_seg_ = 2;
+      }
+    }
   }
+  next_.block = nullptr;  // used, or for another block
+}
+
+void Executor::prepare_next(const Queue& q) {
+  const Block* n = q.second();
+  if (!n || n->kind != BlockKind::Line || next_.block == n) return;
+  next_.from = kin::forward(kin::default_arm(), to_.q);
+  next_.segs = segments_of(*n);
+  next_.seg_dt_ms = n->duration_ms / next_.segs;
+  next_.inv_seg_dt_ms = inverse(next_.seg_dt_ms);
+  next_.inv_duration_ms = inverse(n->duration_ms);
+  next_.st = segment_ik(*n, next_.from, next_.segs, 1, to_.q, &next_.q);
+  next_.block = n;
 }
 
 // Joint block: position estimate is linear in time (the servo's own profile is close to it).
@@ -112,15 +161,14 @@ bool Executor::step_joint(uint32_t t_us) {
   return f >= 1.0f;
 }
 
-kin::IkStatus Executor::segment_ik(uint16_t k, const kin::Joints& prev, kin::Joints* out) {
-  float s = (float)k / segs_;
-  bool has_phi = (cur_.flags & kBlkHasPhi) != 0;
-  float phi = has_phi ? line_from_.phi_rad + wrap(cur_.a[2] - line_from_.phi_rad) * s
-                      : line_from_.phi_rad;
+kin::IkStatus Executor::segment_ik(const Block& b, const kin::Pose& from, uint16_t segs,
+                                   uint16_t k, const kin::Joints& prev, kin::Joints* out) {
+  float s = (float)k / segs;
+  bool has_phi = (b.flags & kBlkHasPhi) != 0;
+  float phi = has_phi ? from.phi_rad + wrap(b.a[2] - from.phi_rad) * s : from.phi_rad;
   uint32_t t_ik = board::micros_now();
-  kin::IkStatus st = line_step(lerp(line_from_.x_mm, cur_.a[0], s),
-                               lerp(line_from_.y_mm, cur_.a[1], s), has_phi, wrap(phi),
-                               (kin::SolutionType)cur_.type, prev, out);
+  kin::IkStatus st = line_step(lerp(from.x_mm, b.a[0], s), lerp(from.y_mm, b.a[1], s), has_phi,
+                               wrap(phi), (kin::SolutionType)b.type, prev, out);
   t_ik = board::micros_now() - t_ik;
   if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
   return st;
@@ -141,7 +189,7 @@ bool Executor::step_line(uint32_t t_us) {
       q = ahead_q_;
       st = ahead_st_;
     } else {
-      st = segment_ik(due, seg_next_, &q);
+      st = segment_ik(cur_, line_from_, segs_, due, seg_next_, &q);
     }
     seg_ = due;
     if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
@@ -158,7 +206,7 @@ bool Executor::step_line(uint32_t t_us) {
     ahead_seg_ = 0;
     if (seg_ < segs_) {
       next_due_us_ = start_us_ + (uint32_t)(seg_ * dt_ms * 1000.0f);
-      ahead_st_ = segment_ik((uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
+      ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
       ahead_seg_ = (uint16_t)(seg_ + 1);
     } else {
       next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
@@ -169,7 +217,8 @@ bool Executor::step_line(uint32_t t_us) {
   const bool done = f >= 1.0f && seg_ == segs_;
   // The pose estimate (status, M114, the FT90M pulses) every few ms, not every pass: its
   // float work (~0.15 ms) lengthened every pass, and so the jitter of each segment's send.
-  if (done || t_us - pose_us_ >= kPoseEveryUs) {
+  // None when done: the caller sets the pose to the line's end, and starts the next block.
+  if (!done && t_us - pose_us_ >= kPoseEveryUs) {
     pose_us_ = t_us;
     float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) * inv_seg_dt_ms_ : 1.0f;
     if (f_seg > 1.0f) f_seg = 1.0f;
@@ -199,7 +248,11 @@ void Executor::update(uint32_t now_us, Queue* q) {
       fail(err_, q);
       return;
     }
-    if (!done) return;
+    if (!done) {
+      // The end pose is known once a line's last segment is out, or a joint move's target.
+      if (cur_.kind != BlockKind::Line || seg_ == segs_) prepare_next(*q);
+      return;
+    }
     now_ = to_;
     active_ = false;
     ++blocks_done_;
@@ -216,6 +269,7 @@ void Executor::update(uint32_t now_us, Queue* q) {
 void Executor::fail(Err e, Queue* q) {
   if (sink_) sink_->stop();
   q->clear();
+  next_.block = nullptr;
   active_ = false;
   to_ = now_;
   err_ = e;
@@ -224,6 +278,7 @@ void Executor::fail(Err e, Queue* q) {
 void Executor::stop(Queue* q) {
   if (sink_) sink_->stop();
   q->clear();
+  next_.block = nullptr;
   active_ = false;
   to_ = from_ = now_;
 }

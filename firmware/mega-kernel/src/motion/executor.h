@@ -56,8 +56,13 @@ class Executor {
   void start(const Block& b, uint32_t at_us);
   bool step_joint(uint32_t t_us);
   bool step_line(uint32_t t_us);
-  // IK of line segment k (1..segs_) from the joints of the one before.
-  kin::IkStatus segment_ik(uint16_t k, const kin::Joints& prev, kin::Joints* out);
+  // IK of segment k (1..segs) of line b from `from`, given the joints of the one before.
+  kin::IkStatus segment_ik(const Block& b, const kin::Pose& from, uint16_t segs, uint16_t k,
+                           const kin::Joints& prev, kin::Joints* out);
+  // The next queued line's start, worked out while this block runs once its end pose is
+  // known (a line's last segment sent, a joint move started): FK of that pose and the first
+  // segment's IK, ~2.5 ms on the AVR that would otherwise delay its first jog at the junction.
+  void prepare_next(const Queue& q);
   void fail(proto::Err e, Queue* q);
   void send(const kin::Joints& q, float ms);
   void send(const float* joint_rad, float ms);
@@ -84,6 +89,14 @@ class Executor {
   uint32_t seg_count_, seg_first_us_, seg_last_us_;
   uint32_t ik_max_us_ = 0;
   uint32_t next_due_us_ = 0;
+  struct NextLine {
+    const Block* block;  // the queue slot prepared for; nullptr: none
+    kin::Pose from;
+    uint16_t segs;
+    float seg_dt_ms, inv_seg_dt_ms, inv_duration_ms;  // its divisions, done too
+    kin::IkStatus st;
+    kin::Joints q;  // its first segment
+  } next_ = {nullptr, {0, 0, 0, 0}, 0, 0, 0, 0, kin::IkStatus::Ok, {{0, 0, 0, 0}}};
   // Per block, so a pass multiplies instead of dividing (four float divisions, ~130 us on the
   // AVR, made every pass's length and so the segments' send times jitter by that much).
   float inv_duration_ms_ = 0;  // 0 when the block has no duration

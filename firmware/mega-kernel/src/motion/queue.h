@@ -42,6 +42,10 @@ class Queue {
   Block* next_slot() { return full() ? nullptr : &blocks_[head_]; }
   void commit_slot();
   const Block* front() const { return count_ ? &blocks_[tail_] : nullptr; }
+  // The block after the front one (the executor prepares its start while the front runs).
+  const Block* second() const {
+    return count_ > 1 ? &blocks_[tail_ + 1 == kQueueSize ? 0 : tail_ + 1] : nullptr;
+  }
   void pop();
   void clear() { head_ = tail_ = count_ = 0; }
 
