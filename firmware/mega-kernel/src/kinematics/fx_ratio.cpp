@@ -5,6 +5,7 @@
 
 #include <string.h>
 
+#include "kinematics/fx_atan_steps.h"
 #include "kinematics/fx_lookup.h"
 #include "kinematics/fx_mul.h"
 #include "kinematics/fx_tables.h"
@@ -15,9 +16,8 @@ namespace fx {
 
 namespace {
 
+using namespace atan_steps;
 using namespace lookup;
-
-inline uint16_t shr15(uint32_t x) { return shr15_u32(x); }
 
 // 2^31 / d for d in [2^15, 2^16), from the table: its steps are below 256, the fraction
 // has 7 bits (taken as 8 with a zero below).
@@ -56,9 +56,6 @@ inline uint16_t normalize16(uint32_t x, int8_t* e) {
   return mullo_u16_u8(m, ra_pgm_byte(kPow2 + n));
 }
 
-// The octant's flips, in one byte (three bools cost registers).
-enum : uint8_t { kSwap = 1, kXNeg = 2, kYNeg = 4 };
-
 // The full angle from atan of the reduced ratio (1/4 binary angle) and the octant's flips.
 inline Bam unfold_octant(uint16_t quarter_bam, uint8_t flips) {
   Bam a = (Bam)((quarter_bam + 2u) >> 2);
@@ -79,67 +76,6 @@ inline Pair16 normalize_pair16(uint16_t ax, uint16_t ay) {
   }
   const uint8_t m = lead_pow2((uint8_t)(ax >> 8));
   return Pair16{mullo_u16_u8(ax, m), mullo_u16_u8(ay, m)};
-}
-
-// atan(ay * r / 2^31) in 1/4 binary angle from the table: the ratio ay / ax with r the
-// reciprocal of ax in Q31. On the AVR in asm: the product's low byte is never needed, its
-// bits 15..30 are three bytes shifted once, and the table's steps are below 256.
-inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
-#if defined(__AVR__)
-  uint16_t q, t;
-  uint8_t t1;
-  __asm__(
-      "mul  %A[ay], %A[r]\n\t"
-      "mov  %[t1], r1\n\t"
-      "mul  %B[ay], %B[r]\n\t"
-      "movw %A[t], r0\n\t"
-      "mul  %B[ay], %A[r]\n\t"
-      "add  %[t1], r0\n\t"
-      "adc  %A[t], r1\n\t"
-      "clr  __zero_reg__\n\t"
-      "adc  %B[t], __zero_reg__\n\t"
-      "mul  %A[ay], %B[r]\n\t"
-      "add  %[t1], r0\n\t"
-      "adc  %A[t], r1\n\t"
-      "clr  __zero_reg__\n\t"
-      "adc  %B[t], __zero_reg__\n\t"
-      "lsl  %[t1]\n\t"  // t = bits 15..30 (Q16), C = bit 31
-      "rol  %A[t]\n\t"
-      "rol  %B[t]\n\t"
-      "brcs 1f\n\t"  // the ratio rounds to 1 or beyond: bit 31, or Q16 = 0xFFFF
-      "mov  r0, %A[t]\n\t"
-      "and  r0, %B[t]\n\t"
-      "com  r0\n\t"
-      "breq 1f\n\t"
-      "mov  r30, %B[t]\n\t"  // Z = tab + Q16 >> 8 words
-      "clr  r31\n\t"
-      "lsl  r30\n\t"
-      "rol  r31\n\t"
-      "subi r30, lo8(-(%[tab]))\n\t"
-      "sbci r31, hi8(-(%[tab]))\n\t"
-      "lpm  %A[q], Z+\n\t"
-      "lpm  %B[q], Z+\n\t"
-      "lpm  r0, Z\n\t"  // the next entry's low byte: the step, mod 256
-      "sub  r0, %A[q]\n\t"
-      "mul  r0, %A[t]\n\t"
-      "add  %A[q], r1\n\t"
-      "clr  __zero_reg__\n\t"
-      "adc  %B[q], __zero_reg__\n\t"
-      "rjmp 2f\n"
-      "1:\n\t"
-      "ldi  %A[q], 0\n\t"
-      "ldi  %B[q], 0x80\n"
-      "2:\n"
-      : [q] "=&d"(q), [t] "=&r"(t), [t1] "=&r"(t1)
-      : [ay] "r"(ay), [r] "r"(r), [tab] "i"(kAtanQuarterBam)
-      : "r30", "r31");
-  return q;
-#else
-  const uint32_t t = mul_u16_u16(ay, r);  // ay / ax in Q31
-  if (t >= 0x7FFF8000u) return 32768u;    // ratio 1 (and rounding beyond it)
-  const uint16_t q16 = shr15(t);          // Q16
-  return lerp8_small(kAtanQuarterBam, (uint8_t)(q16 >> 8), (uint8_t)q16);
-#endif
 }
 
 // atan(ay / ax) for 0 <= ay <= ax, ax in [2^15, 2^16), in 1/4 binary angle.
@@ -226,11 +162,15 @@ Bam atan2_bam(int32_t y, int32_t x) {
 }
 
 Bam atan2_coarse(int16_t y, int16_t x) {
+#if defined(__AVR__)
+  return atan_steps::atan2_coarse_avr(y, x);
+#else
   const Folded16 f = fold_octant16(y, x);
   if (f.ax == 0) return 0;  // and ay, below it
   const Pair16 p = normalize_pair16(f.ax, f.ay);
   const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));  // 2^31 / ax within 1/256
   return unfold_octant(atan_quarter_of(p.y, r), f.flips);
+#endif
 }
 
 namespace {
