@@ -29,7 +29,8 @@ inline uint32_t dense_hash() {
   // Every binary angle, every Q15 cosine argument.
   for (uint32_t a = 0; a < 65536u; ++a) {
     const fx::SinCos s = fx::sincos_q15((fx::Bam)a), c = fx::sincos_coarse((fx::Bam)a);
-    h = dense_mix(dense_mix(dense_mix(dense_mix(h, (uint16_t)s.c), (uint16_t)s.s), (uint16_t)c.c), (uint16_t)c.s);
+    h = dense_mix(dense_mix(h, (uint16_t)s.c), (uint16_t)s.s);
+    h = dense_mix(dense_mix(h, (uint16_t)c.c), (uint16_t)c.s);
     h = dense_mix(h, fx::acos_coarse((int16_t)a));
   }
   // The multiplies: 2^14 pairs over the byte patterns, and the extremes.
@@ -57,8 +58,9 @@ inline uint32_t dense_hash() {
   // atan2 on a grid of both signs and every magnitude's leading bit, then 32-bit magnitudes.
   for (int32_t iy = -96; iy < 96; ++iy)
     for (int32_t ix = -96; ix < 96; ++ix) {
-      const int16_t y = (int16_t)((iy < 0 ? -1 : 1) * (int32_t)(dense_u16((uint16_t)(iy * 683)) >> ((iy & 15) ^ 7) & 0x7FFF));
-      const int16_t x = (int16_t)((ix < 0 ? -1 : 1) * (int32_t)(dense_u16((uint16_t)(ix * 349)) >> (ix & 15) & 0x7FFF));
+      const int32_t my = dense_u16((uint16_t)(iy * 683)) >> ((iy & 15) ^ 7) & 0x7FFF;
+      const int32_t mx = dense_u16((uint16_t)(ix * 349)) >> (ix & 15) & 0x7FFF;
+      const int16_t y = (int16_t)(iy < 0 ? -my : my), x = (int16_t)(ix < 0 ? -mx : mx);
       h = dense_mix(h, fx::atan2_coarse(y, x));
       h = dense_mix(h, fx::atan2_bam(y, x));
     }
@@ -68,7 +70,8 @@ inline uint32_t dense_hash() {
     h = dense_mix(h, fx::atan2_bam(y, x));
     h = dense_mix(h, fx::sqrt_u32((uint32_t)x));
     h = dense_mix(h, fx::sqrt_product((uint32_t)x, (uint32_t)y));
-    const int32_t den = (x < 0 ? -x : x) | 1, num = (int32_t)(next() % (uint32_t)den) * ((i & 1) ? -1 : 1);
+    const int32_t den = (x < 0 ? -x : x) | 1;
+    const int32_t num = (int32_t)(next() % (uint32_t)den) * ((i & 1) ? -1 : 1);
     h = dense_mix(h, (uint16_t)fx::ratio_q15(num, den));
     if (x != 0) h = dense_mix(h, (uint16_t)fx::ratio_q15(y, x));  // beyond |num| <= den too
     const fx::Divisor d = fx::divisor_of(x);

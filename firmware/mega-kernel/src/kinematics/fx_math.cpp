@@ -20,8 +20,8 @@ namespace {
 
 using namespace lookup;
 
-// sin of x in [0, quarter) (x in 1/65536 turn, given as x4 = 4 x), Q15; the table's steps are below 256, so
-// step * frac6 >> 6 is the high byte of step * (frac6 << 2).
+// sin of x in [0, quarter) (x in 1/65536 turn, given as x4 = 4 x), Q15; the table's steps
+// are below 256, so step * frac6 >> 6 is the high byte of step * (frac6 << 2).
 inline int16_t quarter_sin4(uint16_t x4) {
   return (int16_t)lerp8_small(kSinQ15, (uint8_t)(x4 >> 8), (uint8_t)x4);
 }
@@ -164,7 +164,8 @@ uint32_t sqrt_u32(uint32_t x) {
   if (half_shift == 0) return s;
   // (s + 2^(h - 1)) >> h, rounded, for h <= 15 (x >= 1): by a byte move and a multiply.
   uint8_t h = half_shift;
-  uint32_t v = s + (h <= 8 ? (uint32_t)ra_pgm_byte(kPow2 + h - 1) : (uint32_t)ra_pgm_byte(kPow2 + h - 9) << 8);
+  const uint32_t half = h <= 8 ? ra_pgm_byte(kPow2 + h - 1) : (uint32_t)ra_pgm_byte(kPow2 + h - 9) << 8;
+  uint32_t v = s + half;
   if (h >= 8) {
     v >>= 8;
     h = (uint8_t)(h - 8);

@@ -1,6 +1,6 @@
-// Inline 16 x 16 and 16 x 8 bit multiplies for the fixed-point code: on the AVR by `mul`,
-// `muls`, `mulsu` in place of avr-gcc's libgcc calls (__umulhisi3 and kin), the same bits as
-// the plain C++ (used natively) for every input.
+// Inline 16 x 16, 16 x 8 and 24 x 24 bit multiplies for the fixed-point code: on the AVR by
+// `mul`, `muls`, `mulsu` in place of avr-gcc's libgcc calls (__umulhisi3 and the like), the
+// same bits as the plain C++ (used natively) for every input.
 #pragma once
 
 #include <stdint.h>
@@ -238,7 +238,8 @@ static inline uint32_t mulhi_u24_k(uint32_t a) {
       "adc  %D[p], r1\n\t"
       "clr  __zero_reg__\n\t"
       : [p] "=&r"(p), [c1] "=&r"(c1), [z] "=&r"(zero), [k] "=&d"(k)
-      : [a] "r"((__uint24)a), [k0] "M"(K & 0xFF), [k1] "M"((K >> 8) & 0xFF), [k2] "M"((K >> 16) & 0xFF));
+      : [a] "r"((__uint24)a), [k0] "M"(K & 0xFF), [k1] "M"((K >> 8) & 0xFF),
+        [k2] "M"((K >> 16) & 0xFF));
   return p;
 #else
   return (uint32_t)(((uint64_t)(a & 0xFFFFFFu) * (K & 0xFFFFFFu)) >> 16);

@@ -168,7 +168,8 @@ Bam atan2_coarse(int16_t y, int16_t x) {
   const Folded16 f = fold_octant16(y, x);
   if (f.ax == 0) return 0;  // and ay, below it
   const Pair16 p = normalize_pair16(f.ax, f.ay);
-  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));  // 2^31 / ax within 1/256
+  // 2^31 / ax within 1/256: the entry of ax's bits 7..14
+  const uint16_t r = ra_pgm_word(kRecip31 + (uint8_t)((uint16_t)(p.x << 1) >> 8));
   return unfold_octant(atan_quarter_of(p.y, r), f.flips);
 #endif
 }
