@@ -154,11 +154,15 @@ __attribute__((noinline)) Bam atan2_bam_wide(int32_t y, int32_t x) {
 
 Bam atan2_bam(int32_t y, int32_t x) {
   if (!fits_s16(x) || !fits_s16(y)) return atan2_bam_wide(y, x);
+#if defined(__AVR__)
+  return atan2_bam16_avr((int16_t)y, (int16_t)x);
+#else
   // Both in int16_t: the same steps on 16 bits (atan2_bam_wide gives the same for them).
   const Folded16 f = fold_octant16((int16_t)y, (int16_t)x);
   if (f.ax == 0) return 0;  // and ay, below it
   const Pair16 p = normalize_pair16(f.ax, f.ay);
   return unfold_octant(atan_ratio(p.x, p.y), f.flips);
+#endif
 }
 
 Bam atan2_coarse(int16_t y, int16_t x) {
