@@ -17,9 +17,10 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 constexpr float kMinMoveMs = 11.2f;     // one servo control period
-// The check before a line is queued: IK every 20 mm, at most 4 points (one IK is ~1 ms on
-// the AVR, and the loop is blocked meanwhile: the executor's next segment waits). Between
-// them the executor's own IK at every segment is the check; a failure there stops motion.
+// The check before a line is queued: IK every 20 mm, at most 4 points (one IK is 1 to 2 ms
+// on the AVR, and the loop is blocked meanwhile: the dispatcher plans only when no jog is due
+// within 8 ms, see app/dispatch.cpp). Between them the executor's own IK at every segment is
+// the check; a failure there stops motion.
 constexpr float kLineCheckStepMm = 20.0f;
 constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
