@@ -46,13 +46,26 @@ motion::Block line_to(float x_mm, float y_mm, float ms, kin::SolutionType type) 
   return b;
 }
 
-// Runs the executor in 100 us passes until it is idle with nothing queued.
-void run_idle(motion::Executor* ex, motion::Queue* q) {
-  for (int i = 0; i < 100000 && (ex->active() || !q->empty()); ++i) {
-    ex->update(board::micros_now(), q);
-    fake::advance_us(100);
+// An executor on a recording sink, at a pose, on a fresh board clock.
+struct Rig {
+  RecordingSink sink;
+  motion::Executor ex;
+  motion::Queue q;
+  explicit Rig(const motion::PlanPose& at) {
+    fake::reset_all();
+    ex.set_sink(&sink);
+    ex.reset(at);
   }
-}
+  void passes(int n) {  // 100 us apart
+    for (int i = 0; i < n; ++i) {
+      ex.update(board::micros_now(), &q);
+      fake::advance_us(100);
+    }
+  }
+  void run_idle() {  // until idle with nothing queued
+    for (int i = 0; i < 100000 && (ex.active() || !q.empty()); ++i) passes(1);
+  }
+};
 
 struct Start {
   motion::PlanPose pose;
@@ -75,73 +88,56 @@ TEST(ExecutorJunction, NextLineStartsOnTimeWithTheSameTargets) {
   const motion::Block l2 = line_to(p0.x_mm + 20.0f, p0.y_mm - 4.0f, 123.0f, s.type);
 
   // Back to back: the second line is prepared while the first runs.
-  fake::reset_all();
-  RecordingSink a;
-  motion::Executor ex;
-  ex.set_sink(&a);
-  ex.reset(s.pose);
-  motion::Queue q;
-  ASSERT_TRUE(q.push(l1));
-  ASSERT_TRUE(q.push(l2));
-  run_idle(&ex, &q);
-
+  Rig back(s.pose);
+  ASSERT_TRUE(back.q.push(l1));
+  ASSERT_TRUE(back.q.push(l2));
+  back.run_idle();
+  const std::vector<Jog>& a = back.sink.jogs;
   // The same lines one at a time from idle: nothing prepared.
-  fake::reset_all();
-  RecordingSink b;
-  motion::Executor ex2;
-  ex2.set_sink(&b);
-  ex2.reset(s.pose);
-  motion::Queue q2;
-  ASSERT_TRUE(q2.push(l1));
-  run_idle(&ex2, &q2);
-  const size_t first_line_jogs = b.jogs.size();
-  ASSERT_TRUE(q2.push(l2));
-  run_idle(&ex2, &q2);
+  Rig apart(s.pose);
+  ASSERT_TRUE(apart.q.push(l1));
+  apart.run_idle();
+  const size_t first_line_jogs = apart.sink.jogs.size();
+  ASSERT_TRUE(apart.q.push(l2));
+  apart.run_idle();
+  const std::vector<Jog>& b = apart.sink.jogs;
 
-  ASSERT_EQ(a.jogs.size(), b.jogs.size());
+  ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(first_line_jogs, 10u);
-  for (size_t i = 0; i < a.jogs.size(); ++i) {
-    for (int j = 0; j < 4; ++j) ASSERT_EQ(a.jogs[i].rad[j], b.jogs[i].rad[j]) << i << " " << j;
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int j = 0; j < 4; ++j) ASSERT_EQ(a[i].rad[j], b[i].rad[j]) << i << " " << j;
   }
 }
 
 TEST(ExecutorJunction, ALineInAPreparedSlotAfterAStopIsWorkedOutAfresh) {
   const Start s = start_pose();
   const kin::Pose p0 = kin::forward(kin::default_arm(), s.pose.q);
-  fake::reset_all();
-  RecordingSink a;
-  motion::Executor ex;
-  ex.set_sink(&a);
-  ex.reset(s.pose);
-  motion::Queue q;
-  ASSERT_TRUE(q.push(line_to(p0.x_mm + 12.0f, p0.y_mm + 9.0f, 60.0f, s.type)));
-  ASSERT_TRUE(q.push(line_to(p0.x_mm + 20.0f, p0.y_mm - 4.0f, 60.0f, s.type)));
+  Rig r(s.pose);
+  ASSERT_TRUE(r.q.push(line_to(p0.x_mm + 12.0f, p0.y_mm + 9.0f, 60.0f, s.type)));
+  ASSERT_TRUE(r.q.push(line_to(p0.x_mm + 20.0f, p0.y_mm - 4.0f, 60.0f, s.type)));
   // Run past the first line's last segment (prepared then), stop, and queue another line in
   // the same slot: it must be worked out afresh, from where the arm stopped.
-  for (int i = 0; i < 550; ++i) {
-    ex.update(board::micros_now(), &q);
-    fake::advance_us(100);
-  }
-  ex.stop(&q);
-  const motion::PlanPose here = ex.now();
-  ex.reset(here);
+  r.passes(550);
+  r.ex.stop(&r.q);
+  const motion::PlanPose here = r.ex.now();
+  r.ex.reset(here);
   const kin::Pose ph = kin::forward(kin::default_arm(), here.q);
   // A dwell first, so that the new line lands in the slot the old second line had.
   motion::Block dwell;
   memset(&dwell, 0, sizeof(dwell));
   dwell.kind = motion::BlockKind::Dwell;
   dwell.duration_ms = 20.0f;
-  ASSERT_TRUE(q.push(dwell));
+  ASSERT_TRUE(r.q.push(dwell));
   const float tx = ph.x_mm - 10.0f, ty = ph.y_mm + 5.0f;
-  ASSERT_TRUE(q.push(line_to(tx, ty, 60.0f, kin::classify(here.q))));
-  const size_t before = a.jogs.size();
-  run_idle(&ex, &q);
-  ASSERT_GT(a.jogs.size(), before + 2);
+  ASSERT_TRUE(r.q.push(line_to(tx, ty, 60.0f, kin::classify(here.q))));
+  const size_t before = r.sink.jogs.size();
+  r.run_idle();
+  ASSERT_GT(r.sink.jogs.size(), before + 2);
   // Every jog of it lies on the line from where the arm stopped (segment k of n at k / n).
-  const size_t n = a.jogs.size() - before;
+  const size_t n = r.sink.jogs.size() - before;
   for (size_t k = 1; k <= n; ++k) {
     kin::Joints qk;
-    memcpy(qk.rad, a.jogs[before + k - 1].rad, sizeof(qk.rad));
+    memcpy(qk.rad, r.sink.jogs[before + k - 1].rad, sizeof(qk.rad));
     const kin::Pose pk = kin::forward(kin::default_arm(), qk);
     const float s = (float)k / n;
     EXPECT_NEAR(pk.x_mm, ph.x_mm + (tx - ph.x_mm) * s, 0.05f) << k;

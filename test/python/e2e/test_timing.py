@@ -37,21 +37,28 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
     assert max(lat) < 1.2, lat
 
 
-def test_g1_segments_come_faster_than_the_servo_period(robot):
-    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.3 ms apart."""
+def _g1_periods_ms(robot, lines):
+    """From X180 Y-80, the lines sent each on its ok: the S_JOG count and the sorted periods
+    between them after the first (the first line's planning comes before its first jog)."""
     robot.ok("M17")
     robot.ok("G0 X180 Y-80")
     robot.wait_idle()
     robot.trace.poll()
     start = robot.trace.events[-1]["cyc"]
-    robot.ok("G1 X260 Y90 F3000")
+    for line in lines:
+        robot.ok(line)
     robot.wait_idle(timeout_s=60)
     robot.trace.poll()
     jogs = bench.sjog_times(robot.trace.events, start)
-    assert len(jogs) > 100
-    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))  # after the first
+    return len(jogs), sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+
+
+def test_g1_segments_come_faster_than_the_servo_period(robot):
+    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.3 ms apart."""
+    count, gaps = _g1_periods_ms(robot, ["G1 X260 Y90 F3000"])
+    assert count > 100
     median = gaps[len(gaps) // 2]
-    print(f"G1: {len(jogs)} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
+    print(f"G1: {count} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
           f"max {gaps[-1]:.2f} ms")
     # measured: median 10.99 ms, max 11.17 ms (before: median 11.22-11.27 ms, max 11.5 ms):
     # the servos get a new target within each of their 11.2 ms periods
@@ -62,21 +69,12 @@ def test_g1_segments_come_faster_than_the_servo_period(robot):
 def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     """Ten queued G1 lines of about 17 mm: at each junction the next line's first segment was
     worked out while the line before ran, so it goes out on time like any other."""
-    robot.ok("M17")
-    robot.ok("G0 X180 Y-80")
-    robot.wait_idle()
-    robot.trace.poll()
-    start = robot.trace.events[-1]["cyc"]
-    for i in range(10):
-        robot.ok(f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000")
-    robot.wait_idle(timeout_s=60)
-    robot.trace.poll()
-    jogs = bench.sjog_times(robot.trace.events, start)
-    assert len(jogs) > 250
-    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))  # after the first
+    count, gaps = _g1_periods_ms(robot, [f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000"
+                                         for i in range(10)])
+    assert count > 250
     median = gaps[len(gaps) // 2]
-    print(f"G1 stream: {len(jogs)} S_JOG, median period {median:.2f} ms, max {gaps[-1]:.2f} ms")
-    # measured: median 10.96 ms, max 11.13 ms (13.9 to 14.0 ms at every junction before: the
-    # next line's FK and first IK, ~3 ms, were worked out there)
+    print(f"G1 stream: {count} S_JOG, median period {median:.2f} ms, max {gaps[-1]:.2f} ms")
+    # measured: median 10.97 ms, max 11.13 to 11.21 ms (before: 14.95 ms, a line planned in a
+    # segment's time, and 13.9 to 14.0 ms at every junction, its FK and first IK worked out there)
     assert 1e3 / median >= 89.3 + 1.0, median
     assert gaps[-1] < 11.3, gaps[-1]

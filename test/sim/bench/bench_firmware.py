@@ -168,6 +168,29 @@ def joint_g0_latency(port, trace, samples=16):
             "n": len(lat), "poll_in_flight": in_flight}
 
 
+def g1_periods(port, trace, lines, skip_first=False):
+    """From X180 Y-80, the lines sent each on the last one's ok: the periods between S_JOGs
+    (after the first one when skip_first: the line's planning comes before it)."""
+    for line in ("G0 X180 Y-80", "M400"):
+        port.send(line)
+        wait_reply(port)
+    trace.poll()
+    start_cyc = trace.events[-1]["cyc"]
+    for line in lines:
+        port.send(line)
+        wait_reply(port)
+    port.send("M400")
+    wait_reply(port, 60)
+    trace.poll()
+    jogs = sjog_times(trace.events, start_cyc)
+    if len(jogs) < 3:
+        return {"count": len(jogs)}
+    k = 1 if skip_first else 0
+    gaps = sorted((b - a) / CPU_HZ for a, b in zip(jogs[k:], jogs[k + 1:]))
+    med = gaps[len(gaps) // 2]
+    return {"count": len(jogs), "rate_hz": 1 / med, "median_period_ms": med * 1e3, "max_period_ms": gaps[-1] * 1e3}
+
+
 def measure_speed(sim, port, busy, seconds=3.0):
     a = sim.control("stats")
     t_end = time.monotonic() + seconds
@@ -301,49 +324,11 @@ def main():
         result["g0_ik_cycles"] = {"min": min(g0_ik), "max": max(g0_ik), "mean": sum(g0_ik) / len(g0_ik),
                                   "n": len(g0_ik)} if g0_ik else None
         result["g0_joint_to_sjog_ms"] = joint_g0_latency(usb, trace)
-        # G1 segment rate on a long line
-        usb.send("G0 X180 Y-80")
-        wait_reply(usb)
-        usb.send("M400")
-        wait_reply(usb)
-        trace.poll()
-        start_cyc = trace.events[-1]["cyc"]
-        usb.send("G1 X260 Y90 F3000")
-        wait_reply(usb)
-        usb.send("M400")
-        wait_reply(usb, 60)
-        trace.poll()
-        jogs = sjog_times(trace.events, start_cyc)
-        if len(jogs) >= 3:
-            gaps = [(b - a) / CPU_HZ for a, b in zip(jogs, jogs[1:])]
-            gaps.sort()
-            med = gaps[len(gaps) // 2]
-            result["g1_segments"] = {"count": len(jogs), "rate_hz": 1 / med, "median_period_ms": med * 1e3,
-                                     "max_period_ms": max(gaps) * 1e3}
-        else:
-            result["g1_segments"] = {"count": len(jogs)}
-        # the same from a host streaming ten short G1 lines (each sent on the last one's ok):
-        # planned while the line before runs, started at its junction
-        usb.send("G0 X180 Y-80")
-        wait_reply(usb)
-        usb.send("M400")
-        wait_reply(usb)
-        trace.poll()
-        start_cyc = trace.events[-1]["cyc"]
-        for i in range(10):
-            usb.send(f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000")
-            wait_reply(usb)
-        usb.send("M400")
-        wait_reply(usb, 60)
-        trace.poll()
-        jogs = sjog_times(trace.events, start_cyc)
-        if len(jogs) >= 3:
-            gaps = sorted((b - a) / CPU_HZ for a, b in zip(jogs[1:], jogs[2:]))  # after the first
-            med = gaps[len(gaps) // 2]
-            result["g1_stream"] = {"count": len(jogs), "rate_hz": 1 / med, "median_period_ms": med * 1e3,
-                                   "max_period_ms": gaps[-1] * 1e3}
-        else:
-            result["g1_stream"] = {"count": len(jogs)}
+        # G1 segment rate on a long line, then from a host streaming ten short G1 lines (each
+        # sent on the last one's ok): planned while the line before runs, started at its junction
+        result["g1_segments"] = g1_periods(usb, trace, ["G1 X260 Y90 F3000"])
+        result["g1_stream"] = g1_periods(usb, trace, [f"G1 X{180 + 8 * (i + 1)} Y{-80 + 15 * (i + 1)} F3000"
+                                                      for i in range(10)], skip_first=True)
         # acceptance of a stream of short queued lines (check mode: validated, never moved),
         # sent all at once, then with GRBL-style character counting (at most 64 bytes unanswered)
         usb.send("M2303 S1")
