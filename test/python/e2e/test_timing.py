@@ -78,3 +78,30 @@ def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     # segment's time, and 13.9 to 14.0 ms at every junction, its FK and first IK worked out there)
     assert 1e3 / median >= 89.3 + 1.0, median
     assert gaps[-1] < 11.3, gaps[-1]
+
+
+def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot):
+    """While a long G1 runs: three M2301 queries (about 15 ms of IK each, more than a segment's
+    gap) and a G0 that needs the type check (about 9 ms). Their IK gives way to each jog due and
+    starts again after it, so the line keeps the servo period (without that: 21 to 25 ms
+    between two S_JOGs); the queries are answered, the G0 runs after the line, to its type."""
+    robot.ok("M17")
+    robot.ok("G0 X180 Y-80")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G1 X260 Y90 F3000")
+    for _ in range(3):  # planned at different phases of the segments
+        time.sleep(0.05)
+        robot.ok("M2301 X-180 Y-160")  # a query: never queued, never yields
+    robot.ok("G0 X-180 Y-160")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bench.sjog_times(robot.trace.events, start)
+    line = jogs[:-1]  # the last jog is the G0's
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(line[1:], line[2:]))
+    print(f"G1 with a type-change G0 planned meanwhile: {len(line)} S_JOG, max {gaps[-1]:.2f} ms")
+    assert gaps[-1] < 11.3, gaps[-1]
+    r = robot.ok("M114")
+    pose = r.tokens(r.data[0])
+    assert pose["type"] == "LL", pose

@@ -50,12 +50,18 @@ const ErrRow kErrRows[] RA_PROGMEM = {REDARM_ERRORS(RA_ERR_ROW)};
 #undef RA_ERR_ROW
 
 constexpr uint8_t kBytesPerPass = 96;
-// A move is planned (its IK: a G1's checks up to about 7 ms on the AVR, a Cartesian G0's 2)
-// only when the executor's next jog is not due sooner than this: planned just before a
-// segment of the line that runs, it held that segment up (14.8 ms between two S_JOGs while a
-// host streamed G1 lines, against the servos' 11.2 ms period). A type change's check (about
-// 9 ms) is longer: rare, and then a segment may still wait.
+// A command that runs the IK (kIk: a G1's checks up to about 7 ms on the AVR, a Cartesian
+// G0's 2, a type change's 9) starts only when the executor's next jog is not due sooner than
+// this: started just before a segment of the line that runs, it held that segment up (14.8 ms
+// between two S_JOGs while a host streamed G1 lines, against the servos' 11.2 ms period).
+// When a jog falls due all the same, the IK gives way to it (ik_yield_to_jogs) and the
+// command starts again after it.
 constexpr int32_t kPlanWindowUs = 8000;
+// How often a command gives way before it runs whatever is due: about 11 s of segments. One
+// that needs more than a segment's gap (M2301's ~15 ms, solve_nearest's up to 190 ms) so waits
+// for the end of motion, while the line runs undisturbed; the bound only keeps another port's
+// endless stream from holding it for ever.
+constexpr uint16_t kMaxYields = 1000;
 
 // The executor's next jog is due within the plan window, or due already (the executor sends
 // it later in this pass; a move planned first would make it later still). Overdue by more than
@@ -77,6 +83,7 @@ struct PortState {
   EarlyParse early;  // of the line being received, into `parsed` (never while pending)
   uint32_t scratch[4];
   uint32_t busy_ms;
+  uint16_t yields;  // times the pending command's IK gave way to a jog (ik_yield_to_jogs)
   PortStats stats;
 };
 PortState ports[board::kCommandPorts];
@@ -160,12 +167,21 @@ void run(uint8_t port, PortState& p) {
       return finish(port, p, Err::motors_off, false);
     }
     if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
-    if ((d.flags & kQueued) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
+    if ((d.flags & kIk) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
   uint32_t t_fn = board::micros_now();
+  // The IK gives way to a jog due (then the command runs afresh after it), a bounded number
+  // of times: another port's stream must not keep it waiting for ever.
+  const bool may_yield = p.first_call && (d.flags & kIk) && !k.check_mode && p.yields < kMaxYields;
+  ik_yield_to_jogs(may_yield);
   Err e = d.fn(c);
+  ik_yield_to_jogs(false);
+  if (may_yield && e == Err::aborted && ik_yielded()) {
+    ++p.yields;  // nothing was queued, changed or written: first_call stays, so the window too
+    return;
+  }
   if (e == Err::Ok && (d.flags & kQueued)) kick_motion();
   kernel().handler_us = board::micros_now() - t_fn;
   p.first_call = false;
@@ -224,6 +240,7 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   p.pending = true;
   p.first_call = true;
   p.abort = false;
+  p.yields = 0;
   memset(p.scratch, 0, sizeof(p.scratch));
   p.busy_ms = now_ms;
   run(port, p);

@@ -30,10 +30,17 @@ uint32_t heartbeat_ms;
 bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
 // The IK's abort poll: a `!` on either command port makes a long search give way (the loop
-// then takes the byte and stops as usual).
+// then takes the byte and stops as usual); so does a jog due soon while a move is planned.
+bool yield_on = false, yielded = false;
+constexpr int32_t kYieldUs = 1000;
 bool stop_requested() {
-  return ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
-          board::kRtStop) != 0;
+  if ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
+      board::kRtStop)
+    return true;
+  if (!yield_on || !the_kernel.exec.active()) return false;
+  const int32_t until_us = (int32_t)(the_kernel.exec.next_due_us() - board::micros_now());
+  if (until_us > -40000 && until_us < kYieldUs) yielded = true;  // (long overdue: none due)
+  return yielded;
 }
 
 void report_runtime_error(proto::Err e, uint8_t port) {
@@ -144,6 +151,12 @@ void latch_fault(uint8_t joint, const char* name) {
   k.fault_name[sizeof(k.fault_name) - 1] = 0;
   dispatch_abort_waiting();
 }
+
+void ik_yield_to_jogs(bool on) {
+  yield_on = on;
+  if (on) yielded = false;
+}
+bool ik_yielded() { return yielded; }
 
 void kick_motion() {
   Kernel& k = the_kernel;

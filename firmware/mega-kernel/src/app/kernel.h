@@ -58,6 +58,13 @@ void begin();  // setup(): board, settings, bus, banner
 void kick_motion();
 void step();   // loop(): one pass
 
+// While on (the dispatcher, around a runs_ik command while the arm moves), the IK gives way
+// to the executor: its abort poll says stop when a jog is due within 1 ms, so a slow search
+// (a type change's 9 ms, M2301's 15, solve_nearest's up to 190) does not hold a running
+// line's segment up; the command starts again after the jog. ik_yielded(): it gave way so.
+void ik_yield_to_jogs(bool on);
+bool ik_yielded();
+
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped
 void latch_fault(uint8_t joint, const char* name);

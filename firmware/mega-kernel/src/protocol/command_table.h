@@ -18,7 +18,9 @@
   F(kStoppedOk, 0x04, "allowed_when_stopped", "runs in the stopped and fault states")       \
   F(kTorque, 0x08, "needs_torque", "refused with error:18 while the motors are off")        \
   F(kWaits, 0x10, "waits", "the final reply comes when the action has finished")            \
-  F(kSettings, 0x20, "settings", "changes settings in RAM; M500 stores them")
+  F(kSettings, 0x20, "settings", "changes settings in RAM; M500 stores them")                \
+  F(kIk, 0x40, "runs_ik",                                                                   \
+    "runs the IK (up to ~10 ms on the AVR): while the arm moves, it runs only between jogs")
 
 // Shared word specs.
 #define RA_W_POSE                                                                          \
@@ -35,7 +37,7 @@
   "C:float:" unit ":" what " of theta3|D:float:" unit ":" what " of theta4"
 
 #define REDARM_COMMANDS(X)                                                                    \
-  X(G, 0, kQueued | kTorque, RA_W_POSE, "rapid move, joints interpolated",                    \
+  X(G, 0, kQueued | kTorque | kIk, RA_W_POSE, "rapid move, joints interpolated",                    \
     "Cartesian (X Y [Z] [R]) or joint space (A B C D), never both (error:11). A Cartesian "  \
     "target takes the IK solution of least joint motion (a bounded fixed-point search, "     \
     "within 0.005 rad of the exact least sum in 9 moves of 10), keeping the current type "  \
@@ -43,7 +45,7 @@
     "speed of the slowest, "                                                                  \
     "each within its M203 limit times M220. An unreachable target is an error and nothing "  \
     "moves.")                                                                                \
-  X(G, 1, kQueued | kTorque, RA_W_POSE, "linear move: the tool follows the straight line",    \
+  X(G, 1, kQueued | kTorque | kIk, RA_W_POSE, "linear move: the tool follows the straight line",    \
     "Cartesian: interpolated on board every 11 ms or less with IK at each point, at F mm/min "     \
     "(capped by the joint speed limits); the solution type never changes along a line: a "   \
     "line that needs a change is refused (error:14) before anything moves. Joint space: "    \
@@ -109,7 +111,7 @@
     "ANY (default): keep the current type when the target allows it, else the nearest "     \
     "solution of any type. KEEP: never change type (error:14). RR..LL: only that type. "     \
     "Without T: reports the policy.")                                                        \
-  X(M, 2301, kStoppedOk, "X:float:mm:target X|Y:float:mm:target Y|R:float:deg:orientation|"  \
+  X(M, 2301, kStoppedOk | kIk, "X:float:mm:target X|Y:float:mm:target Y|R:float:deg:orientation|"  \
     "T:type::required type", "reachability and IK query (nothing moves)",                    \
     "ok reach:1 types:RR,RL A: B: C: D: type: with the solution a G0 would take, or the "   \
     "error it would give.")                                                                  \
