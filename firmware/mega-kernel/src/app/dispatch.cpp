@@ -174,7 +174,8 @@ void run(uint8_t port, PortState& p) {
   uint32_t t_fn = board::micros_now();
   // The IK gives way to a jog due (then the command runs afresh after it), a bounded number
   // of times: another port's stream must not keep it waiting for ever.
-  const bool may_yield = p.first_call && (d.flags & kIk) && !k.check_mode && p.yields < kMaxYields;
+  const bool may_yield = p.first_call && (d.flags & kIk) && k.exec.active() && !k.check_mode &&
+                         p.yields < kMaxYields;
   ik_yield_to_jogs(may_yield);
   Err e = d.fn(c);
   ik_yield_to_jogs(false);
