@@ -105,7 +105,7 @@ armReady = Promise.all([fetchJson("/arm.json"), Protocol.load()]).then(([armDesc
   $("hquery").addEventListener("click", () => send(cmds.diag).then((r) => {
     for (const l of r.data) health.take(parseTokens(l), cmds.diag, l);
     health.render();
-  }).catch(() => {}));
+  }).catch((e) => { $("hnote").textContent = `${cmds.diag}: ${e.message}`; }));  // never silent
   if (!proto.ok) banner("The kernel's command table (/protocol.json) is not available: only the console and STOP work until it is.");
   computeZones(arm);
   renderConn({ state: link.state });

@@ -141,8 +141,14 @@ def test_health_from_diagnostics(rig, driver):
     wait_until(lambda: el(driver, "hquery").is_displayed() and el(driver, "hquery").is_enabled(), 5,
                "the servo status button ready")
     el(driver, "hquery").click()
-    cards = wait_until(lambda: [c for c in driver.execute_script(
-        "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)") if "servo 3" in c], 5, "servo cards")
+    all_cards = lambda: driver.execute_script(  # noqa: E731
+        "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)")
+    try:
+        cards = wait_until(lambda: [c for c in all_cards() if "servo 3" in c], 5, "servo cards")
+    except AssertionError as exc:  # what the page said, for the next time this happens
+        log = [e.text for e in driver.find_elements(By.CSS_SELECTOR, "#log > *")][-12:]
+        raise AssertionError(f"{exc}; cards {all_cards()!r}; note {el(driver, 'hnote').text!r}; "
+                             f"conn {el(driver, 'conn').text!r}; log tail {log!r}") from exc
     assert any("7.4 V" in c and "temperature (raw)98" in c and "faultok" in c for c in cards), cards
     assert driver.execute_script("return document.querySelectorAll('#servos .servo.bad').length") == 0
     shot(driver, "health")
