@@ -185,14 +185,18 @@ int main() {
     t.wy = 50 * 64;
     t.allowed = kAllTypes;
     fast::Cand out[2];
+    fast::Sample coarse;
     s = stat();
     for (int i = 0; i < 16; ++i) {
-      s.add(timed([&] { g_sink = fast::evaluate(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, false, out); }));
+      s.add(timed([&] {
+        fast::sample(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, &coarse);
+        g_sink = (float)coarse.cost[0];
+      }));
     }
-    report("fast evaluate, one elbow", s);
+    report("fast sample (the search's coarse evaluate), one elbow", s);
     s = stat();
     for (int i = 0; i < 16; ++i) {
-      s.add(timed([&] { g_sink = fast::evaluate(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, true, out); }));
+      s.add(timed([&] { g_sink = fast::evaluate(fa, t, (fx::Bam)(ang + 4000u * (unsigned)i), 1, out); }));
     }
     report("fast evaluate, one elbow, precise", s);
   }

@@ -34,7 +34,7 @@ TEST(FastBounds, EveryChangeOfFeasibilityOrTypeIsAtABoundary) {
     ++targets;
     auto state = [&](fx::Bam psi) {
       fast::Cand r[2];
-      fast::evaluate(fa, t, psi, 3, true, r);
+      fast::evaluate(fa, t, psi, 3, r);
       return (r[0].cost != fast::kNoCost ? 1 + r[0].type : 0) * 8 + (r[1].cost != fast::kNoCost ? 1 + r[1].type : 0);
     };
     int prev = state(0);

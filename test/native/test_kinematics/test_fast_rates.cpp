@@ -43,7 +43,7 @@ TEST(FastRates, MatchTheJacobianAndSaturateNearStretch) {
     t.allowed = kAllTypes;
     const fx::Bam psi = fx::bam_of_rad(q.rad[0] + q.rad[1] + q.rad[2]);
     fast::Cand c[2];
-    fast::evaluate(fa, t, psi, 3, true, c);
+    fast::evaluate(fa, t, psi, 3, c);
     const int e = q.rad[1] < 0 ? 1 : 0;
     if (c[e].cost == fast::kNoCost) continue;  // rounded out of its limits at an edge
     int16_t rate[4];

@@ -5,9 +5,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "test" / "sim" / "bench"))
 
-import bench_firmware as bench  # noqa: E402  (the bench's trace helpers: one way to read the bus)
+import bus_trace  # noqa: E402  (the bench's trace helpers: one way to read the bus)
 
-CPU_HZ = bench.CPU_HZ
+CPU_HZ = bus_trace.CPU_HZ
 
 
 def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
@@ -25,8 +25,8 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
         robot.wait_idle()
         robot.trace.poll()
         ev = robot.trace.events[max(0, mark - 400):]
-        done = bench.line_end_cycle(robot.trace.events[mark:])
-        jogs = bench.sjog_times(ev, done)
+        done = bus_trace.line_end_cycle(robot.trace.events[mark:])
+        jogs = bus_trace.sjog_times(ev, done)
         assert jogs, "no S_JOG after the G0"
         lat.append((jogs[0] - done) / CPU_HZ * 1e3)
     print(f"joint G0 newline -> S_JOG: min {min(lat):.3f} mean {sum(lat) / len(lat):.3f} "
@@ -49,7 +49,7 @@ def _g1_periods_ms(robot, lines):
         robot.ok(line)
     robot.wait_idle(timeout_s=60)
     robot.trace.poll()
-    jogs = bench.sjog_times(robot.trace.events, start)
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
     return len(jogs), sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
 
 
@@ -97,7 +97,7 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     robot.ok("G0 X-180 Y-160")
     robot.wait_idle(timeout_s=60)
     robot.trace.poll()
-    jogs = bench.sjog_times(robot.trace.events, start)
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
     line = jogs[:-1]  # the last jog is the G0's
     gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(line[1:], line[2:]))
     print(f"G1 with a type-change G0 planned meanwhile: {len(line)} S_JOG, max {gaps[-1]:.2f} ms")

@@ -63,15 +63,9 @@ constexpr int32_t kPlanWindowUs = 8000;
 // endless stream from holding it for ever.
 constexpr uint16_t kMaxYields = 1000;
 
-// The executor's next jog is due within the plan window, or due already (the executor sends
-// it later in this pass; a move planned first would make it later still). Overdue by more than
-// a few segments means no jog is coming: then nothing is held.
-bool jog_due_soon() {
-  const Kernel& k = kernel();
-  if (!k.exec.active()) return false;
-  const int32_t until_us = (int32_t)(k.exec.next_due_us() - board::micros_now());
-  return until_us > -40000 && until_us < kPlanWindowUs;
-}
+// A jog due within the plan window, or due already: the executor sends it later in this
+// pass, and a command started first would make it later still.
+bool jog_due_soon() { return kernel().exec.jog_due_within(board::micros_now(), kPlanWindowUs); }
 
 struct PortState {
   LineAssembler lines;

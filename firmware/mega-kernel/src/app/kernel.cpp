@@ -37,9 +37,8 @@ bool stop_requested() {
   if ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
       board::kRtStop)
     return true;
-  if (!yield_on || !the_kernel.exec.active()) return false;
-  const int32_t until_us = (int32_t)(the_kernel.exec.next_due_us() - board::micros_now());
-  if (until_us > -40000 && until_us < kYieldUs) yielded = true;  // (long overdue: none due)
+  if (!yield_on) return false;
+  if (the_kernel.exec.jog_due_within(board::micros_now(), kYieldUs)) yielded = true;
   return yielded;
 }
 

@@ -71,6 +71,20 @@ inline uint16_t lerp8_signed(const uint16_t* tab, uint16_t i, uint8_t frac) {
   return (uint16_t)(e.a + mulhi_s16_u8((int16_t)(e.b - e.a), frac));
 }
 
+// v >> n for the whole bytes of n (n < 32): n keeps the 0..7 bits left to shift. The AVR
+// shifts a 32-bit value one bit per loop turn; bytes are moves.
+inline uint32_t shr_whole_bytes(uint32_t v, uint8_t* n) {
+  if (*n >= 16) {
+    v >>= 16;
+    *n = (uint8_t)(*n - 16);
+  }
+  if (*n >= 8) {
+    v >>= 8;
+    *n = (uint8_t)(*n - 8);
+  }
+  return v;
+}
+
 // The n leading zero bits of hb (not 0); kPow2[n] = 2^n: shifts become multiplies.
 inline uint8_t lead_zeros8(uint8_t hb) {
   if (hb >= 16) {

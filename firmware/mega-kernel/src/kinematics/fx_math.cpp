@@ -60,14 +60,7 @@ bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out) {
       mag <<= (uint8_t)(e - 23);
     } else {
       uint8_t right = (uint8_t)(23 - e);
-      if (right >= 16) {
-        mag >>= 16;
-        right = (uint8_t)(right - 16);
-      }
-      if (right >= 8) {
-        mag >>= 8;
-        right = (uint8_t)(right - 8);
-      }
+      mag = shr_whole_bytes(mag, &right);
       mag >>= right;
     }
   }
@@ -109,14 +102,7 @@ Bam bam_of_rad(float rad) {
   // 2 rad K + u = (P + u') 2^(ex - 159), u' = 2^23 for P >= 2^47, else 2^22: in P16, 128 or 64.
   uint32_t v = p16 + ((p16 & 0x80000000u) ? 128u : 64u);
   uint8_t sh = (uint8_t)(143 - ex);  // 9..31: T = trunc(2 fl(rad K)) = v >> sh
-  if (sh >= 16) {
-    v >>= 16;
-    sh = (uint8_t)(sh - 16);
-  }
-  if (sh >= 8) {
-    v >>= 8;
-    sh = (uint8_t)(sh - 8);
-  }
+  v = shr_whole_bytes(v, &sh);
   // (T + 1) >> 1 = (v + 2^sh) >> (sh + 1), of which the low 16 bits are the angle: they need
   // v's low 24 only, and the shift is a multiply by 2^(7 - sh).
   v += ra_pgm_byte(kPow2 + sh);

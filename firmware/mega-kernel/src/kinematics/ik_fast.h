@@ -35,6 +35,7 @@ struct FxArm {
   int32_t l3_sq;         // Q12
   int32_t reach_q6;      // l1 + l2 + l3
   int16_t lo[4], hi[4];  // limits as signed binary angles, margins applied
+  int32_t lo_key[4], hi_key[4];  // the float limits' order keys (emit's final check)
   int16_t lo_coarse[4], hi_coarse[4];
   uint8_t free_mask;     // joints whose range is a whole turn
   int32_t r2_lo[2], r2_hi[2];  // per elbow (R, L): |P2|^2 within reach and theta2's limits
@@ -161,10 +162,15 @@ uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e);
 uint8_t feasible_midpoints(const FxArm& a, const Target& t,
                            uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation);
 
-// The request in fixed point (ik_fast.cpp); false (the float selector takes over and says
+// The request in fixed point (ik_fast_io.cpp); false (the float selector takes over and says
 // why) on bad input or a wrist out of reach.
 bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
                     const Joints& current, Target* t);
+
+// The answer in floats (ik_fast_io.cpp), the float limits checked once more: the arm's last
+// line of defence. False when they fail.
+bool emit(const FxArm& a, const IkRequest& req, const Joints& current, const Target& t,
+          const Cand& c, IkResult* out);
 
 // The current psi, brought into the theta4 window when phi is asked for.
 Bam held_psi(const FxArm& a, const Target& t);
@@ -208,15 +214,15 @@ struct Sample {
   uint32_t cost[2], violation[2], miss[2];
   uint8_t type[2];
 };
-// The sampling evaluate (ik_fast_sample.cpp): as evaluate(..., exact = false, ...) with only
-// what the search keeps; the table even at its coarse ends, atan2 within 2e-3 rad.
+// The sampling evaluate (ik_fast_sample.cpp): as evaluate with only what the search keeps,
+// coarse (the table even at its coarse ends, atan2 within 2e-3 rad) within limits narrowed
+// by kCoarseMarginBam, so that what passes here passes evaluate.
 void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample* out);
 
 // Both elbows at psi (elbow_mask bit 0: R, bit 1: L); fills out[0..1] (cost kNoCost where
-// unreachable, out of limits or of a type not allowed). exact: the precise two-link solve
-// instead of the table. Returns how many of the two are feasible.
-uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
-                 Cand out[2]);
+// unreachable, out of limits or of a type not allowed), precisely (the table where it is
+// fine, else the two-link solve; atan2 within 1e-4 rad). Returns how many are feasible.
+uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Cand out[2]);
 
 // The joints' rates along the self-motion at a solved candidate, per 2 kProbeBam (128) of psi,
 // from the two-link Jacobian (saturated near full stretch).

@@ -1,9 +1,10 @@
-// The fixed-point selector's building blocks: the arm prepared once, one evaluation of both
+// The fixed-point selector's building blocks: the arm prepared once, one precise evaluation
+// of both elbows at a psi, and the psi arcs a |P2|^2 bound leaves.
 // Speed over size here: on the AVR -Os turns every constant shift into a loop.
 #pragma GCC optimize("O3")
-// elbows at a psi (table or precise two-link solve), and the psi arcs a |P2|^2 bound leaves.
 #include <string.h>
 
+#include "common/float_bits.h"
 #include "kinematics/ik_fast.h"
 #include "kinematics/kin_internal.h"
 
@@ -41,6 +42,10 @@ void prepare(const ArmModel& arm, FxArm* a) {
   a->l2 = (int16_t)(l2 * kQ6 + 0.5f);
   a->l3_sq = (int32_t)a->l3 * a->l3;
   a->reach_q6 = (int32_t)((l1 + l2 + l3) * kQ6 + 0.5f);
+  for (int i = 0; i < kJointCount; ++i) {
+    a->lo_key[i] = float_order(arm.min_rad[i]);
+    a->hi_key[i] = float_order(arm.max_rad[i]);
+  }
   const float pi = detail::kPi, margin = kLimitMarginBam * fx::kRadPerBam;
   for (int i = 0; i < kJointCount; ++i) {
     const float lo = arm.min_rad[i], hi = arm.max_rad[i];
@@ -107,27 +112,18 @@ Bam held_psi(const FxArm& a, const Target& t) {
   return held;
 }
 
-uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, bool exact,
-                 Cand out[2]) {
+uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Cand out[2]) {
   out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
   out[0].type = out[1].type = 0;  // read only where reached; set for the compiler's sake
   int16_t px, py;
   int32_t r2;
   const uint8_t m = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
   if (!m) return 0;
-  Bam t2, beta, ang;
-  if (exact) {
-    if (!a.table || !fx::two_link_table(r2, &t2, &beta)) precise_two_link(a, r2, &t2, &beta);
-    ang = atan2_bam(py, px);
-  } else {
-    // Sampling: the table even at its coarse ends, atan2 within 2e-3 rad; the limits are
-    // narrowed by kCoarseMarginBam so that what passes here passes the precise solve.
-    if (!a.table) precise_two_link(a, r2, &t2, &beta);
-    else if (!fx::two_link_table(r2, &t2, &beta)) fx::two_link_coarse(r2, &t2, &beta);
-    ang = fx::atan2_coarse(py, px);
-  }
-  const int16_t* lo = exact ? a.lo : a.lo_coarse;
-  const int16_t* hi = exact ? a.hi : a.hi_coarse;
+  Bam t2, beta;
+  if (!a.table || !fx::two_link_table(r2, &t2, &beta)) precise_two_link(a, r2, &t2, &beta);
+  const Bam ang = atan2_bam(py, px);
+  const int16_t* lo = a.lo;
+  const int16_t* hi = a.hi;
   const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
   uint16_t viol3 = 0;  // theta4 depends on psi only: the same for both elbows
   if (t.has_phi) viol3 = outside((int16_t)q3, lo[3], hi[3]);

@@ -146,7 +146,7 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
   // off a little (the joints curve); near the edge of reach, where they curve hard, by half.
   for (uint8_t attempt = 0; attempt < 3 && x > 1; ++attempt) {
     Cand r[2];
-    evaluate(a, t, (Bam)(best->psi + (forward ? x : -x)), m, true, r);
+    evaluate(a, t, (Bam)(best->psi + (forward ? x : -x)), m, r);
     if (r[e].cost != kNoCost && r[e].type == best->type) {
       if (r[e].cost >= best->cost) return false;
       *best = r[e];
@@ -166,7 +166,7 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   const uint8_t e = (int16_t)t.cur[1] < 0 ? 1 : 0;
   const Bam held = held_psi(a, t);
   Cand c[2];
-  evaluate(a, t, held, (uint8_t)(1u << e), true, c);
+  evaluate(a, t, held, (uint8_t)(1u << e), c);
   *held_out = c[e];
   // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,

@@ -59,7 +59,7 @@ uint8_t feasible_midpoints(const FxArm& a, const Target& t,
     if (detail::aborted()) return 0;
     Cand r[2];
     const Bam mid = piece_middle(b, m, i);
-    evaluate(a, t, mid, elbow_mask, true, r);
+    evaluate(a, t, mid, elbow_mask, r);
     for (uint8_t e = 0; e < 2; ++e) {
       if (!((elbow_mask >> e) & 1)) continue;
       if (r[e].cost != kNoCost) {
@@ -96,7 +96,7 @@ IkStatus feasible_types_fast(const ArmModel& arm, float x_mm, float y_mm, TypeMa
       if (detail::aborted()) return IkStatus::Aborted;
       const fast::Bam mid = fast::piece_middle(b, m, i);
       fast::Cand r[2];
-      fast::evaluate(a, t, mid, 3, true, r);
+      fast::evaluate(a, t, mid, 3, r);
       for (uint8_t e = 0; e < 2; ++e) {
         const TypeMask elbow_types = e ? 0x0C : 0x03;  // LR, LL : RR, RL
         if (r[e].cost != fast::kNoCost) *types = (TypeMask)(*types | type_bit((SolutionType)r[e].type));

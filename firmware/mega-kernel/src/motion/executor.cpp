@@ -114,19 +114,9 @@ void Executor::start(const Block& b, uint32_t at_us) {
     seg_prev_ = seg_next_ = from_.q;
     seg_count_ = 0;
     seg_first_us_ = at_us;
-    if (first_out) {  // as step_line does after a send
+    if (first_out) {  // sent above
       seg_ = 1;
-      seg_next_ = next_.q;
-      seg_count_ = 1;
-      seg_last_us_ = at_us;
-      ahead_seg_ = 0;
-      if (segs_ == 1) {
-        to_.q = seg_next_;
-      } else {
-        next_due_us_ = at_us + (uint32_t)(seg_dt_ms_ * 1000.0f);
-        ahead_st_ = segment_ik(cur_, line_from_, segs_, 2, seg_next_, &ahead_q_);
-        ahead_seg_ = 2;
-      }
+      segment_sent(next_.q, at_us);
     }
   }
   next_.block = nullptr;  // used, or for another block
@@ -174,6 +164,24 @@ kin::IkStatus Executor::segment_ik(const Block& b, const kin::Pose& from, uint16
   return st;
 }
 
+// Segment seg_ (its joints q) went out at at_us: the next one is due at seg_ * dt, and its
+// IK is worked out now, so that only its jog is left for then.
+void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
+  seg_prev_ = seg_next_;
+  seg_next_ = q;
+  ++seg_count_;
+  seg_last_us_ = at_us;
+  if (seg_ == segs_) to_.q = seg_next_;
+  ahead_seg_ = 0;
+  if (seg_ < segs_) {
+    next_due_us_ = start_us_ + (uint32_t)(seg_ * seg_dt_ms_ * 1000.0f);
+    ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
+    ahead_seg_ = (uint16_t)(seg_ + 1);
+  } else {
+    next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
+  }
+}
+
 // Line block: segment k is sent at (k-1) * dt and reached at k * dt, with IK at its point.
 bool Executor::step_line(uint32_t t_us) {
   const float dt_ms = seg_dt_ms_;
@@ -197,20 +205,8 @@ bool Executor::step_line(uint32_t t_us) {
       err_port_ = cur_.port;
       return true;
     }
-    seg_prev_ = seg_next_;
-    seg_next_ = q;
-    send(seg_next_, dt_ms);
-    ++seg_count_;
-    seg_last_us_ = start_us_ + t_us;
-    if (seg_ == segs_) to_.q = seg_next_;
-    ahead_seg_ = 0;
-    if (seg_ < segs_) {
-      next_due_us_ = start_us_ + (uint32_t)(seg_ * dt_ms * 1000.0f);
-      ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
-      ahead_seg_ = (uint16_t)(seg_ + 1);
-    } else {
-      next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
-    }
+    send(q, dt_ms);
+    segment_sent(q, start_us_ + t_us);
   }
   float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
@@ -281,6 +277,12 @@ void Executor::stop(Queue* q) {
   next_.block = nullptr;
   active_ = false;
   to_ = from_ = now_;
+}
+
+bool Executor::jog_due_within(uint32_t now_us, int32_t window_us) const {
+  if (!active_) return false;
+  const int32_t until_us = (int32_t)(next_due_us_ - now_us);
+  return until_us > -kLongOverdueUs && until_us < window_us;
 }
 
 bool Executor::take_error(Err* e, uint8_t* port) {

@@ -40,6 +40,9 @@ class Executor {
   // When the next jog is due (board clock), while active: the next line segment or the end of
   // the block (where a queued block starts). The bus holds its polls back just before it.
   uint32_t next_due_us() const { return next_due_us_; }
+  // Active, and its next jog due within window_us of now_us or overdue (it goes out in this
+  // pass's update); overdue by more than a few segments means none is coming: false.
+  bool jog_due_within(uint32_t now_us, int32_t window_us) const;
   const PlanPose& now() const { return now_; }
   uint32_t blocks_done() const { return blocks_done_; }
   // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
@@ -63,6 +66,9 @@ class Executor {
   // known (a line's last segment sent, a joint move started): FK of that pose and the first
   // segment's IK, ~2.5 ms on the AVR that would otherwise delay its first jog at the junction.
   void prepare_next(const Queue& q);
+  // After segment seg_ (joints q) went out at at_us: the bookkeeping and the next one's IK.
+  void segment_sent(const kin::Joints& q, uint32_t at_us);
+  static constexpr int32_t kLongOverdueUs = 40000;
   void fail(proto::Err e, Queue* q);
   void send(const kin::Joints& q, float ms);
   void send(const float* joint_rad, float ms);
