@@ -29,12 +29,24 @@ struct Pick {
 struct Best {
   Pick c[kKeep];
   uint8_t n;
+  // least_slot unrolled for three, fields moved one by one: its struct moves were byte loops
+  // on the AVR, about 45 cycles a sample. The same order: ties after those kept before.
   void offer(uint32_t cost, Bam psi, uint8_t type) {
-    const uint8_t i = least_slot(c, &n, kKeep, cost);
-    if (i == kKeep) return;
+    static_assert(kKeep == 3, "unrolled for three");
+    uint8_t i = n;
+    if (i < kKeep) ++n;
+    else if (cost >= c[2].cost) return;
+    else i = 2;
+    if (i == 2 && c[1].cost > cost) move_up(1), i = 1;
+    if (i == 1 && c[0].cost > cost) move_up(0), i = 0;
     c[i].cost = cost;
     c[i].psi = psi;
     c[i].type = type;
+  }
+  void move_up(uint8_t i) {
+    c[i + 1].cost = c[i].cost;
+    c[i + 1].psi = c[i].psi;
+    c[i + 1].type = c[i].type;
   }
   void offer(const Cand& x) { offer(x.cost, x.psi, x.type); }
 };
@@ -47,6 +59,7 @@ struct Search {
   const FxArm* a;
   Target t;
   TypeMask prefer;  // types that win over the others when any is found
+  bool preferred[4];  // prefer's bits by type: a variable shift loops on the AVR
   Best pref, other;
   uint16_t evals;
   uint8_t held_elbows;  // elbows whose held psi is already offered (the local path solved it)
@@ -59,25 +72,34 @@ struct Search {
   uint16_t miss_step;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    Sample& out = g_sample;
     ++evals;
     if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
       last[0] = last[1] = kNoCost;
       return;
     }
-    sample(*a, t, psi, elbows, &out);
-    for (uint8_t e = 0; e < 2; ++e) {
-      const uint32_t cost = out.cost[e];
-      last[e] = by_violation ? out.violation[e] : cost;
-      if (cost != kNoCost) {
-        const uint8_t type = out.type[e];
-        ((prefer >> type) & 1 ? pref : other).offer(cost, psi, type);
-      } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
-        miss_score = out.miss[e];
-        miss_psi = psi;
-        miss_elbow = e;
-        miss_step = step;
-      }
+    sample(*a, t, psi, elbows, &g_sample);
+    take<0>(elbows, psi, step);
+    take<1>(elbows, psi, step);
+  }
+  // One elbow of the sample just taken, by a constant index: on the AVR the fields are then
+  // direct addresses, not pointers kept in the frame. An elbow left out is unreachable.
+  template <uint8_t e>
+  void take(uint8_t elbows, Bam psi, uint16_t step) {
+    if (!((elbows >> e) & 1)) {
+      last[e] = kNoCost;
+      return;
+    }
+    const Sample& out = g_sample;
+    const uint32_t cost = out.cost[e];
+    last[e] = by_violation ? out.violation[e] : cost;
+    if (cost != kNoCost) {
+      const uint8_t type = out.type[e];
+      (preferred[type] ? pref : other).offer(cost, psi, type);
+    } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
+      miss_score = out.miss[e];
+      miss_psi = psi;
+      miss_elbow = e;
+      miss_step = step;
     }
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
@@ -110,6 +132,20 @@ Search g_search;  // one solve at a time (the kernel's loop); static for the add
 
 uint8_t elbows_of(TypeMask m) {
   return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
+}
+
+// x / k for k in 1..kGridPoints, exactly, by multiplying (libgcc's 16-bit division is about
+// 200 cycles on the AVR): the magic numbers are exact for every 16-bit x.
+uint16_t div_by_small(uint16_t x, uint8_t k) {
+  static_assert(kGridPoints <= 6, "magic numbers for 1..6");
+  switch (k) {
+    case 1: return x;
+    case 2: return (uint16_t)(x >> 1);
+    case 3: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 17);
+    case 4: return (uint16_t)(x >> 2);
+    case 5: return (uint16_t)(fx::mul_u16_u16(x, 0xCCCDu) >> 18);
+    default: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 18);
+  }
 }
 
 // The pieces of psi to sample: the elbows' reach arcs within the theta4 window and within
@@ -183,17 +219,21 @@ void search(uint8_t elbows, uint8_t grid_points) {
       ++k;
     }
     if (k == 0) k = 1;
-    const uint16_t step = (uint16_t)(pc[i].len / k);
+    const uint16_t step = div_by_small(pc[i].len, k);
     for (uint8_t j = 0; j < k; ++j) {
       const Bam psi = (Bam)(pc[i].from + step / 2 + (uint16_t)(step * j));
       s.eval(psi, pe[i], step);
-      for (uint8_t e = 0; e < 2; ++e) {
-        if (s.last[e] < best_cost) {
-          best_cost = s.last[e];
-          best_psi = psi;
-          best_elbow = e;
-          best_step = step;
-        }
+      if (s.last[0] < best_cost) {
+        best_cost = s.last[0];
+        best_psi = psi;
+        best_elbow = 0;
+        best_step = step;
+      }
+      if (s.last[1] < best_cost) {
+        best_cost = s.last[1];
+        best_psi = psi;
+        best_elbow = 1;
+        best_step = step;
       }
     }
   }
@@ -231,6 +271,7 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   if (!prepare_target(a, arm, req, current, &s.t)) return false;
   s.prefer = (prefer & req.allowed) ? (TypeMask)(prefer & req.allowed) : req.allowed;
   s.t.allowed = s.prefer;
+  for (uint8_t i = 0; i < 4; ++i) s.preferred[i] = (s.prefer >> i) & 1;
   Cand c;
   s.held_elbows = 0;
   // A small move keeps the current type when it is preferred: the local path first. When it

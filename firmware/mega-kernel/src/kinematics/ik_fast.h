@@ -216,7 +216,8 @@ struct Sample {
 };
 // The sampling evaluate (ik_fast_sample.cpp): as evaluate with only what the search keeps,
 // coarse (the table even at its coarse ends, atan2 within 2e-3 rad) within limits narrowed
-// by kCoarseMarginBam, so that what passes here passes evaluate.
+// by kCoarseMarginBam, so that what passes here passes evaluate. Only the elbows of
+// elbow_mask are written; miss only where the violation is neither 0 nor kNoCost.
 void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample* out);
 
 // Both elbows at psi (elbow_mask bit 0: R, bit 1: L); fills out[0..1] (cost kNoCost where

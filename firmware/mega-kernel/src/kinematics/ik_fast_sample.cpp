@@ -10,10 +10,13 @@ namespace fast {
 
 __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask,
                                       Sample* out) {
-  out->cost[0] = out->cost[1] = out->violation[0] = out->violation[1] = kNoCost;
   int16_t px, py;
   int32_t r2;
   const uint8_t m = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
+  // What an elbow asked for but out of reach reads (the search reads only the elbows asked
+  // for); the reached ones are written below.
+  if (!(m & 1)) out->cost[0] = out->violation[0] = kNoCost;
+  if (!(m & 2)) out->cost[1] = out->violation[1] = kNoCost;
   if (!m) return;
   Bam t2, beta;
   // The limits are narrowed by kCoarseMarginBam so that what passes here passes the precise
@@ -31,8 +34,12 @@ __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, 
     const ElbowJoints j = elbow_joints(t, psi, e, ang, t2, beta, lo, hi, viol3, cost3);
     out->type[e] = j.type;
     out->violation[e] = j.violation;
-    if (j.violation) out->miss[e] = j.cost + 2 * j.violation;
-    else out->cost[e] = j.cost;
+    if (j.violation) {
+      out->cost[e] = kNoCost;
+      out->miss[e] = j.cost + 2 * j.violation;
+    } else {
+      out->cost[e] = j.cost;
+    }
   }
 }
 
