@@ -115,9 +115,21 @@ def test_stack_watermark(probe):
     usb = Port(probe.usb)
     before = probe.control("stats")["min_sp"]
     usb.send("dive")
-    usb.read_until(lambda l: l.startswith("dive:"))
-    after = probe.control("stats")["min_sp"]
+    reply = usb.read_until(lambda l: l.startswith("dive:"))
+    stats = probe.control("stats")
+    after = stats["min_sp"]
     assert before - after > 40 * 32  # 41 frames of at least 32 bytes each
+    # The deepest frame read its own SP: the low-water mark is that, or an interrupt's frame
+    # below it. It used to be up to 255 bytes lower: between gcc's two writes of SP's halves
+    # (crossing a 256-byte page, as 41 frames of 40 bytes do) SP reads as neither value.
+    deepest = int(reply[-1].split("sp:")[1])
+    assert 0 <= deepest - after <= 40, (deepest, after)
+    # The calls open then, innermost first: 12 of the 41 frames of dive, each the same size.
+    chain = stats["min_sp_chain"]
+    assert len(chain) == 12, chain
+    rets = {ret for ret, _ in chain[1:]}
+    sizes = {b - a for (_, a), (_, b) in zip(chain[1:], chain[2:])}
+    assert len(rets) == 1 and len(sizes) == 1 and sizes.pop() >= 32, chain
 
 
 @pytest.mark.parametrize("cmd,kind,cause", [("crash", "crash", "after_crash"),

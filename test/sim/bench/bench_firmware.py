@@ -8,7 +8,6 @@ Writes JSON (--out) and prints a table."""
 import argparse
 import json
 import re
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -20,6 +19,7 @@ sys.path.insert(0, str(ROOT / "test" / "python"))
 from redarm.paths import FIRMWARE_ELF  # noqa: E402
 from redarm.sim import SimProcess, TraceReader  # noqa: E402
 from e2e.simlink import Port  # noqa: E402
+from elf_symbols import function_at, static_ram, symbols  # noqa: E402
 from bus_trace import (CPU_HZ, FRAME_S, bus_tx_bytes, line_end_cycle, packets,  # noqa: E402,F401
                        poll_in_flight, sjog_ends, sjog_times)
 
@@ -28,22 +28,6 @@ PROBES = {"fk": "redarm::kin::forward(", "ik": "redarm::kin::solve_nearest_fast(
           "ik_enumeration": "redarm::kin::solve_sampled(", "parse_line": "redarm::proto::parse_line(",
           "dispatch_line": "redarm::app::dispatch_line("}
 MARKERS = {1: "fk", 2: "ik", 3: "ik_enumeration", 4: "parse_line", 5: "dispatch_line"}
-
-
-def symbols(elf):
-    out = subprocess.run(["avr-nm", "-C", "--defined-only", str(elf)], capture_output=True, text=True).stdout
-    table = {}
-    for line in out.splitlines():
-        parts = line.split(" ", 2)
-        if len(parts) == 3:
-            table[parts[2]] = (int(parts[0], 16), parts[1])
-    return table
-
-
-def static_ram(elf):
-    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True).stdout
-    sizes = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\.\w+)\s+(\d+)", out, re.M)}
-    return sizes.get(".data", 0) + sizes.get(".bss", 0) + sizes.get(".noinit", 0)
 
 
 def wait_reply(port, timeout_s=30):
@@ -285,6 +269,12 @@ def main():
         # simulator speed
         result["sim_speed_idle"] = measure_speed(sim, usb, busy=False)
         result["sim_speed_busy"] = measure_speed(sim, usb, busy=True)
+        # The kernel's own count (M122: bytes above the heap its stack never painted over),
+        # against the harness's low-water mark below.
+        usb.send("M122")
+        m122 = " ".join(usb.read_until(lambda l: l.startswith("ok") or l.startswith("error"), 10) or [])
+        found = re.search(r"stack_margin:(\d+)", m122)
+        result["stack_margin_m122_bytes"] = int(found.group(1)) if found else None
         stats = sim.control("stats")
         result["resets_during_bench"] = stats["resets"]
     finally:
@@ -303,6 +293,14 @@ def main():
     result["static_ram_bytes"] = ram
     result["min_sp"] = stats["min_sp"]
     result["stack_margin_bytes"] = stats["min_sp"] - heap_start if heap_start else None
+    # Where the deepest stack was reached: the function then, and the calls open (innermost
+    # first), each with the bytes of stack it held (from the SP after its call to the next's).
+    if "min_sp_pc" in stats:
+        chain = stats.get("min_sp_chain", [])
+        names = function_at(elf, [stats["min_sp_pc"]] + [ret for ret, _ in chain])
+        sps = [stats["min_sp"]] + [sp for _, sp in chain]
+        result["min_sp_at"] = [{"function": names[i], "bytes": (sps[i + 1] - sps[i]) if i < len(chain) else None}
+                               for i in range(len(names))]
     result["free_sram_bytes"] = 8192 - ram
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -356,6 +354,11 @@ def print_table(r):
     rows.append(("static RAM", f"{r['static_ram_bytes']} of 8192 bytes"))
     rows.append(("stack low-water (min SP)", f"0x{r['min_sp']:04x}"))
     rows.append(("stack margin", f"{r['stack_margin_bytes']} bytes" if r["stack_margin_bytes"] is not None else "?"))
+    rows.append(("stack margin, the kernel's paint count (M122)", f"{r.get('stack_margin_m122_bytes')} bytes"))
+    if r.get("min_sp_at"):
+        rows.append(("deepest stack in (callers after it)", " < ".join(
+            f["function"].split("::")[-1] + (f" {f['bytes']} B" if f["bytes"] is not None else "")
+            for f in r["min_sp_at"])))
     for k in ("sim_speed_idle", "sim_speed_busy"):
         v = r[k]
         rows.append((f"simulator speed, kernel {k.split('_')[-1]}",

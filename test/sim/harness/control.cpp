@@ -94,7 +94,7 @@ void control_tick(Sim& s) {
   while (g_sched_count > 0 && g_sched[0].t_s <= s.t_s()) {
     Scheduled c = g_sched[0];
     memmove(g_sched, g_sched + 1, (--g_sched_count) * sizeof(Scheduled));
-    char reply[300];
+    char reply[1000];
     if (!run_command(s, c.cmd, reply, sizeof(reply)))
       log_line("scheduled command '%s' failed: %s", c.cmd, reply);
   }
@@ -129,7 +129,7 @@ void control_host_io(Sim& s) {
       if (buf[k] == '\n') {
         c.line[c.len] = 0;
         if (c.len && c.line[c.len - 1] == '\r') c.line[c.len - 1] = 0;
-        char reply[600], esc[600], out[700];
+        char reply[1000], esc[1000], out[1100];
         bool ok = run_command(s, c.line, reply, sizeof(reply));
         if (reply[0] == '{') snprintf(out, sizeof(out), "%s\n", reply);
         else {

@@ -51,12 +51,21 @@ void request_quit() { g_quit = 1; }
 
 void stats_json(char* out, int len) {
   double wall = wall_s() - g_wall0, sim = g_sim.t_s(), cpu = cpu_s();
+  uint32_t ret[12];
+  uint16_t frame_sp[12];
+  const int nret = profile_min_sp_chain(g_sim, ret, frame_sp, 12);
+  char chain[12 * 16 + 1] = "";
+  for (int i = 0; i < nret; ++i) {
+    const size_t at = strlen(chain);
+    snprintf(chain + at, sizeof(chain) - at, "%s[%u,%u]", i ? "," : "", ret[i], frame_sp[i]);
+  }
   snprintf(out, len,
            "{\"ok\":true,\"t_s\":%.7f,\"cycles\":%llu,\"wall_s\":%.3f,\"speed\":%.3f,"
            "\"cpu_s\":%.3f,\"speed_cpu\":%.3f,"
            "\"idle_fraction\":%.4f,\"resets\":%llu,\"min_sp\":%u,\"usb_rx\":%llu,\"usb_tx\":%llu,"
            "\"wifi_rx\":%llu,\"wifi_tx\":%llu,\"bus_rx\":%llu,\"bus_tx\":%llu,\"state\":%d,"
-           "\"usb_tx_dropped\":%llu,\"wifi_tx_dropped\":%llu}",
+           "\"usb_tx_dropped\":%llu,\"wifi_tx_dropped\":%llu,\"min_sp_pc\":%u,"
+           "\"min_sp_chain\":[%s]}",
            sim, (unsigned long long)g_sim.avr->cycle, wall, wall > 0 ? sim / wall : 0, cpu,
            cpu > 0 ? sim / cpu : 0,
            g_sim.avr->cycle ? (double)g_sim.idle_cycles / g_sim.avr->cycle : 0,
@@ -65,7 +74,7 @@ void stats_json(char* out, int len) {
            (unsigned long long)g_sim.wifi.rx_bytes, (unsigned long long)g_sim.wifi.tx_bytes,
            (unsigned long long)g_sim.bus.rx_bytes, (unsigned long long)g_sim.bus.tx_bytes,
            g_sim.avr->state, (unsigned long long)g_sim.usb.tx_dropped,
-           (unsigned long long)g_sim.wifi.tx_dropped);
+           (unsigned long long)g_sim.wifi.tx_dropped, profile_min_sp_pc(), chain);
 }
 
 static void on_reset(avr_t* avr) {
@@ -319,7 +328,7 @@ int main(int argc, char** argv) {
   g_wall0 = wall_s();
   run(s);
 
-  char stats[600];
+  char stats[1000];
   stats_json(stats, sizeof(stats));
   trace_event("exit", "\"stats\":%s", stats);
   trace_close();

@@ -110,14 +110,27 @@ bool profile_setup(Sim& s, const char* spec, char* err, int errlen);
 void profile_probes(Sim& s);
 extern int g_probe_count;
 extern uint16_t g_min_sp;
+extern uint16_t g_last_sp, g_shadow_top_sp;  // SP after the last step; the open call's SP
+extern uint32_t g_last_pc;
+extern uint8_t g_sp_half_steps;  // non-zero while gcc writes SP's two halves
+void profile_sp_moved(Sim& s, uint16_t sp);  // the shadow call stack and the low-water mark
 inline void profile_step(Sim& s) {  // once per instruction: keep it cheap
-  uint16_t sp = s.avr->data[0x5D] | (s.avr->data[0x5E] << 8);
-  if (sp < g_min_sp && sp > 0x200) g_min_sp = sp;
+  const uint16_t sp = s.avr->data[0x5D] | (s.avr->data[0x5E] << 8);
+  if (sp != g_last_sp) {
+    // A push above the low-water mark, or a pop inside the open call: nothing else to see.
+    if (!g_sp_half_steps && sp + 1 == g_last_sp && sp >= g_min_sp) g_last_sp = sp;
+    else if (!g_sp_half_steps && sp == g_last_sp + 1 && sp <= g_shadow_top_sp) g_last_sp = sp;
+    else profile_sp_moved(s, sp);
+  }
+  g_last_pc = s.avr->pc;
   if (g_probe_count) profile_probes(s);
 }
 void profile_report(Sim& s);
 uint16_t profile_min_sp();
 void profile_reset_sp();
+uint32_t profile_min_sp_pc();  // the PC (byte address) when the deepest stack was reached
+// The calls open then, innermost first: each one's return address (bytes) and SP after it.
+int profile_min_sp_chain(Sim& s, uint32_t* ret, uint16_t* frame_sp, int cap);
 
 void log_line(const char* fmt, ...) __attribute__((format(printf, 1, 2)));  // stderr, prefixed
 
