@@ -105,3 +105,36 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     r = robot.ok("M114")
     pose = r.tokens(r.data[0])
     assert pose["type"] == "LL", pose
+
+
+def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
+    """A long G1 while the status is asked for as the web UI and the D1 ask (`?` every 50 ms),
+    then reported every 100 ms (M154): a status line is about 3.6 ms of FK and formatting, so
+    it waits for a jog due within 4.5 ms (then has a segment's gap). Printed at once, it put
+    up to 17.7 ms between two S_JOGs. Every `?` is still answered."""
+    robot.ok("M17")
+    robot.ok("G0 X180 Y-80")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    before = robot.tx_text("usb").count("@status")
+    robot.ok("G1 X260 Y90 F3000")  # about 3.8 s
+    usb = robot.port("usb")
+    for _ in range(30):
+        usb.write(b"?")
+        time.sleep(0.05)
+    robot.ok("M154 S0.1")
+    time.sleep(1.0)
+    robot.ok("M154 S0")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    answered = robot.tx_text("usb").count("@status") - before
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+    print(f"G1 with status polls and reports: {len(jogs)} S_JOG, {answered} status lines, median "
+          f"{gaps[len(gaps) // 2]:.2f} ms, max {gaps[-1]:.2f} ms")
+    assert answered >= 30 + 5, answered
+    # measured: max 11.19 to 11.38 ms (the status lines' bytes, sent by interrupt, slow the
+    # segments' IK a little); 17.3 to 17.7 ms before
+    assert gaps[-1] < 11.5, gaps[-1]
+    assert 1e3 / gaps[len(gaps) // 2] >= 89.3 + 1.0

@@ -162,6 +162,9 @@ void run(uint8_t port, PortState& p) {
     }
     if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
     if ((d.flags & kIk) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
+    // Any other command waits for a jog due very soon (M114's report is ~3.6 ms; most take
+    // far less), but M112: an emergency stop never waits.
+    if (!(d.letter == 'M' && d.number == 112) && jog_before_output()) return;
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
@@ -269,7 +272,7 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
     run(port, p);
     if (p.pending) {
       uint16_t every = kernel().busy_interval_ms;
-      if (every && now_ms - p.busy_ms >= every) {
+      if (every && now_ms - p.busy_ms >= every && !jog_before_output()) {
         p.busy_ms = now_ms;
         Out o(kToBoth);
         o.pstr(RA_PSTR("@busy port:")).str(port == board::kPortUsb ? "usb" : "wifi").pstr(RA_PSTR(" cmd:"));

@@ -42,6 +42,18 @@ bool stop_requested() {
   return yielded;
 }
 
+// `?` answered at once, unless a jog is due first (then right after it: at most a segment).
+void print_owed_status() {
+  Kernel& k = the_kernel;
+  if (!k.status_owed || jog_before_output()) return;
+  for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
+    if (!(k.status_owed & (1u << port))) continue;
+    proto::Out o(port);
+    print_status(o);
+  }
+  k.status_owed = 0;
+}
+
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
   o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi").end();
@@ -151,6 +163,10 @@ void latch_fault(uint8_t joint, const char* name) {
   dispatch_abort_waiting();
 }
 
+bool jog_before_output() {
+  return the_kernel.exec.jog_due_within(board::micros_now(), kOutputWindowUs);
+}
+
 void ik_yield_to_jogs(bool on) {
   yield_on = on;
   if (on) yielded = false;
@@ -184,6 +200,7 @@ void begin() {
   k.queue.clear();
   k.loop_max_us = 0;
   k.want_fresh = false;
+  k.status_owed = 0;
   motion::PlanPose home = {};
   home.z_mm = motion::z_home_mm();
   home.grip_pct = motion::grip_home_pct();
@@ -212,11 +229,9 @@ void step() {
   for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
     uint8_t rt = board::serial_take_realtime((board::Port)port);
     if (rt & board::kRtStop) stop_motion("stop", false);
-    if (rt & board::kRtStatus) {
-      proto::Out o(port);
-      print_status(o);
-    }
+    if (rt & board::kRtStatus) k.status_owed |= (uint8_t)(1u << port);
   }
+  print_owed_status();
   bool pending = dispatch_port(board::kPortUsb, now_ms);
   pending = dispatch_port(board::kPortWifi, now_ms) || pending;
   uint32_t now_us = board::micros_now();
@@ -226,6 +241,7 @@ void step() {
   proto::Err e;
   uint8_t port;
   if (k.exec.take_error(&e, &port)) report_runtime_error(e, port);
+  print_owed_status();  // right after a jog: a segment's gap ahead
   // Between the stages below, a line that ended for an idle arm is taken at once (one byte
   // test when none did): its jog does not wait for the pass's next read of the port.
   if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
@@ -246,7 +262,8 @@ void step() {
   if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
   update_leds(now_ms);
   if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
-  if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms) {
+  if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms &&
+      !jog_before_output()) {
     k.last_status_ms = now_ms;
     proto::Out o(proto::kToBoth);
     print_status(o);

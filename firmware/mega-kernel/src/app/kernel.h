@@ -46,6 +46,7 @@ struct Kernel {
   uint32_t parse_us;        // the last line's parse
   uint32_t handler_us;      // the last handler call
   bool want_fresh;          // set by a waiting M400 each pass: poll back to back
+  uint8_t status_owed;      // ports whose `?` waits for a jog (bit per port)
 };
 
 Kernel& kernel();
@@ -64,6 +65,12 @@ void step();   // loop(): one pass
 // line's segment up; the command starts again after the jog. ik_yielded(): it gave way so.
 void ik_yield_to_jogs(bool on);
 bool ik_yielded();
+
+// A jog is due within kOutputWindowUs: long output (a status line is about 3.6 ms of FK and
+// formatting, M114 as much) waits for it, then has a segment's gap. Printed first, the web
+// UI's status polls held a line's segments up: up to 17.7 ms between two S_JOGs.
+constexpr int32_t kOutputWindowUs = 4500;
+bool jog_before_output();
 
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped

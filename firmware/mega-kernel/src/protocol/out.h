@@ -19,7 +19,7 @@ class Out {
   Out& u32(uint32_t v);
   Out& i32(int32_t v);
   Out& hex8(uint8_t v);       // two hex digits
-  Out& fixed(float v, uint8_t decimals);  // NaN/inf print as "nan"
+  Out& fixed(float v, uint8_t decimals);  // 0 to 4 decimals; NaN, inf, beyond 2e9: "nan"
   Out& key(const char* pkey); // " KEY:" from a flash string, e.g. RA_PSTR(" X:")
   Out& end() { return ch('\n'); }
   uint8_t port() const { return port_; }
