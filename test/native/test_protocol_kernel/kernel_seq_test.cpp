@@ -50,3 +50,23 @@ TEST(KernelSeq, ClearingOneSequenceKeepsTheLoopRunning) {
   EXPECT_NE(list.find("seq S:0 points:0"), std::string::npos) << list;
   EXPECT_NE(list.find("seq S:1 points:20"), std::string::npos) << list;
 }
+
+// M2412 plans a linear point on two passes (its FK, then the line) while the points before
+// it run: each point is queued once and in order, and the playback ends on the last one.
+TEST(KernelSeq, PlaybackQueuesEachLinearPointOnceWhileTheArmMoves) {
+  KernelSim k;
+  ASSERT_EQ(KernelSim::reply(k.send("M17")), "ok");
+  ASSERT_EQ(KernelSim::reply(k.send("M2413")), "ok");
+  const char* poses[] = {"G0 A-60 B50 C70 D0", "G0 A10 B30 C20 D-20", "G0 A-60 B40 C80 D10"};
+  for (const char* pose : poses) {
+    ASSERT_EQ(KernelSim::reply(k.send(pose)), "ok");
+    ASSERT_EQ(KernelSim::reply(k.send("M2410 S4 L1")).compare(0, 2, "ok"), 0);
+  }
+  const uint32_t done_before = redarm::app::kernel().exec.blocks_done();
+  ASSERT_EQ(KernelSim::reply(k.send("M2412 S4 L2")), "ok");
+  ASSERT_EQ(KernelSim::reply(k.send("M400", ktest::kPortUsb, 60000)), "ok");
+  EXPECT_EQ(redarm::app::kernel().exec.blocks_done() - done_before, 6u);
+  // Joint by joint: the lines keep link 3 at 60 deg (A+B+C) as the points have it.
+  const float want[] = {-60, 40, 80, 10};
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(k.servo_deg(j + 1), want[j], 0.5f) << j;
+}

@@ -105,3 +105,44 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     r = robot.ok("M114")
     pose = r.tokens(r.data[0])
     assert pose["type"] == "LL", pose
+
+
+# Taught poses (joint degrees), zigzag across the workspace: all RR with link 3 at 60 deg
+# (A+B+C), so the lines between them (the last back to the first for the next loop) run on
+# the held-psi IK clear of the limits, and every gap but the planning's is the executor's
+# usual ~11 ms.
+SEQ_POSES = [(-60, 50, 70, 0), (10, 30, 20, -20), (-60, 40, 80, 10), (-10, 50, 20, -10),
+             (-70, 70, 60, 20), (0, 40, 20, 0)]
+
+
+def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments_up(robot):
+    """M2412 plays a taught sequence of G1 points, nine times over: 54 lines. The first is
+    planned on an idle arm, the next 47 while the first lines run, the last 6 at junctions, as
+    queue slots free up (a point's FK and its line's checks: about 10 ms on the AVR). Like a G1
+    sent meanwhile, each waits for a gap between jogs and gives way to a jog due, so the lines
+    keep the servo period while M2412 plans (without that: 15.0 ms between two S_JOGs)."""
+    robot.ok("M17")
+    robot.ok("M2413")
+    for q in SEQ_POSES:
+        robot.ok("G0 A%d B%d C%d D%d" % q)
+        robot.ok("M2410 S3 L1")  # waits for the end of the move: records where it ended
+    robot.ok("G1 F6000")  # faster lines: the queue frees up sooner
+    robot.ok("M113 S0")  # no @busy lines while M2412 waits: their print is not measured here
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("M2412 S3 L9", timeout_s=60)  # its ok: the last point is queued
+    robot.trace.poll()
+    end = robot.trace.events[-1]["cyc"]
+    # What is left plans nothing: a G1 stream, which the tests above measure.
+    robot.usb.write(b"!")
+    jogs = [c for c in bus_trace.sjog_times(robot.trace.events, start) if c <= end]
+    robot.ok("M999")
+    robot.ok("M113 S2")
+    robot.ok("G1 F3000")
+    assert len(jogs) > 1000, len(jogs)  # six lines and more ran while it planned
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+    print(f"M2412 playback while it plans: {len(jogs)} S_JOG, "
+          f"median {gaps[len(gaps) // 2]:.2f} ms, max {gaps[-1]:.2f} ms")
+    # measured: max 11.14 to 11.16 ms (before: 14.96 to 14.98 ms, a point planned in a
+    # segment's time; its FK and line on one pass, ~10 ms, are more than the window leaves)
+    assert gaps[-1] < 11.3, gaps[-1]

@@ -3,6 +3,7 @@
 #include "board/pgm.h"
 #include "app/kernel.h"
 #include "app/servo_io.h"
+#include "board/serial.h"
 #include "settings/seq_clear.h"
 #include "settings/sequences.h"
 
@@ -20,6 +21,11 @@ Err sequence_word(const proto::Words& w, uint8_t* s) {
   *s = (uint8_t)v;
   return Err::Ok;
 }
+
+// The tool pose of the linear point at the cursor (scratch[3] says so), worked out on a pass
+// of its own with the FK of the line's start (the planner keeps it): the line's checks then
+// fit between two jogs (~8 ms), where the whole point (~10 ms) held the next jog up.
+kin::Pose point_tool[board::kCommandPorts];
 
 void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
   o.pstr(RA_PSTR("pt ")).u32(i);
@@ -75,7 +81,10 @@ Err cmd_M2411(Ctx& c) {
   return Err::Ok;
 }
 
-// scratch: [0] log cursor, [1] loops left, [2] points queued.
+// scratch: [0] log cursor, [1] loops left, [2] points queued, [3] 1 when point_tool holds the
+// point at the cursor. A runs_ik command (a point planned per call, while the points before it
+// run): a plan that gave way to a jog (Err::aborted) leaves them all as they were, so the
+// dispatcher's retry plans the same point.
 Err cmd_M2412(Ctx& c) {
   Kernel& k = kernel();
   if (seq::clearing()) return kAgain;
@@ -96,7 +105,15 @@ Err cmd_M2412(Ctx& c) {
     c.scratch[0] = 0;
     return kAgain;
   }
-  c.scratch[0] = cursor;
+  kin::Pose& t = point_tool[c.port];
+  if (p.linear && !c.scratch[3]) {
+    kin::Joints q;
+    for (uint8_t j = 0; j < 4; ++j) q.rad[j] = p.joint_rad[j];
+    t = kin::forward(kin::default_arm(), q);
+    (void)k.planner.tool();  // kept for the plan
+    c.scratch[3] = 1;
+    return kAgain;  // the plan on the next pass the plan window allows
+  }
   motion::MoveRequest m = {};
   m.port = c.port;
   m.linear = p.linear;
@@ -107,9 +124,6 @@ Err cmd_M2412(Ctx& c) {
   m.z_mm = p.z_mm;
   m.grip_pct = p.grip_pct;
   if (p.linear) {
-    kin::Joints q;
-    for (uint8_t j = 0; j < 4; ++j) q.rad[j] = p.joint_rad[j];
-    kin::Pose t = kin::forward(kin::default_arm(), q);
     m.has |= motion::kHasX | motion::kHasY | motion::kHasR;
     m.x_mm = t.x_mm;
     m.y_mm = t.y_mm;
@@ -120,6 +134,8 @@ Err cmd_M2412(Ctx& c) {
   }
   e = k.planner.plan_move(m, k.type_policy, speed_limits(), k.check_mode, &k.queue);
   if (e != Err::Ok) return e;
+  c.scratch[0] = cursor;  // only once the point is queued
+  c.scratch[3] = 0;
   ++c.scratch[2];
   return kAgain;
 }

@@ -57,10 +57,11 @@ constexpr uint8_t kBytesPerPass = 96;
 // When a jog falls due all the same, the IK gives way to it (ik_yield_to_jogs) and the
 // command starts again after it.
 constexpr int32_t kPlanWindowUs = 8000;
-// How often a command gives way before it runs whatever is due: about 11 s of segments. One
+// How often a call gives way before it runs whatever is due: about 11 s of segments. One
 // that needs more than a segment's gap (M2301's ~15 ms, solve_nearest's up to 190 ms) so waits
 // for the end of motion, while the line runs undisturbed; the bound only keeps another port's
-// endless stream from holding it for ever.
+// endless stream from holding it for ever. It counts per call that runs through: a G0's
+// whole command, each point of an M2412 (a long playback would use up a bound per command).
 constexpr uint16_t kMaxYields = 1000;
 
 // A jog due within the plan window, or due already: the executor sends it later in this
@@ -161,22 +162,27 @@ void run(uint8_t port, PortState& p) {
       return finish(port, p, Err::motors_off, false);
     }
     if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
-    if ((d.flags & kIk) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
+  // Not the first call only: a waiting runs_ik command plans on later calls too (M2412, a
+  // point per call, while the points before it run).
+  if ((d.flags & kIk) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
   uint32_t t_fn = board::micros_now();
-  // The IK gives way to a jog due (then the command runs afresh after it), a bounded number
-  // of times: another port's stream must not keep it waiting for ever.
-  const bool may_yield = p.first_call && (d.flags & kIk) && k.exec.active() && !k.check_mode &&
-                         p.yields < kMaxYields;
+  // The IK gives way to a jog due (then the call runs afresh after it), a bounded number of
+  // times: another port's stream must not keep it waiting for ever.
+  const bool may_yield =
+      (d.flags & kIk) && k.exec.active() && !k.check_mode && p.yields < kMaxYields;
   ik_yield_to_jogs(may_yield);
   Err e = d.fn(c);
   ik_yield_to_jogs(false);
   if (may_yield && e == Err::aborted && ik_yielded()) {
-    ++p.yields;  // nothing was queued, changed or written: first_call stays, so the window too
+    // The handler queued, changed and wrote nothing (its scratch as before the call):
+    // first_call stays as it was, and the retry waits for the window again.
+    ++p.yields;
     return;
   }
+  p.yields = 0;
   if (e == Err::Ok && (d.flags & kQueued)) kick_motion();
   kernel().handler_us = board::micros_now() - t_fn;
   p.first_call = false;

@@ -145,6 +145,7 @@ Err ik_error(kin::IkStatus s) {
 void Planner::reset(const PlanPose& at) {
   pose_ = at;
   derived_ok_ = false;
+  tool_ok_ = false;
 }
 
 void Planner::derive() const {
@@ -153,7 +154,13 @@ void Planner::derive() const {
   derived_ok_ = true;
 }
 
-kin::Pose Planner::tool() const { return kin::forward(kin::default_arm(), pose_.q); }
+kin::Pose Planner::tool() const {
+  if (!tool_ok_) {
+    tool_ = kin::forward(kin::default_arm(), pose_.q);
+    tool_ok_ = true;
+  }
+  return tool_;
+}
 
 Err Planner::solve_target(float x_mm, float y_mm, bool has_phi, float phi_rad, uint8_t policy,
                           kin::Joints* out) const {
@@ -295,6 +302,7 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   }
   pose_ = target;
   derived_ok_ = false;
+  tool_ok_ = false;
   return Err::Ok;
 }
 

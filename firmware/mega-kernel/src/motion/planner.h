@@ -55,7 +55,9 @@ class Planner {
  public:
   void reset(const PlanPose& at);  // after a stop, boot, or leaving check mode
   const PlanPose& pose() const { return pose_; }
-  kin::Pose tool() const;  // FK of the planned joints
+  // FK of the planned joints (about 0.9 ms on the AVR), kept until the planned pose changes:
+  // a line's start, which M2412 works out on a pass of its own before the line's checks.
+  kin::Pose tool() const;
   kin::SolutionType type() const { return pose_type(); }
   // The planned pose's phi (the sum of the joints) and solution type, which a Cartesian move
   // needs before its IK: worked out here in the loop's idle time after a move's jog has gone
@@ -91,6 +93,8 @@ class Planner {
   mutable bool derived_ok_ = false;  // phi_rad_ and type_ are those of pose_
   mutable float phi_rad_ = 0;
   mutable kin::SolutionType type_ = kin::SolutionType::RR;
+  mutable bool tool_ok_ = false;  // tool_ is FK of pose_.q
+  mutable kin::Pose tool_ = {0, 0, 0, 0};
 };
 
 proto::Err ik_error(kin::IkStatus s);

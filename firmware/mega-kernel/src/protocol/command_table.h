@@ -128,8 +128,9 @@
     "the pose is read from the servos (teach-in by hand).")                                  \
   X(M, 2411, kStoppedOk, "S:int::sequence 0..7", "list sequences",                           \
     "Without S: one data line per sequence and the free points; with S: its points.")        \
-  X(M, 2412, kWaits | kTorque, "S:int::sequence 0..7|L:int::repeat count (default 1)",       \
-    "play a sequence", "Queues its points as moves; the ok comes once the last is queued.")  \
+  X(M, 2412, kWaits | kTorque | kIk, "S:int::sequence 0..7|L:int::repeat count (default 1)", \
+    "play a sequence", "Queues its points as moves; the ok comes once the last is queued. "  \
+    "While the arm moves, each point is planned between two jogs, as a G1 would be.")        \
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
     "(up to seconds); real-time bytes and the other port stay live, the ok comes when done.") \
