@@ -94,11 +94,16 @@ const FxArm& prepared_arm(const ArmModel& arm) {
   static ArmModel cached;
   static FxArm fx_arm;
   static bool have = false;
+  static const ArmModel* cached_const = nullptr;  // default_arm() when it is the one cached
+  // default_arm() is a const object, never changed: once prepared, its address is enough
+  // (the kernel's every call; the compare of its 52 bytes was 335 cycles on the AVR).
+  if (have && &arm == cached_const) return fx_arm;
   if (!have || !same_words(&cached, &arm, sizeof(arm) / 4)) {
     cached = arm;
     prepare(arm, &fx_arm);
     have = true;
   }
+  cached_const = &arm == &default_arm() ? &arm : nullptr;
   return fx_arm;
 }
 
