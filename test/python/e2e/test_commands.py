@@ -125,6 +125,14 @@ def case_M114(robot):
     for key in ("X", "Y", "Z", "R", "A", "B", "C", "D"):
         assert key in p, p
     assert "type" in p and p["type"] in ("RR", "RL", "LR", "LL")
+    # R is the sum of the joints within one turn: an LL pose whose joints sum to -270.9 deg
+    # shows R:89.07 (it showed -270.93), and G0 R takes either.
+    robot.ok("M17")
+    robot.ok("G0 A-82.66 B-89.96 C-8.31 D-90")
+    robot.wait_idle()
+    p = pos(robot)
+    total = sum(float(p[k]) for k in "ABCD")
+    assert -180.0 < float(p["R"]) <= 180.0 and abs(float(p["R"]) - (total + 360.0)) < 0.02, p
 
 
 def case_M115(robot):

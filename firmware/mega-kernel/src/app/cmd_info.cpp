@@ -20,7 +20,9 @@ namespace {
 void print_pose(Out& o, const motion::PlanPose& p) {
   kin::Pose t = kin::forward(kin::default_arm(), p.q);
   o.pstr(RA_PSTR("X:")).fixed(t.x_mm, 2).pstr(RA_PSTR(" Y:")).fixed(t.y_mm, 2).pstr(RA_PSTR(" Z:")).fixed(p.z_mm, 2);
-  o.pstr(RA_PSTR(" R:")).fixed(motion::rad_to_deg(t.phi_rad), 2);
+  // phi is the sum of the joints (up to two turns either way): shown within one turn, as G0's
+  // R takes it.
+  o.pstr(RA_PSTR(" R:")).fixed(motion::rad_to_deg(kin::wrap_angle(t.phi_rad)), 2);
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.q.rad[j]), 2);
   o.pstr(RA_PSTR(" G:")).fixed(p.grip_pct, 0).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(p.q)));
