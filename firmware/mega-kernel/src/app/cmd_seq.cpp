@@ -27,6 +27,8 @@ Err sequence_word(const proto::Words& w, uint8_t* s) {
 // fit between two jogs (~8 ms), where the whole point (~10 ms) held the next jog up.
 kin::Pose point_tool[board::kCommandPorts];
 
+constexpr uint16_t kPointLineMax = 96;  // "pt 494 A:-180.00 ... Z:1234.5 G:100 move:G1\n" is 75
+
 void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
   o.pstr(RA_PSTR("pt ")).u32(i);
   const char kNames[4] = {'A', 'B', 'C', 'D'};
@@ -75,10 +77,18 @@ Err cmd_M2411(Ctx& c) {
   uint8_t s;
   Err e = sequence_word(c.w, &s);
   if (e != Err::Ok) return e;
-  uint16_t cursor = 0, i = 0;
+  // A point a call (scratch: [0] log cursor, [1] points printed), and only when its line fits
+  // the port's transmit ring: printed in one call, a long sequence (495 points are 30 KB, 2.7 s
+  // of wire) waited on the ring so long that the watchdog reset the Mega (a 250-point list
+  // did, after 217 points), and no stop or segment could come between.
+  if (board::serial_tx_free((board::Port)c.port) < kPointLineMax || jog_before_output()) return kAgain;
+  uint16_t cursor = (uint16_t)c.scratch[0];
   seq::Point p;
-  while (seq::next(s, &cursor, &p)) print_point(c.out, i++, p);
-  return Err::Ok;
+  if (!seq::next(s, &cursor, &p)) return Err::Ok;
+  print_point(c.out, (uint16_t)c.scratch[1], p);
+  c.scratch[0] = cursor;
+  ++c.scratch[1];
+  return kAgain;
 }
 
 // scratch: [0] log cursor, [1] loops left, [2] points queued, [3] 1 when point_tool holds the
