@@ -74,8 +74,10 @@ def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     assert count > 250
     median = gaps[len(gaps) // 2]
     print(f"G1 stream: {count} S_JOG, median period {median:.2f} ms, max {gaps[-1]:.2f} ms")
-    # measured: median 10.97 ms, max 11.13 to 11.21 ms (before: 14.95 ms, a line planned in a
-    # segment's time, and 13.9 to 14.0 ms at every junction, its FK and first IK worked out there)
+    # measured: median 10.97 ms, max 11.07 to 11.15 ms; up to 11.29 before the executor skipped
+    # its float work between segments and ran again after the bus work; 14.95 ms before the
+    # next line was planned out of a segment's time, and 13.9 to 14.0 ms at every junction
+    # before its FK and first IK were worked out ahead
     assert 1e3 / median >= 89.3 + 1.0, median
     assert gaps[-1] < 11.3, gaps[-1]
 
@@ -134,7 +136,7 @@ def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
     print(f"G1 with status polls and reports: {len(jogs)} S_JOG, {answered} status lines, median "
           f"{gaps[len(gaps) // 2]:.2f} ms, max {gaps[-1]:.2f} ms")
     assert answered >= 30 + 5, answered
-    # measured: max 11.19 to 11.38 ms (the status lines' bytes, sent by interrupt, slow the
+    # measured: max 11.20 to 11.28 ms (the status lines' bytes, sent by interrupt, slow the
     # segments' IK a little); 17.3 to 17.7 ms before
     assert gaps[-1] < 11.5, gaps[-1]
     assert 1e3 / gaps[len(gaps) // 2] >= 89.3 + 1.0

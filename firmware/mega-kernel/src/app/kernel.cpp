@@ -250,6 +250,9 @@ void step() {
   k.want_fresh = false;
   servo_update(now_us, needs);
   take_faults();
+  // Once more, after the bus work: a segment that fell due during it goes out now rather than
+  // a whole pass later (between segments the call is an integer test).
+  if (k.exec.active()) k.exec.update(board::micros_now(), &k.queue);
   if (!k.exec.active()) {
     // A line that ended during the bus work above (a reply taken in: ~0.1 ms) is taken now
     // rather than a pass later: for an idle arm its jog goes out that much sooner.

@@ -234,6 +234,12 @@ void Executor::update(uint32_t now_us, Queue* q) {
       start(*b, now_us);
     }
     uint32_t t_us = now_us - start_us_;
+    // Between a line's segments nothing is due but the pose estimate (every 4 ms): an integer
+    // test skips step_line's float work on most passes. Shorter passes send a segment that
+    // falls due in the middle of one sooner (the gaps between S_JOGs ranged 10.8 to 11.3 ms).
+    if (cur_.kind == BlockKind::Line && seg_ < segs_ && (int32_t)(next_due_us_ - now_us) > 0 &&
+        t_us - pose_us_ < kPoseEveryUs)
+      return;
     bool done;
     switch (cur_.kind) {
       case BlockKind::Line: done = step_line(t_us); break;
