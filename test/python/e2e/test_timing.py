@@ -150,6 +150,31 @@ SEQ_POSES = [(-60, 50, 70, 0), (10, 30, 20, -20), (-60, 40, 80, 10), (-10, 50, 2
              (-70, 70, 60, 20), (0, 40, 20, 0)]
 
 
+def test_a_long_report_during_a_line_does_not_hold_its_segments_up(robot):
+    """M122 (767 bytes against a 256-byte transmit ring: about 45 ms of wire) and M115 sent
+    while a long G1 runs: a segment that falls due while the reply waits for ring space goes
+    out from the wait (and between its writes). Before, the loop waited on the ring: up to
+    51 ms between two S_JOGs."""
+    robot.ok("M17")
+    robot.ok("G0 X180 Y-80")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G1 X260 Y90 F3000")
+    for line in ("M122", "M115", "M122", "M122"):
+        time.sleep(0.2)
+        r = robot.ok(line)
+        assert len(r.data) >= 8, r
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+    print(f"G1 with M122 and M115 replies: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+    # measured: max 11.08 to 11.68 ms (a report's own work between its writes, such as the
+    # stack's paint count, still holds a segment up a little); 47 to 51 ms before
+    assert gaps[-1] < 12.0, gaps[-1]
+
+
 def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments_up(robot):
     """M2412 plays a taught sequence of G1 points, nine times over: 54 lines. The first is
     planned on an idle arm, the next 47 while the first lines run, the last 6 at junctions, as

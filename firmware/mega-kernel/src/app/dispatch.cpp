@@ -177,7 +177,12 @@ void run(uint8_t port, PortState& p) {
   const bool may_yield =
       (d.flags & kIk) && k.exec.active() && !k.check_mode && p.yields < kMaxYields;
   ik_yield_to_jogs(may_yield);
+  // A report (nothing queued, synced or solved; not M112's stop) may send a due segment from
+  // a wait for transmit space.
+  const bool report = !(d.flags & (kQueued | kSync | kIk)) && !(d.letter == 'M' && d.number == 112);
+  reports_may_run_jogs(report);
   Err e = d.fn(c);
+  reports_may_run_jogs(false);
   ik_yield_to_jogs(false);
   if (may_yield && e == Err::aborted && ik_yielded()) {
     // The handler queued, changed and wrote nothing (its scratch as before the call):

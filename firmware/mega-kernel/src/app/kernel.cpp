@@ -42,15 +42,33 @@ bool stop_requested() {
   return yielded;
 }
 
+// While a report waits for transmit-ring space (M122's 767 bytes against a 256-byte ring are
+// about 45 ms of wire), a segment that falls due goes out from the wait. Only while a report
+// is printed (reports_may_run_jogs): nothing is mid-way through the kernel's state then.
+bool tx_jogs_on = false, tx_jogs_busy = false;
+void run_due_jog_from_tx_wait() {
+  Kernel& k = the_kernel;
+  if (!tx_jogs_on || tx_jogs_busy) return;
+  const bool due = k.exec.jog_due_within(board::micros_now(), 1);
+  if (!due && !bus().jog_waiting()) return;
+  tx_jogs_busy = true;
+  if (due) k.exec.update(board::micros_now(), &k.queue);
+  // A jog queued behind a transaction (a servo read in flight) goes when its reply is in.
+  if (bus().jog_waiting()) bus().update(board::micros_now());
+  tx_jogs_busy = false;
+}
+
 // `?` answered at once, unless a jog is due first (then right after it: at most a segment).
 void print_owed_status() {
   Kernel& k = the_kernel;
   if (!k.status_owed || jog_before_output()) return;
+  reports_may_run_jogs(true);
   for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
     if (!(k.status_owed & (1u << port))) continue;
     proto::Out o(port);
     print_status(o);
   }
+  reports_may_run_jogs(false);
   k.status_owed = 0;
 }
 
@@ -163,6 +181,8 @@ void latch_fault(uint8_t joint, const char* name) {
   dispatch_abort_waiting();
 }
 
+void reports_may_run_jogs(bool on) { tx_jogs_on = on; }
+
 bool jog_before_output() {
   return the_kernel.exec.jog_due_within(board::micros_now(), kOutputWindowUs);
 }
@@ -210,6 +230,7 @@ void begin() {
   dispatch_begin();
   servo_begin(board::micros_now());
   kin::set_ik_abort_poll(stop_requested);
+  board::serial_set_tx_wait_hook(run_due_jog_from_tx_wait);
   proto::Out o(proto::kToBoth);
   o.pstr(RA_PSTR("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:"));
   o.u32(REDARM_PROTOCOL_VERSION).pstr(RA_PSTR(" reset:")).str(board::reset_cause_name(board::reset_cause()));
@@ -269,7 +290,9 @@ void step() {
       !jog_before_output()) {
     k.last_status_ms = now_ms;
     proto::Out o(proto::kToBoth);
+    reports_may_run_jogs(true);
     print_status(o);
+    reports_may_run_jogs(false);
   }
   k.planner.prepare();  // after the pass's jogs: off the next Cartesian G0's path
   uint32_t dt = board::micros_now() - t0;

@@ -71,6 +71,10 @@ bool ik_yielded();
 // UI's status polls held a line's segments up: up to 17.7 ms between two S_JOGs.
 constexpr int32_t kOutputWindowUs = 4500;
 bool jog_before_output();
+// While on, a segment that falls due while output waits for transmit-ring space goes out from
+// the wait (a reply longer than the ring took tens of ms). Only around printing that changes
+// nothing the executor uses: reports, the status line.
+void reports_may_run_jogs(bool on);
 
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped

@@ -25,6 +25,10 @@ constexpr uint8_t kDamageByte = 0x01;
 int16_t serial_read(Port port);
 // Blocks only while the transmit ring is full (bounded by wire time: the UART always drains).
 void serial_write(Port port, const uint8_t* bytes, uint16_t n);
+// Called at each write to a command port and over and over while its transmit ring is full
+// (never for the bus), so that a long reply does not hold everything else up; nullptr: none.
+using TxWaitHook = void (*)();
+void serial_set_tx_wait_hook(TxWaitHook hook);
 uint16_t serial_tx_free(Port port);
 uint16_t serial_rx_used(Port port);
 // Real-time flags accumulated since the last call (cleared by the call).

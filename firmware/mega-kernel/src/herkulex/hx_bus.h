@@ -124,6 +124,7 @@ class Bus {
   HxError write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t* bytes,
                          uint8_t len, uint32_t now_us);
   bool busy() const { return op_ != kOpNone; }
+  bool jog_waiting() const { return jog_pending_; }  // a jog queued behind a transaction
   HxError result() const { return result_; }  // outcome of the last finished sequence
   const uint8_t* read_bytes() const { return reg_buf_; }  // read_register's bytes
   bool ready() const { return ready_; }  // init succeeded

@@ -1,6 +1,7 @@
 // Watchdog, reset cause and the stack-painting RAM measure on the ATmega2560.
 #include <avr/io.h>
 #include <avr/wdt.h>
+#include <string.h>
 
 #include "board/system.h"
 
@@ -49,13 +50,18 @@ void watchdog_begin() { wdt_enable(WDTO_1S); }
 void watchdog_kick() { wdt_reset(); }
 
 uint16_t stack_never_used() {
+  // Four bytes a step while they are all paint (a byte loop over 1.7 KB was 1.6 ms, which a
+  // report sent during a line made a segment late by), then the last few one by one.
+  constexpr uint32_t kPaint4 = 0x01010101ul * kPaint;
   const uint8_t* p = &_end;
-  uint16_t n = 0;
-  while (p < &__stack && *p == kPaint) {
-    ++p;
-    ++n;
+  while (p + 4 <= &__stack) {
+    uint32_t w;
+    memcpy(&w, p, sizeof(w));
+    if (w != kPaint4) break;
+    p += 4;
   }
-  return n;
+  while (p < &__stack && *p == kPaint) ++p;
+  return (uint16_t)(p - &_end);
 }
 
 uint16_t ram_free_now() {

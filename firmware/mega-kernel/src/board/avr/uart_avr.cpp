@@ -72,14 +72,17 @@ inline int16_t ring_pop(Ring<N>& r) {
   return c;
 }
 
+TxWaitHook tx_wait_hook = nullptr;
+
 template <uint16_t N>
 void ring_write(Ring<N>& r, volatile uint8_t& ucsrb, uint8_t udrie, const uint8_t* bytes,
-                uint16_t n) {
+                uint16_t n, bool command_port) {
   for (uint16_t i = 0; i < n; ++i) {
     uint8_t next = (uint8_t)((r.head + 1) & (N - 1));
     while (next == r.tail) {
       // Full: the data-register-empty interrupt drains it; if interrupts are off, wait here.
       if (!(SREG & 0x80)) return;
+      if (command_port && tx_wait_hook) tx_wait_hook();
     }
     r.buf[r.head] = bytes[i];
     r.head = next;
@@ -130,12 +133,15 @@ int16_t serial_read(Port port) {
 }
 
 void serial_write(Port port, const uint8_t* bytes, uint16_t n) {
+  if (port != kPortBus && tx_wait_hook) tx_wait_hook();  // between a report's pieces too
   switch (port) {
-    case kPortUsb: ring_write(tx_usb, UCSR0B, 1 << UDRIE0, bytes, n); break;
-    case kPortWifi: ring_write(tx_wifi, UCSR2B, 1 << UDRIE2, bytes, n); break;
-    default: ring_write(tx_bus, UCSR1B, 1 << UDRIE1, bytes, n); break;
+    case kPortUsb: ring_write(tx_usb, UCSR0B, 1 << UDRIE0, bytes, n, true); break;
+    case kPortWifi: ring_write(tx_wifi, UCSR2B, 1 << UDRIE2, bytes, n, true); break;
+    default: ring_write(tx_bus, UCSR1B, 1 << UDRIE1, bytes, n, false); break;
   }
 }
+
+void serial_set_tx_wait_hook(TxWaitHook hook) { tx_wait_hook = hook; }
 
 uint16_t serial_tx_free(Port port) {
   switch (port) {

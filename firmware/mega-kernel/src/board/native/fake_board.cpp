@@ -144,6 +144,7 @@ void serial_write(Port port, const uint8_t* bytes, uint16_t n) {
 }
 
 uint16_t serial_tx_free(Port) { return 255; }
+void serial_set_tx_wait_hook(TxWaitHook) {}  // the fake's transmit side is never full
 uint16_t serial_rx_used(Port port) {
   return (uint16_t)((ports[port].head + kRing - ports[port].tail) % kRing);
 }
