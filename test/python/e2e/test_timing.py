@@ -37,14 +37,19 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
     assert max(lat) < 1.2, lat
 
 
-def _g1_periods_ms(robot, lines):
-    """From X180 Y-80, the lines sent each on its ok: the S_JOG count and the sorted periods
-    between them after the first (the first line's planning comes before its first jog)."""
+def _at_line_start(robot):
+    """Motors on, the tool at X180 Y-80 (where the timing lines start), idle: the trace's cycle."""
     robot.ok("M17")
     robot.ok("G0 X180 Y-80")
     robot.wait_idle()
     robot.trace.poll()
-    start = robot.trace.events[-1]["cyc"]
+    return robot.trace.events[-1]["cyc"]
+
+
+def _g1_periods_ms(robot, lines):
+    """From X180 Y-80, the lines sent each on its ok: the S_JOG count and the sorted periods
+    between them after the first (the first line's planning comes before its first jog)."""
+    start = _at_line_start(robot)
     for line in lines:
         robot.ok(line)
     robot.wait_idle(timeout_s=60)
@@ -87,11 +92,7 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     gap) and a G0 that needs the type check (about 9 ms). Their IK gives way to each jog due and
     starts again after it, so the line keeps the servo period (without that: 21 to 25 ms
     between two S_JOGs); the queries are answered, the G0 runs after the line, to its type."""
-    robot.ok("M17")
-    robot.ok("G0 X180 Y-80")
-    robot.wait_idle()
-    robot.trace.poll()
-    start = robot.trace.events[-1]["cyc"]
+    start = _at_line_start(robot)
     robot.ok("G1 X260 Y90 F3000")
     for _ in range(3):  # planned at different phases of the segments
         time.sleep(0.05)
@@ -114,11 +115,7 @@ def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
     then reported every 100 ms (M154): a status line is about 3.6 ms of FK and formatting, so
     it waits for a jog due within 4.5 ms (then has a segment's gap). Printed at once, it put
     up to 17.7 ms between two S_JOGs. Every `?` is still answered."""
-    robot.ok("M17")
-    robot.ok("G0 X180 Y-80")
-    robot.wait_idle()
-    robot.trace.poll()
-    start = robot.trace.events[-1]["cyc"]
+    start = _at_line_start(robot)
     before = robot.tx_text("usb").count("@status")
     robot.ok("G1 X260 Y90 F3000")  # about 3.8 s
     usb = robot.port("usb")
@@ -155,11 +152,7 @@ def test_a_long_report_during_a_line_does_not_hold_its_segments_up(robot):
     while a long G1 runs: a segment that falls due while the reply waits for ring space goes
     out from the wait (and between its writes). Before, the loop waited on the ring: up to
     51 ms between two S_JOGs."""
-    robot.ok("M17")
-    robot.ok("G0 X180 Y-80")
-    robot.wait_idle()
-    robot.trace.poll()
-    start = robot.trace.events[-1]["cyc"]
+    start = _at_line_start(robot)
     robot.ok("G1 X260 Y90 F3000")
     for line in ("M122", "M115", "M122", "M122"):
         time.sleep(0.2)
