@@ -106,6 +106,9 @@ uint32_t type_letters_for(char letter, uint16_t number) {
   return find(letter, number, &d) ? d.type_words : 0;
 }
 
+// M112, the emergency stop: it never waits for a jog and never sends one mid-way.
+bool is_emergency_stop(const CmdDef& d) { return d.letter == 'M' && d.number == 112; }
+
 bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number || e == Err::no_checksum; }
 
 void reply_error(uint8_t port, PortState& p, Err e) {
@@ -164,7 +167,7 @@ void run(uint8_t port, PortState& p) {
     if ((d.flags & kQueued) && !k.check_mode && k.queue.full()) return;  // held: no slot
     // Any other command waits for a jog due very soon (M114's report is ~3.6 ms; most take
     // far less), but M112: an emergency stop never waits.
-    if (!(d.letter == 'M' && d.number == 112) && jog_before_output()) return;
+    if (!is_emergency_stop(d) && jog_before_output()) return;
     if ((d.flags & kSync) && (k.exec.active() || !k.queue.empty())) return;  // held
   }
   // Not the first call only: a waiting runs_ik command plans on later calls too (M2412, a
@@ -179,7 +182,7 @@ void run(uint8_t port, PortState& p) {
   ik_yield_to_jogs(may_yield);
   // A report (nothing queued, synced or solved; not M112's stop) may send a due segment from
   // a wait for transmit space.
-  const bool report = !(d.flags & (kQueued | kSync | kIk)) && !(d.letter == 'M' && d.number == 112);
+  const bool report = !(d.flags & (kQueued | kSync | kIk)) && !is_emergency_stop(d);
   reports_may_run_jogs(report);
   Err e = d.fn(c);
   reports_may_run_jogs(false);

@@ -58,17 +58,21 @@ void run_due_jog_from_tx_wait() {
   tx_jogs_busy = false;
 }
 
+// A status line to a port (or kToBoth), a due segment sent from its transmit waits.
+void status_line_to(uint8_t port) {
+  proto::Out o(port);
+  reports_may_run_jogs(true);
+  print_status(o);
+  reports_may_run_jogs(false);
+}
+
 // `?` answered at once, unless a jog is due first (then right after it: at most a segment).
 void print_owed_status() {
   Kernel& k = the_kernel;
   if (!k.status_owed || jog_before_output()) return;
-  reports_may_run_jogs(true);
   for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
-    if (!(k.status_owed & (1u << port))) continue;
-    proto::Out o(port);
-    print_status(o);
+    if (k.status_owed & (1u << port)) status_line_to(port);
   }
-  reports_may_run_jogs(false);
   k.status_owed = 0;
 }
 
@@ -289,10 +293,7 @@ void step() {
   if (k.status_interval_ms && now_ms - k.last_status_ms >= k.status_interval_ms &&
       !jog_before_output()) {
     k.last_status_ms = now_ms;
-    proto::Out o(proto::kToBoth);
-    reports_may_run_jogs(true);
-    print_status(o);
-    reports_may_run_jogs(false);
+    status_line_to(proto::kToBoth);
   }
   k.planner.prepare();  // after the pass's jogs: off the next Cartesian G0's path
   uint32_t dt = board::micros_now() - t0;

@@ -129,29 +129,27 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
       "rol  %B[ay]\n\t" \
       "rjmp 5b\n" \
       "6:\n\t"
-#define FX_ATAN_RECIP_ENTRY \
-      "mov  r30, %A[ax]\n\t"  /* Z = kRecip31 + bits 7..14 of ax, in words */ \
-      "lsl  r30\n\t" \
+// Z = kRecip31 + bits 7..14 of ax, in words: its first half leaves ax's low byte << 1 in r30
+// (the interpolation's t1), the second finishes the address.
+#define FX_ATAN_RECIP_Z_LOW \
+      "mov  r30, %A[ax]\n\t" \
+      "lsl  r30\n\t"
+#define FX_ATAN_RECIP_Z_REST \
       "mov  r30, %B[ax]\n\t" \
       "rol  r30\n\t" \
       "clr  r31\n\t" \
       "lsl  r30\n\t" \
       "rol  r31\n\t" \
       "subi r30, lo8(-(%[recip]))\n\t" \
-      "sbci r31, hi8(-(%[recip]))\n\t" \
+      "sbci r31, hi8(-(%[recip]))\n\t"
+#define FX_ATAN_RECIP_ENTRY \
+      FX_ATAN_RECIP_Z_LOW FX_ATAN_RECIP_Z_REST \
       "lpm  %A[ax], Z+\n\t"  /* r, 2^31 / ax within 1/256 */ \
       "lpm  %B[ax], Z\n\t"
 #define FX_ATAN_RECIP_INTERPOLATED \
-      "mov  r30, %A[ax]\n\t"  /* Z = kRecip31 + bits 7..14 of ax, in words; t1 = bits 0..6, << 1 */ \
-      "lsl  r30\n\t" \
-      "mov  %[t1], r30\n\t" \
-      "mov  r30, %B[ax]\n\t" \
-      "rol  r30\n\t" \
-      "clr  r31\n\t" \
-      "lsl  r30\n\t" \
-      "rol  r31\n\t" \
-      "subi r30, lo8(-(%[recip]))\n\t" \
-      "sbci r31, hi8(-(%[recip]))\n\t" \
+      FX_ATAN_RECIP_Z_LOW \
+      "mov  %[t1], r30\n\t"  /* t1 = bits 0..6 of ax, << 1 */ \
+      FX_ATAN_RECIP_Z_REST \
       "lpm  %A[ax], Z+\n\t"  /* r = entry - (entry - next) t1 / 256: recip31, 2^31 / ax */ \
       "lpm  %B[ax], Z+\n\t" \
       "lpm  r0, Z\n\t" \

@@ -250,7 +250,7 @@ bool finish(const Search& s, const Best& b, Cand* out) {
     const uint8_t e = (b.c[i].type & 2) ? 1 : 0;
     evaluate(*s.a, s.t, b.c[i].psi, (uint8_t)(1u << e), r);
     if (r[e].cost != kNoCost && ((s.t.allowed >> r[e].type) & 1) &&
-        ((s.prefer >> r[e].type) & 1) == ((s.prefer >> b.c[i].type) & 1)) {
+        s.preferred[r[e].type] == s.preferred[b.c[i].type]) {
       *out = r[e];
       return true;
     }
