@@ -87,6 +87,27 @@ def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     assert gaps[-1] < 11.3, gaps[-1]
 
 
+def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
+    """A G1 from theta2 on its limit and theta3 near its own (found by random lines): the
+    feasible psi of its first segments is a sliver the fast selector's coarse samples cannot
+    see. It used to ask the float selector's global search (87 ms of IK: 174 ms between two
+    S_JOGs, then 22 and 14); the sliver is now closed in on by precise solves."""
+    robot.ok("M17")
+    robot.ok("G0 A-10.9479 B89.978 C89.5386 D-90")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G1 X-54.3 Y163.8 F3000")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+    print(f"G1 from a corner of two limits: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+    assert len(jogs) > 250  # a late segment is skipped: 228 before
+    # measured: max 11.08 ms, the IK of a segment at most 6.6 ms (M122)
+    assert gaps[-1] < 11.3, gaps[-1]
+
+
 def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot):
     """While a long G1 runs: three M2301 queries (about 15 ms of IK each, more than a segment's
     gap) and a G0 that needs the type check (about 9 ms). Their IK gives way to each jog due and

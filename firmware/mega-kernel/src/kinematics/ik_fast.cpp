@@ -18,6 +18,8 @@ constexpr uint8_t kSliverSteps = 14;      // golden section on the violation abo
 constexpr uint8_t kGoldenSteps = 3;  // refinement evaluations about the best sample
 constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
 constexpr uint8_t kMaxPieces = 8;
+constexpr uint16_t kSliverReachBam = 48;  // the coarse atan2's error (2e-3 rad) and its margin
+constexpr uint8_t kPreciseSliverSteps = 5;  // halvings of 2 kSliverReachBam: to 3 binary angles
 
 // A sample worth solving precisely (finish solves it again: its psi and type are all it needs).
 struct Pick {
@@ -70,6 +72,9 @@ struct Search {
   Bam miss_psi;
   uint8_t miss_elbow;
   uint16_t miss_step;
+  // The sliver search's least violation so far (by_violation samples) and where.
+  uint32_t sliver_viol;
+  Bam sliver_psi;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
     ++evals;
@@ -92,6 +97,10 @@ struct Search {
     const Sample& out = g_sample;
     const uint32_t cost = out.cost[e];
     last[e] = by_violation ? out.violation[e] : cost;
+    if (by_violation && out.violation[e] < sliver_viol) {
+      sliver_viol = out.violation[e];
+      sliver_psi = psi;
+    }
     if (cost != kNoCost) {
       const uint8_t type = out.type[e];
       (preferred[type] ? pref : other).offer(cost, psi, type);
@@ -148,41 +157,6 @@ uint16_t div_by_small(uint16_t x, uint8_t k) {
   }
 }
 
-// The pieces of psi to sample: the elbows' reach arcs within the theta4 window and within
-// `bound` of the current psi (no solution farther away can beat one already found).
-uint8_t pieces(const Search& s, uint8_t elbows, uint16_t bound, Arc* out, uint8_t* out_elbows) {
-  const FxArm& a = *s.a;
-  Arc window = {0, kWholeCircle};
-  if (s.t.has_phi && !(a.free_mask & 8)) {
-    window.from = (Bam)(s.t.phi - (Bam)a.hi[3]);
-    window.len = (uint16_t)(a.hi[3] - a.lo[3]);
-  }
-  Arc near = {0, kWholeCircle};
-  if (bound < fx::kBamHalf) {
-    near.from = (Bam)(s.t.psi_cur - bound);
-    near.len = (uint16_t)(2u * bound);
-  }
-  const bool same = a.r2_lo[0] == a.r2_lo[1] && a.r2_hi[0] == a.r2_hi[1];
-  uint8_t n = 0;
-  for (uint8_t e = 0; e < 2; ++e) {
-    if (!((elbows >> e) & 1) || (same && e == 1 && (elbows & 1))) continue;
-    const uint8_t mask = same ? elbows : (uint8_t)(1u << e);
-    Arc reach[2], w[2], fin[2];
-    const uint8_t nr = reach_arcs(a, s.t, a.r2_lo[e], a.r2_hi[e], reach);
-    for (uint8_t i = 0; i < nr; ++i) {
-      const uint8_t nw = intersect(reach[i], window, w);
-      for (uint8_t j = 0; j < nw; ++j) {
-        const uint8_t nf = intersect(w[j], near, fin);
-        for (uint8_t k = 0; k < nf && n < kMaxPieces; ++k) {
-          out[n] = fin[k];
-          out_elbows[n++] = mask;
-        }
-      }
-    }
-  }
-  return n;
-}
-
 void search(uint8_t elbows, uint8_t grid_points) {
   Search& s = g_search;
   const FxArm& a = *s.a;
@@ -201,7 +175,7 @@ void search(uint8_t elbows, uint8_t grid_points) {
                                   : fx::kBamHalf;
   static Arc pc[kMaxPieces];
   static uint8_t pe[kMaxPieces];
-  const uint8_t np = pieces(s, elbows, bound, pc, pe);
+  const uint8_t np = sample_pieces(a, t, elbows, bound, pc, pe, kMaxPieces);
   uint32_t total = 0;
   for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
   if (total == 0) return;
@@ -240,6 +214,36 @@ void search(uint8_t elbows, uint8_t grid_points) {
   if (best_cost != kNoCost) {
     s.golden((Bam)(best_psi - best_step), (uint16_t)(2u * best_step), (uint8_t)(1u << best_elbow),
              kGoldenSteps);
+  }
+}
+
+// The sliver search's samples are coarse: their limits are kCoarseMarginBam narrower, so a
+// sliver of psi narrower than that (two joints on their limits at once, which a G1 sliding
+// along a limit meets) has no feasible coarse sample. Its least coarse violation lies within
+// the coarse atan2's error of it: precise solves about there, closing in on the violation.
+void precise_sliver(Search& s) {
+  const uint8_t e = s.miss_elbow, m = (uint8_t)(1u << e);
+  Bam lo = (Bam)(s.sliver_psi - kSliverReachBam), hi = (Bam)(s.sliver_psi + kSliverReachBam);
+  for (uint8_t k = 0; k < kPreciseSliverSteps; ++k) {
+    const Bam mid = (Bam)(lo + (Bam)(hi - lo) / 2);
+    Cand r[2];
+    evaluate(*s.a, s.t, mid, m, r);
+    ++s.evals;
+    if (r[e].cost != kNoCost) {
+      (s.preferred[r[e].type] ? s.pref : s.other).offer(r[e]);
+      return;
+    }
+    if (r[e].violation == kNoCost) return;  // out of reach: no side to close in on
+    // Which side lowers the violation: one more solve a few binary angles up.
+    Cand u[2];
+    evaluate(*s.a, s.t, (Bam)(mid + 4), m, u);
+    ++s.evals;
+    if (u[e].cost != kNoCost) {
+      (s.preferred[u[e].type] ? s.pref : s.other).offer(u[e]);
+      return;
+    }
+    if (u[e].violation < r[e].violation) lo = mid;
+    else hi = (Bam)(mid + 4);
   }
 }
 
@@ -294,9 +298,11 @@ bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, Typ
   // (golden section on the violation).
   if (s.miss_score != kNoCost && (!s.pref.n || s.miss_score < s.pref.c[0].cost)) {
     s.by_violation = true;
+    s.sliver_viol = kNoCost;
     s.golden((Bam)(s.miss_psi - s.miss_step), (uint16_t)(2u * s.miss_step),
              (uint8_t)(1u << s.miss_elbow), kSliverSteps);
     s.by_violation = false;
+    if (!s.pref.n && s.sliver_viol != kNoCost) precise_sliver(s);
   }
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {

@@ -250,6 +250,11 @@ constexpr uint16_t kWholeCircle = 0xFFFF;
 uint8_t reach_arcs(const FxArm& a, const Target& t, int32_t r2_lo, int32_t r2_hi, Arc out[2]);
 // Intersection of two arcs: at most 2 pieces; returns their count.
 uint8_t intersect(const Arc& x, const Arc& y, Arc out[2]);
+// The pieces of psi to sample (ik_fast_eval.cpp): the elbows' reach arcs within the theta4
+// window and within `bound` of the current psi (no solution farther away can beat one already
+// found), at most cap, each with its elbows (both where their arcs are the same).
+uint8_t sample_pieces(const FxArm& a, const Target& t, uint8_t elbows, uint16_t bound, Arc* out,
+                      uint8_t* out_elbows, uint8_t cap);
 // The psi where |P2|^2 = r2 (0, 1 or 2 of them).
 uint8_t psi_at_r2(const FxArm& a, const Target& t, int32_t r2, Bam out[2]);
 

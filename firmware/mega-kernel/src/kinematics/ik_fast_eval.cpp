@@ -233,6 +233,39 @@ uint8_t intersect(const Arc& x, const Arc& y, Arc out[2]) {
   return n;
 }
 
+uint8_t sample_pieces(const FxArm& a, const Target& t, uint8_t elbows, uint16_t bound, Arc* out,
+                      uint8_t* out_elbows, uint8_t cap) {
+  Arc window = {0, kWholeCircle};
+  if (t.has_phi && !(a.free_mask & 8)) {
+    window.from = (Bam)(t.phi - (Bam)a.hi[3]);
+    window.len = (uint16_t)(a.hi[3] - a.lo[3]);
+  }
+  Arc near = {0, kWholeCircle};
+  if (bound < fx::kBamHalf) {
+    near.from = (Bam)(t.psi_cur - bound);
+    near.len = (uint16_t)(2u * bound);
+  }
+  const bool same = a.r2_lo[0] == a.r2_lo[1] && a.r2_hi[0] == a.r2_hi[1];
+  uint8_t n = 0;
+  for (uint8_t e = 0; e < 2; ++e) {
+    if (!((elbows >> e) & 1) || (same && e == 1 && (elbows & 1))) continue;
+    const uint8_t mask = same ? elbows : (uint8_t)(1u << e);
+    Arc reach[2], w[2], fin[2];
+    const uint8_t nr = reach_arcs(a, t, a.r2_lo[e], a.r2_hi[e], reach);
+    for (uint8_t i = 0; i < nr; ++i) {
+      const uint8_t nw = intersect(reach[i], window, w);
+      for (uint8_t j = 0; j < nw; ++j) {
+        const uint8_t nf = intersect(w[j], near, fin);
+        for (uint8_t k = 0; k < nf && n < cap; ++k) {
+          out[n] = fin[k];
+          out_elbows[n++] = mask;
+        }
+      }
+    }
+  }
+  return n;
+}
+
 }  // namespace fast
 }  // namespace kin
 }  // namespace redarm
