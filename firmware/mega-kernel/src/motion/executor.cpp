@@ -190,6 +190,9 @@ bool Executor::step_line(uint32_t t_us) {
   // due now rather than sending every missed one, which would only make us later still.
   if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
     uint16_t due = (uint16_t)(t_ms * inv_seg_dt_ms_) + 1;
+    // At least the next: just past its time, the reciprocal's rounding can floor t / dt to
+    // the segment before, which went out already (its IK again, then a duplicate jog).
+    if (due <= seg_) due = (uint16_t)(seg_ + 1);
     if (due > segs_) due = segs_;
     kin::Joints q;
     kin::IkStatus st;

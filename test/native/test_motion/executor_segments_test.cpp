@@ -1,0 +1,66 @@
+// The executor's line segments, one jog each: however the passes fall about a segment's time
+// (here 1 us apart, so some land within a float's rounding of it), each segment goes out
+// once, in order, and none is sent twice.
+#include <gtest/gtest.h>
+#include <string.h>
+
+#include <vector>
+
+#include "board/clock.h"
+#include "board/native/fake_board.h"
+#include "kinematics/kinematics.h"
+#include "motion/executor.h"
+#include "motion/queue.h"
+
+namespace {
+
+using namespace redarm;
+
+class CountingSink : public motion::JointSink {
+ public:
+  std::vector<std::vector<float>> jogs;
+  proto::Err move(const float joint_rad[4], float) override {
+    jogs.emplace_back(joint_rad, joint_rad + 4);
+    return proto::Err::Ok;
+  }
+  void stop() override {}
+};
+
+TEST(ExecutorSegments, EachSegmentGoesOutOnceWhereverThePassesFall) {
+  const kin::Joints q0 = {{0.3f, 0.9f, -0.6f, 0.0f}};
+  const kin::Pose p0 = kin::forward(kin::default_arm(), q0);
+  int twice = 0, lines = 0;
+  for (int i = 0; i < 40; ++i) {
+    fake::reset_all();
+    CountingSink sink;
+    motion::Executor ex;
+    motion::Queue q;
+    motion::PlanPose at;
+    memset(&at, 0, sizeof(at));
+    at.q = q0;
+    ex.set_sink(&sink);
+    ex.reset(at);
+    motion::Block b;
+    memset(&b, 0, sizeof(b));
+    b.kind = motion::BlockKind::Line;
+    b.type = (uint8_t)kin::classify(q0);
+    b.duration_ms = 400.0f + 41.3f * i;  // 36 to 180 segments of about 11 ms
+    b.a[0] = p0.x_mm + 15.0f;
+    b.a[1] = p0.y_mm + 10.0f;
+    ASSERT_TRUE(q.push(b));
+    for (int k = 0; k < 3000000 && (ex.active() || !q.empty()); ++k) {
+      ex.update(board::micros_now(), &q);
+      fake::advance_us(1);
+    }
+    ASSERT_FALSE(ex.active());
+    ++lines;
+    const uint16_t segs = (uint16_t)((b.duration_ms + 11.2f - 1e-3f) / 11.2f);
+    EXPECT_GE(sink.jogs.size(), segs) << b.duration_ms;
+    for (size_t k = 1; k < sink.jogs.size(); ++k) twice += sink.jogs[k] == sink.jogs[k - 1];
+  }
+  // Before the fix: 30 segments sent twice over these 40 lines (the longer the line, the more:
+  // the float time's rounding grows with it), each with its IK again in a jog's time.
+  EXPECT_EQ(twice, 0) << "over " << lines << " lines";
+}
+
+}  // namespace
