@@ -1,5 +1,6 @@
 """Kernel behaviours that used to be wrong: fresh measured joints after M400, polls (and so fault
-detection) while M400 waits, M112's brake reaching a servo that missed it. (The sequence clear
+detection) while M400 waits, M112's brake reaching a servo that missed it, the stack an
+unreachable target took. (The sequence clear
 that blocked the loop is tested natively, test_protocol_kernel: simavr writes EEPROM bytes
 at once, where the chip takes 3.4 ms.)"""
 import time
@@ -89,3 +90,19 @@ def test_m112_brake_reaches_a_servo_that_missed_it(robot):
     servo3 = next(l for l in r.data if l.startswith("servo joint:3"))
     assert "torque:0x40" in servo3, servo3  # read back as braked
     robot.ok("M999")
+
+
+def test_an_unreachable_target_leaves_the_stack_its_margin(robot):
+    """A G0 that no type can reach: the fixed-point selector finds nothing and the float one
+    says why (its global path, the deepest float code). Its frames and those of the callers
+    that had inlined theirs used to add up to within 148 bytes of the static data (M122's
+    paint count; the harness named the calls). Now the margin stays over 1,000 bytes."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    r = robot.cmd("G0 X-314.8 Y107")
+    assert r.code == 13, r  # outside the joint limits
+    margin = int(tokens(" ".join(robot.ok("M122").data))["stack_margin"])
+    # measured: 1,276 bytes (148 before the float selector's searches went out of line)
+    assert margin > 1000, margin

@@ -264,8 +264,9 @@ bool finish(const Search& s, const Best& b, Cand* out) {
 
 }  // namespace
 
-bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, TypeMask prefer,
-           IkResult* out) {
+// Out of line: its locals are then off the stack when the float selector takes over.
+__attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
+                                     const Joints& current, TypeMask prefer, IkResult* out) {
   const FxArm& a = prepared_arm(arm);
   if (!a.usable) return false;
   Search& s = g_search;

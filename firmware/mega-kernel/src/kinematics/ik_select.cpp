@@ -74,7 +74,10 @@ void golden(const SelectCtx& ctx, float a, float b, Elbow e, TypeMask types, Bes
 // Least cost over [lo, hi] of one type: a grid, then golden section about its best point.
 // Every solution costs at least |dpsi| (the angles sum to psi): pieces that cannot beat the
 // best so far are skipped before any trigonometry.
-void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best* best) {
+// Out of line (as search_pieces): its arrays are then not on the stack while feasible_psi_123,
+// the deepest float code, runs (on the AVR the frames once added up to 2 KB).
+__attribute__((noinline)) void search_piece(const SelectCtx& ctx, float lo, float hi,
+                                            SolutionType t, Best* best) {
   const float dist_lo = circle_distance(lo, ctx.psi_cur_rad);
   const float dist_hi = circle_distance(hi, ctx.psi_cur_rad);
   const bool inside = circle_distance(wrap_angle(0.5f * (lo + hi)), ctx.psi_cur_rad) <
@@ -120,6 +123,47 @@ void search_piece(const SelectCtx& ctx, float lo, float hi, SolutionType t, Best
   }
 }
 
+// The pieces (type x interval x window), searched in order of their lower bound.
+__attribute__((noinline)) void search_pieces(const SelectCtx& ctx, const PsiIntervals& iv,
+                                             float wlo, float whi, Best* best, bool* any_type,
+                                             bool* any_phi) {
+  struct Piece {
+    float lo, hi, bound;
+    uint8_t type;
+  };
+  Piece pieces[24];
+  int np = 0;
+  for (int t = 0; t < 4; ++t) {
+    if (!(ctx.allowed & (1u << t))) continue;
+    for (int i = 0; i < iv.count[t]; ++i) {
+      *any_type = true;
+      const Interval& it = iv.items[t][i];
+      for (int k = -1; k <= 1; ++k) {  // the window, shifted by a turn, against [from, to]
+        const float lo = wlo + (float)k * kTwoPi, hi = whi + (float)k * kTwoPi;
+        const float a = it.from_rad > lo ? it.from_rad : lo;
+        const float b = it.to_rad < hi ? it.to_rad : hi;
+        if (!(b >= a)) continue;
+        *any_phi = true;
+        if (np == 24) continue;  // cannot happen: 4 types x 4 intervals, one window cut each
+        const float da = circle_distance(a, ctx.psi_cur_rad), db = circle_distance(b, ctx.psi_cur_rad);
+        const bool inside = circle_distance(wrap_angle(0.5f * (a + b)), ctx.psi_cur_rad) < 0.5f * (b - a);
+        Piece pc = {a, b, inside ? 0.0f : (da < db ? da : db), (uint8_t)t};
+        int j = np++;
+        for (; j > 0 && pieces[j - 1].bound > pc.bound; --j) pieces[j] = pieces[j - 1];
+        pieces[j] = pc;
+      }
+    }
+  }
+  for (int i = 0; i < np; ++i) {
+    const Piece& pc = pieces[i];
+    if (aborted()) break;
+    if (pc.bound >= best->cost) break;  // sorted: no later piece can do better either
+    const Elbow e = (pc.type & 2) ? Elbow::L : Elbow::R;
+    if (pc.hi > pc.lo) search_piece(ctx, pc.lo, pc.hi, (SolutionType)pc.type, best);
+    else eval_psi(ctx, pc.lo, e, type_bit((SolutionType)pc.type), best);  // isolated point
+  }
+}
+
 }  // namespace
 
 void select_global(const SelectCtx& ctx, IkResult* out) {
@@ -140,43 +184,8 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
     if (d > whi - wlo) seed = (d - (whi - wlo)) < (kTwoPi - d) ? wrap_angle(whi) : wrap_angle(wlo);
   }
   for (int e = 0; e < 2; ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
-  // The pieces (type x interval x window), searched in order of their lower bound.
-  struct Piece {
-    float lo, hi, bound;
-    uint8_t type;
-  };
-  Piece pieces[24];
-  int np = 0;
   bool any_type = false, any_phi = false;
-  for (int t = 0; t < 4; ++t) {
-    if (!(ctx.allowed & (1u << t))) continue;
-    for (int i = 0; i < iv.count[t]; ++i) {
-      any_type = true;
-      const Interval& it = iv.items[t][i];
-      for (int k = -1; k <= 1; ++k) {  // the window, shifted by a turn, against [from, to]
-        const float lo = wlo + (float)k * kTwoPi, hi = whi + (float)k * kTwoPi;
-        const float a = it.from_rad > lo ? it.from_rad : lo;
-        const float b = it.to_rad < hi ? it.to_rad : hi;
-        if (!(b >= a)) continue;
-        any_phi = true;
-        if (np == 24) continue;  // cannot happen: 4 types x 4 intervals, one window cut each
-        const float da = circle_distance(a, ctx.psi_cur_rad), db = circle_distance(b, ctx.psi_cur_rad);
-        const bool inside = circle_distance(wrap_angle(0.5f * (a + b)), ctx.psi_cur_rad) < 0.5f * (b - a);
-        Piece pc = {a, b, inside ? 0.0f : (da < db ? da : db), (uint8_t)t};
-        int j = np++;
-        for (; j > 0 && pieces[j - 1].bound > pc.bound; --j) pieces[j] = pieces[j - 1];
-        pieces[j] = pc;
-      }
-    }
-  }
-  for (int i = 0; i < np; ++i) {
-    const Piece& pc = pieces[i];
-    if (aborted()) break;
-    if (pc.bound >= best.cost) break;  // sorted: no later piece can do better either
-    const Elbow e = (pc.type & 2) ? Elbow::L : Elbow::R;
-    if (pc.hi > pc.lo) search_piece(ctx, pc.lo, pc.hi, (SolutionType)pc.type, &best);
-    else eval_psi(ctx, pc.lo, e, type_bit((SolutionType)pc.type), &best);  // isolated point
-  }
+  search_pieces(ctx, iv, wlo, whi, &best, &any_type, &any_phi);
   if (aborted()) {
     out->status = IkStatus::Aborted;
   } else if (best.cost < 1e30f) {

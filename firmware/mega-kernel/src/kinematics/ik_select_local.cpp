@@ -113,7 +113,8 @@ float l1_step(const SelectCtx& ctx, const Model& m, bool r3_ok, bool l3_ok, floa
 
 }  // namespace
 
-bool select_local(const SelectCtx& ctx, IkResult* out) {
+// Out of line: solve_nearest's frame then holds none of its locals while the global path runs.
+__attribute__((noinline)) bool select_local(const SelectCtx& ctx, IkResult* out) {
   const Joints& cur = ctx.current;
   const Elbow e = cur.rad[1] < 0.0f ? Elbow::L : Elbow::R;
   const SolutionType t_r3 = e == Elbow::R ? SolutionType::RR : SolutionType::LR;

@@ -22,7 +22,8 @@ constexpr float kModelTolRad = 3e-4f;   // largest disagreement of model and exa
 
 }  // namespace
 
-bool select_track(const SelectCtx& ctx, IkResult* out) {
+// Out of line: solve_nearest's frame then holds none of its locals while the global path runs.
+__attribute__((noinline)) bool select_track(const SelectCtx& ctx, IkResult* out) {
   const ArmModel& arm = *ctx.arm;
   const Joints& cur = ctx.current;
   const Elbow e = cur.rad[1] < 0.0f ? Elbow::L : Elbow::R;
