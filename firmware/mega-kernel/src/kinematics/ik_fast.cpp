@@ -72,7 +72,7 @@ struct Search {
   Bam miss_psi;
   uint8_t miss_elbow;
   uint16_t miss_step;
-  // The sliver search's least violation so far (by_violation samples) and where.
+  // The sliver search's least violation so far and where.
   uint32_t sliver_viol;
   Bam sliver_psi;
 
@@ -217,34 +217,44 @@ void search(uint8_t elbows, uint8_t grid_points) {
   }
 }
 
-// The sliver search's samples are coarse: their limits are kCoarseMarginBam narrower, so a
-// sliver of psi narrower than that (two joints on their limits at once, which a G1 sliding
-// along a limit meets) has no feasible coarse sample. Its least coarse violation lies within
-// the coarse atan2's error of it: precise solves about there, closing in on the violation.
-void precise_sliver(Search& s) {
-  const uint8_t e = s.miss_elbow, m = (uint8_t)(1u << e);
-  Bam lo = (Bam)(s.sliver_psi - kSliverReachBam), hi = (Bam)(s.sliver_psi + kSliverReachBam);
+// Precise solves of elbow e about psi (within kSliverReachBam), closing in on the violation:
+// true with the first feasible one in *out. Coarse samples keep limits kCoarseMarginBam
+// narrower and solve the two links coarsely near full stretch: a sliver of psi narrower than
+// that margin (two joints on their limits at once, as a G1 sliding along a limit meets) has
+// no feasible coarse sample, and near stretch a coarse sample can pass where the precise
+// solve fails by a little. Either way the feasible psi lies within the coarse error of it.
+__attribute__((noinline, cold)) bool close_in(Search& s, Bam psi, uint8_t e, Cand* out) {
+  const uint8_t m = (uint8_t)(1u << e);
+  Bam lo = (Bam)(psi - kSliverReachBam), hi = (Bam)(psi + kSliverReachBam);
+  int8_t went = 0;  // the last step: -1 down (hi lowered), +1 up
   for (uint8_t k = 0; k < kPreciseSliverSteps; ++k) {
     const Bam mid = (Bam)(lo + (Bam)(hi - lo) / 2);
-    Cand r[2];
+    Cand r[2], u[2];
     evaluate(*s.a, s.t, mid, m, r);
     ++s.evals;
-    if (r[e].cost != kNoCost) {
-      (s.preferred[r[e].type] ? s.pref : s.other).offer(r[e]);
-      return;
+    if (r[e].cost != kNoCost) return *out = r[e], true;
+    if (r[e].violation == kNoCost) {
+      // Out of reach: the edge of reach lies on the side the last step went toward.
+      if (went == 0) return false;
+      if (went < 0) lo = mid;
+      else hi = mid;
+      continue;
     }
-    if (r[e].violation == kNoCost) return;  // out of reach: no side to close in on
     // Which side lowers the violation: one more solve a few binary angles up.
-    Cand u[2];
     evaluate(*s.a, s.t, (Bam)(mid + 4), m, u);
     ++s.evals;
-    if (u[e].cost != kNoCost) {
-      (s.preferred[u[e].type] ? s.pref : s.other).offer(u[e]);
-      return;
-    }
-    if (u[e].violation < r[e].violation) lo = mid;
-    else hi = (Bam)(mid + 4);
+    if (u[e].cost != kNoCost) return *out = u[e], true;
+    if (u[e].violation < r[e].violation) lo = mid, went = 1;
+    else hi = (Bam)(mid + 4), went = -1;
   }
+  return false;
+}
+
+// Whether a precise solve of candidate b.c[i] is one finish takes: feasible, of an allowed
+// type, as preferred as the sample was.
+bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r) {
+  return r.cost != kNoCost && ((s.t.allowed >> r.type) & 1) &&
+         s.preferred[r.type] == s.preferred[b.c[i].type];
 }
 
 // The first candidate whose precise solve keeps the limits and type.
@@ -253,13 +263,35 @@ bool finish(const Search& s, const Best& b, Cand* out) {
     Cand r[2];
     const uint8_t e = (b.c[i].type & 2) ? 1 : 0;
     evaluate(*s.a, s.t, b.c[i].psi, (uint8_t)(1u << e), r);
-    if (r[e].cost != kNoCost && ((s.t.allowed >> r[e].type) & 1) &&
-        s.preferred[r[e].type] == s.preferred[b.c[i].type]) {
+    if (takes(s, b, i, r[e])) {
       *out = r[e];
       return true;
     }
   }
   return false;
+}
+
+// When finish took none: the first candidate close_in brings within the limits (rare; out
+// of line, so the common path stays as it was).
+__attribute__((noinline, cold)) bool finish_closing_in(Search& s, const Best& b, Cand* out) {
+  for (uint8_t i = 0; i < b.n; ++i) {
+    Cand r;
+    if (close_in(s, b.c[i].psi, (b.c[i].type & 2) ? 1 : 0, &r) && takes(s, b, i, r)) {
+      *out = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Nothing found at all: close_in about the held psi on the current elbow, where a step of a
+// line lands when the last step's pose was on a limit (rare; out of line).
+__attribute__((noinline, cold)) bool held_closing_in(Search& s, Cand* out) {
+  const uint8_t e = (int16_t)s.t.cur[1] < 0 ? 1 : 0;
+  Cand r;
+  if (!close_in(s, held_psi(*s.a, s.t), e, &r) || !((s.t.allowed >> r.type) & 1)) return false;
+  *out = r;
+  return true;
 }
 
 }  // namespace
@@ -303,7 +335,9 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
     s.golden((Bam)(s.miss_psi - s.miss_step), (uint16_t)(2u * s.miss_step),
              (uint8_t)(1u << s.miss_elbow), kSliverSteps);
     s.by_violation = false;
-    if (!s.pref.n && s.sliver_viol != kNoCost) precise_sliver(s);
+    Cand sliver;
+    if (!s.pref.n && s.sliver_viol != kNoCost && close_in(s, s.sliver_psi, s.miss_elbow, &sliver))
+      (s.preferred[sliver.type] ? s.pref : s.other).offer(sliver);
   }
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {
@@ -334,7 +368,9 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
   }
   fast_ik_stats().last_evals = s.evals;
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
-  if (!finish(s, s.pref, &c) && !finish(s, s.other, &c)) return false;
+  if (!finish(s, s.pref, &c) && !finish(s, s.other, &c) && !finish_closing_in(s, s.pref, &c) &&
+      !finish_closing_in(s, s.other, &c) && !held_closing_in(s, &c))
+    return false;
   polish_twice(a, s.t, &c);
   return emit(a, req, current, s.t, c, out);
 }

@@ -15,12 +15,13 @@ namespace fast {
 using fx::Bam;
 
 constexpr uint32_t kNoCost = 0xFFFFFFFFu;
-constexpr Bam kLimitMarginBam = 3;  // stay this far inside a limit: float rounding at the edge
+constexpr Bam kLimitMarginBam = 1;  // stay this far inside a limit: float rounding at the edge
 // Sampling uses a coarse atan2 (2e-3 rad): its limits are this much narrower, so that every
-// sample it accepts is feasible when solved precisely (at most 0.2 deg of range unused).
+// sample it accepts is feasible when solved precisely (at most 0.2 deg of range unused; near
+// full stretch the coarse two-link solve can be off by more: close_in in ik_fast.cpp).
 constexpr int16_t kCoarseMarginBam = 32;
 // A type check's piece that misses the limits by at most this much may hide a sliver (the
-// limit margins are 3 binary angles, the boundaries' rounding about as much).
+// limit margin is a binary angle, the boundaries' rounding about three).
 constexpr uint32_t kSliverBam = 16;
 
 // The arm in fixed point (prepared once per arm; see prepared_arm).
