@@ -14,6 +14,7 @@ namespace fast {
 namespace {
 
 constexpr uint8_t kGridPoints = 6;  // psi samples spread over the reachable arcs
+static_assert(kGridPoints <= 6, "div_by_small: magic numbers for 1..6");
 constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
 constexpr uint8_t kGoldenSteps = 3;  // refinement evaluations about the best sample
 constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
@@ -141,20 +142,6 @@ Search g_search;  // one solve at a time (the kernel's loop); static for the add
 
 uint8_t elbows_of(TypeMask m) {
   return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
-}
-
-// x / k for k in 1..kGridPoints, exactly, by multiplying (libgcc's 16-bit division is about
-// 200 cycles on the AVR): the magic numbers are exact for every 16-bit x.
-uint16_t div_by_small(uint16_t x, uint8_t k) {
-  static_assert(kGridPoints <= 6, "magic numbers for 1..6");
-  switch (k) {
-    case 1: return x;
-    case 2: return (uint16_t)(x >> 1);
-    case 3: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 17);
-    case 4: return (uint16_t)(x >> 2);
-    case 5: return (uint16_t)(fx::mul_u16_u16(x, 0xCCCDu) >> 18);
-    default: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 18);
-  }
 }
 
 void search(uint8_t elbows, uint8_t grid_points) {

@@ -90,6 +90,19 @@ inline uint8_t reaching_elbows(const FxArm& a, const Target& t, Bam psi, uint8_t
   return m;
 }
 
+// x / k for k in 1..6 (the search's grid shares), exactly, by multiplying (libgcc's 16-bit
+// division is about 200 cycles on the AVR): the magic numbers are exact for every 16-bit x.
+inline uint16_t div_by_small(uint16_t x, uint8_t k) {
+  switch (k) {
+    case 1: return x;
+    case 2: return (uint16_t)(x >> 1);
+    case 3: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 17);
+    case 4: return (uint16_t)(x >> 2);
+    case 5: return (uint16_t)(fx::mul_u16_u16(x, 0xCCCDu) >> 18);
+    default: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 18);
+  }
+}
+
 // Where a candidate of this cost goes among the cap least kept in c[0..*n), least first: its
 // slot, freed by moving the costlier ones up, or cap when it is not among them.
 template <typename T>
