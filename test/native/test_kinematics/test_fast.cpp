@@ -334,7 +334,7 @@ TEST(FastSelect, SmallMovesTakeTheLocalPathAndMatchTheExactOptimum) {
   EXPECT_LT(excess[excess.size() / 2], 1e-3f);
   EXPECT_LT(beyond, compared / 40);
   // Measured: one of 1977, a start with theta1 and theta3 both within 2 deg of their limits
-  // where the exact optimum sits on both limits at once, inside the 1e-4 rad margin this
+  // where the exact optimum sits on both limits at once, inside the 3e-4 rad margin this
   // selector keeps: it takes another configuration of the type instead.
   EXPECT_LE(flips, 1);
 }

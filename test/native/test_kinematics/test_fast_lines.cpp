@@ -40,14 +40,14 @@ TEST(FastLines, ASegmentInACornerOfTwoLimitsStaysOnTheFastPath) {
     EXPECT_LT(xy_error_mm(arm, got.q, req.x_mm, req.y_mm), 0.1f);
     const IkResult want = solve_nearest_global(arm, req, prev);
     ASSERT_EQ(want.status, IkStatus::Ok);
-    // theta1..3 (theta4 is kept: the fast selector clamps it a binary angle inside)
+    // theta1..3 (theta4 is kept: the fast selector clamps it 3 binary angles inside)
     float moved_got = 0, moved_want = 0;
     for (int j = 0; j < 3; ++j) {
       moved_got += fabsf(got.q.rad[j] - prev.rad[j]);
       moved_want += fabsf(want.q.rad[j] - prev.rad[j]);
     }
     printf("corner: %.5f rad more than the exact selector\n", moved_got - moved_want);
-    EXPECT_LT(moved_got, moved_want + 0.002f);  // measured: 0.00046 and 0.00140 rad more
+    EXPECT_LT(moved_got, moved_want + 0.002f);  // measured: 0.00046 and 0.00111 rad more
   }
 }
 
@@ -79,9 +79,10 @@ TEST(FastLines, LinesOfShortStepsRarelyLeaveTheFastPath) {
   printf("lines: %d steps, %d answered by the float selector\n", steps, rescued);
   EXPECT_GT(steps, 300000);
   EXPECT_EQ(far_off, 0);
-  // Measured: 237 of 366,365 (1,235 before close_in, the precise solves about the sliver
+  // Measured: 274 of 366,365 (1,235 before close_in, the precise solves about the sliver
   // search's least violation, about coarse answers the precise solve refuses and about the
-  // held psi, and before the limit margin went from 3 binary angles to 1). Most of the rest:
-  // a nearly stretched arm on a limit, where the exact optimum lies within 1e-4 rad of it.
-  EXPECT_LT(rescued, 300);
+  // held psi). Most of the rest: a nearly stretched arm on a limit, where the exact optimum
+  // lies within 3e-4 rad of it, inside this selector's limit margin (3 binary angles; with 1,
+  // 237 of them, but the kernel's own G0s from a stretched start took 700 cycles more).
+  EXPECT_LT(rescued, 330);
 }

@@ -104,5 +104,5 @@ def test_an_unreachable_target_leaves_the_stack_its_margin(robot):
     r = robot.cmd("G0 X-314.8 Y107")
     assert r.code == 13, r  # outside the joint limits
     margin = int(tokens(" ".join(robot.ok("M122").data))["stack_margin"])
-    # measured: 1,276 bytes (148 before the float selector's searches went out of line)
+    # measured: 1,287 bytes (148 before the float selector's searches went out of line)
     assert margin > 1000, margin

@@ -363,38 +363,5 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
 }
 
 }  // namespace fast
-
-FastIkStats& fast_ik_stats() {
-  static FastIkStats stats;
-  return stats;
-}
-
-void prepare_fast_ik(const ArmModel& arm) { (void)fast::prepared_arm(arm); }
-
-IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
-                            TypeMask prefer) {
-  IkResult out;
-  ++fast_ik_stats().calls;
-  detail::abort_reset();
-  if (fast::solve(arm, req, current, prefer, &out)) return out;
-  // Nothing found by the bounded search, bad input, or an arm it cannot hold: the float
-  // selector (which says why), the preferred types first.
-  ++fast_ik_stats().fallbacks;
-  if (detail::aborted()) {  // nothing moves: q is the current pose, theta4 clamped
-    detail::SelectCtx ctx;
-    detail::prepare(arm, req, current, &ctx, &out);
-    out.status = IkStatus::Aborted;
-    return out;
-  }
-  const TypeMask first = prefer & req.allowed;
-  if (first && first != req.allowed) {
-    IkRequest r = req;
-    r.allowed = first;
-    out = solve_nearest(arm, r, current);
-    if (out.status == IkStatus::Ok || out.status == IkStatus::Aborted) return out;
-  }
-  return solve_nearest(arm, req, current);
-}
-
 }  // namespace kin
 }  // namespace redarm

@@ -15,13 +15,13 @@ namespace fast {
 using fx::Bam;
 
 constexpr uint32_t kNoCost = 0xFFFFFFFFu;
-constexpr Bam kLimitMarginBam = 1;  // stay this far inside a limit: float rounding at the edge
+constexpr Bam kLimitMarginBam = 3;  // stay this far inside a limit: float rounding at the edge
 // Sampling uses a coarse atan2 (2e-3 rad): its limits are this much narrower, so that every
 // sample it accepts is feasible when solved precisely (at most 0.2 deg of range unused; near
 // full stretch the coarse two-link solve can be off by more: close_in in ik_fast.cpp).
 constexpr int16_t kCoarseMarginBam = 32;
 // A type check's piece that misses the limits by at most this much may hide a sliver (the
-// limit margin is a binary angle, the boundaries' rounding about three).
+// limit margins are 3 binary angles, the boundaries' rounding about as much).
 constexpr uint32_t kSliverBam = 16;
 
 // The arm in fixed point (prepared once per arm; see prepared_arm).
@@ -175,6 +175,12 @@ uint8_t reach_miss(const FxArm& a, const Target& t, Bam psi, uint8_t e);
 // the piece may be a sliver narrower than they resolve, which only the float selector sees.
 uint8_t feasible_midpoints(const FxArm& a, const Target& t,
                            uint8_t elbow_mask, Cand* out, uint8_t cap, uint32_t* least_violation);
+
+// The bounded search (ik_fast.cpp): true with its answer in *out (or a stop request's
+// Aborted); false when it found nothing or cannot hold the request, and solve_nearest_fast
+// asks the float selector.
+bool solve(const ArmModel& arm, const IkRequest& req, const Joints& current, TypeMask prefer,
+           IkResult* out);
 
 // The request in fixed point (ik_fast_io.cpp); false (the float selector takes over and says
 // why) on bad input or a wrist out of reach.
