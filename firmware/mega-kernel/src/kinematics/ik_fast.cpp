@@ -21,6 +21,11 @@ constexpr uint8_t kKeep = 3;         // best candidates kept for the precise sol
 constexpr uint8_t kMaxPieces = 8;
 constexpr uint16_t kSliverReachBam = 48;  // the coarse atan2's error (2e-3 rad) and its margin
 constexpr uint8_t kPreciseSliverSteps = 5;  // halvings of 2 kSliverReachBam: to 3 binary angles
+// A sliver search whose least coarse violation (summed over the joints) is at most this,
+// about 0.05 rad, may have stepped over a sliver: close_in. The misses of a type that is not
+// feasible at all (before a type check) are larger; closing in there cost the bench's type
+// checks 15,000 cycles (10 precise solves) for nothing, and no line step needed more.
+constexpr uint32_t kSliverCloseBam = 16 * kCoarseMarginBam;
 
 // A sample worth solving precisely (finish solves it again: its psi and type are all it needs).
 struct Pick {
@@ -323,7 +328,8 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
              (uint8_t)(1u << s.miss_elbow), kSliverSteps);
     s.by_violation = false;
     Cand sliver;
-    if (!s.pref.n && s.sliver_viol != kNoCost && close_in(s, s.sliver_psi, s.miss_elbow, &sliver))
+    if (!s.pref.n && s.sliver_viol <= kSliverCloseBam &&
+        close_in(s, s.sliver_psi, s.miss_elbow, &sliver))
       (s.preferred[sliver.type] ? s.pref : s.other).offer(sliver);
   }
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
