@@ -108,6 +108,31 @@ def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
     assert gaps[-1] < 11.3, gaps[-1]
 
 
+def test_a_chain_of_long_lines_across_the_workspace_keeps_the_servo_period(robot):
+    """Seven G1 lines, each from where the last ended (a random chain of a stress script):
+    near limits, at the edge of reach, sliding along a limit. Every segment within the
+    servo period. On the kernel before this test: 12.61 ms in the first line (a segment sent
+    twice) and 177 ms in the last (its steps in a corner of two limits asked the float
+    selector's global search)."""
+    robot.ok("M17")
+    robot.ok("G0 X122.9 Y35.1")
+    robot.wait_idle()
+    worst = []
+    for x, y in [(131.4, 100.5), (337.8, -63.9), (295.1, -44.2), (11.5, 208.8), (232.1, 149.5),
+                 (302.2, -52.3), (-54.3, 163.8)]:
+        robot.trace.poll()
+        start = robot.trace.events[-1]["cyc"]
+        robot.ok(f"G1 X{x} Y{y} F3000")
+        robot.wait_idle(timeout_s=60)
+        robot.trace.poll()
+        jogs = bus_trace.sjog_times(robot.trace.events, start)
+        assert len(jogs) > 50, (x, y)
+        worst.append(max((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:])))
+    print("chain of lines: max gap per line " + " ".join(f"{w:.2f}" for w in worst) + " ms")
+    # measured: 11.03 to 11.34 ms per line (a status poll's reply in a segment's time)
+    assert max(worst) < 11.5, worst
+
+
 def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot):
     """While a long G1 runs: three M2301 queries (about 15 ms of IK each, more than a segment's
     gap) and a G0 that needs the type check (about 9 ms). Their IK gives way to each jog due and
