@@ -1,9 +1,11 @@
-// The executor's line segments, one jog each: however the passes fall about a segment's time
-// (here 1 us apart, so some land within a float's rounding of it), each segment goes out
-// once, in order, and none is sent twice.
+// The executor's line segments: however the passes fall about a segment's time (1 us apart,
+// so some land within a float's rounding of it), each goes out once, in order; and a line
+// stops before a step that would jump to another configuration.
 #include <gtest/gtest.h>
+#include <math.h>
 #include <string.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "board/clock.h"
@@ -61,6 +63,49 @@ TEST(ExecutorSegments, EachSegmentGoesOutOnceWhereverThePassesFall) {
   // Before the fix: 30 segments sent twice over these 40 lines (the longer the line, the more:
   // the float time's rounding grows with it), each with its IK again in a jog's time.
   EXPECT_EQ(twice, 0) << "over " << lines << " lines";
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ExecutorSegments, ALineThatWouldJumpToAnotherConfigurationStopsBeforeTheJump) {
+  // From this RL pose the line's end lies where the configuration's set of psi runs out near
+  // its middle; the nearest RL solution beyond is another configuration, 1.17 rad away in one
+  // segment (206 servo counts in one S_JOG on the virtual robot before this check).
+  const kin::Joints q0 = {{0.60206f, 0.81694f, -1.11626f, 0.0f}};
+  fake::reset_all();
+  CountingSink sink;
+  motion::Executor ex;
+  motion::Queue q;
+  motion::PlanPose at;
+  memset(&at, 0, sizeof(at));
+  at.q = q0;
+  ex.set_sink(&sink);
+  ex.reset(at);
+  motion::Block b;
+  memset(&b, 0, sizeof(b));
+  b.kind = motion::BlockKind::Line;
+  b.type = (uint8_t)kin::classify(q0);
+  b.duration_ms = 2000.0f;
+  b.a[0] = 160.88f;
+  b.a[1] = 184.67f;
+  ASSERT_TRUE(q.push(b));
+  for (int k = 0; k < 400000 && (ex.active() || !q.empty()); ++k) {
+    ex.update(board::micros_now(), &q);
+    fake::advance_us(50);
+  }
+  proto::Err e = proto::Err::Ok;
+  uint8_t port = 0;
+  ASSERT_TRUE(ex.take_error(&e, &port));
+  EXPECT_EQ(e, proto::Err::configuration_jump);
+  ASSERT_GT(sink.jogs.size(), 50u);  // measured: 118 of the line's 179 segments, then the stop
+  EXPECT_LT(sink.jogs.size(), 170u);
+  float step = 0;
+  for (size_t k = 1; k < sink.jogs.size(); ++k) {
+    for (int j = 0; j < 3; ++j) step = std::max(step, fabsf(sink.jogs[k][j] - sink.jogs[k - 1][j]));
+  }
+  EXPECT_LT(step, 0.05f);  // measured: 0.010 rad at most between two jogs
 }
 
 }  // namespace

@@ -83,3 +83,42 @@ def test_both_ports_at_once_replies_routed_right(robot):
             x, y, _ = fk([a, 0, 0, 0])
             t = r.tokens()
             assert abs(float(t["X"]) - x) < 0.05 and abs(float(t["Y"]) - y) < 0.05, (port, a, r)
+
+
+def _jog_targets(robot, since_cyc):
+    """The servo positions of each S_JOG the MCU sent after since_cyc (counts, per servo)."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "test" / "sim" / "bench"))
+    import bus_trace
+    raw = bytes(b for _, b in bus_trace.bus_tx_bytes(robot.trace.events, since_cyc))
+    out = []
+    for i, cmd in bus_trace.packets(raw):
+        if cmd == 0x06 and i + raw[i + 2] <= len(raw):
+            body = raw[i + 8:i + raw[i + 2]]  # playtime, then LSB, MSB, SET, ID per servo
+            out.append([body[k] | ((body[k + 1] & 0x7F) << 8) for k in range(0, len(body), 4)])
+    return out
+
+
+def test_a_g1_that_would_jump_to_another_configuration_stops_before_the_jump(robot):
+    """From this RL pose (theta2 and theta3 near their limits) the line's psi runs out of the
+    configuration part way: the nearest RL solution beyond is another configuration. The
+    line used to go on through one S_JOG of 206 servo counts (67 degrees in 11 ms, the tool
+    thrown off the line); now it stops at the last point of its configuration with error 27
+    (@error, then @stop: the state is stopped until M999)."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A-40.8153 B88.3780 C-84.7111 D0")
+    robot.wait_idle()
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G1 X279.9 Y153.83 F3000")  # accepted: its 20 mm checks pass
+    r = robot.cmd("M400", timeout_s=60)
+    assert r.code == 26 and any(e.startswith("@error code:27") for e in r.events), r
+    robot.trace.poll()
+    jogs = _jog_targets(robot, start)
+    steps = [max(abs(a - b) for a, b in zip(p, q)) for p, q in zip(jogs, jogs[1:])]
+    print(f"line stopped after {len(jogs)} S_JOGs, largest step {max(steps)} counts")
+    assert len(jogs) > 20 and max(steps) <= 15, (len(jogs), max(steps))  # measured: 2 counts
+    assert robot.status()["state"] == "stopped"
+    robot.ok("M999")

@@ -54,6 +54,7 @@ const char* ik_status_text(IkStatus s) {
     case IkStatus::NoSolutionOfType: return "no solution of the requested type";
     case IkStatus::OrientationOutOfLimits: return "orientation not reachable within the limits";
     case IkStatus::Aborted: return "aborted by a stop request";
+    case IkStatus::Discontinuous: return "the line leaves its configuration (a jump)";
   }
   return "unknown";
 }

@@ -61,6 +61,8 @@ enum class IkStatus : uint8_t {
   NoSolutionOfType,        // solutions exist, none of the allowed types
   OrientationOutOfLimits,  // position reachable, the required phi is not (theta4 limit)
   Aborted,                 // the abort poll (set_ik_abort_poll) asked to stop: nothing chosen
+  Discontinuous,           // (motion::line_step) the type reaches the next point of a line
+                           // only by another configuration: the arm would jump, not follow it
 };
 const char* ik_status_text(IkStatus s);
 

@@ -157,8 +157,9 @@ kin::IkStatus Executor::segment_ik(const Block& b, const kin::Pose& from, uint16
   bool has_phi = (b.flags & kBlkHasPhi) != 0;
   float phi = has_phi ? from.phi_rad + wrap(b.a[2] - from.phi_rad) * s : from.phi_rad;
   uint32_t t_ik = board::micros_now();
+  // A step that jumps to another configuration stops the line there (error 27).
   kin::IkStatus st = line_step(lerp(from.x_mm, b.a[0], s), lerp(from.y_mm, b.a[1], s), has_phi,
-                               wrap(phi), (kin::SolutionType)b.type, prev, out);
+                               wrap(phi), (kin::SolutionType)b.type, prev, out, kLineJumpRad);
   t_ik = board::micros_now() - t_ik;
   if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
   return st;

@@ -38,7 +38,8 @@ bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
 }
 
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
-                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out) {
+                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
+                        float max_step_rad) {
   float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
   if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
   // Near a limit or the edge of reach the held psi fails: the least joint motion from the
@@ -48,6 +49,15 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
   kin::IkRequest req = {x_mm, y_mm, has_phi, phi_rad, kin::type_bit(type)};
   kin::IkResult r = kin::solve_nearest_fast(kin::default_arm(), req, prev);
   if (r.status != kin::IkStatus::Ok) return r.status;
+  // Where the current configuration's set of psi ends, the nearest of the type is another
+  // branch: a jump that would throw the tool off the line.
+  if (max_step_rad > 0.0f) {
+    for (int i = 0; i < 3; ++i) {
+      float d = fabsf(r.q.rad[i] - prev.rad[i]);  // both in (-pi, pi]: the short way round
+      if (d > 3.14159265f) d = 6.28318531f - d;
+      if (d > max_step_rad) return kin::IkStatus::Discontinuous;
+    }
+  }
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
   return kin::IkStatus::Ok;

@@ -15,9 +15,15 @@ namespace motion {
 bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
              kin::SolutionType type, kin::Joints* out);
 
-// The next point of a line: held psi first, the nearest solution of the type otherwise.
+// A line's step that moves a joint farther than this is a jump to another configuration (the
+// servos, at 300 deg/s, cover 0.06 rad in a segment's 11.2 ms; the jumps seen are 0.7 to 1.6).
+constexpr float kLineJumpRad = 0.25f;
+
+// The next point of a line: held psi first, the nearest solution of the type otherwise; when
+// that moves a joint more than max_step_rad (0: no bound), Discontinuous and *out untouched.
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
-                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out);
+                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
+                        float max_step_rad = 0.0f);
 
 }  // namespace motion
 }  // namespace redarm

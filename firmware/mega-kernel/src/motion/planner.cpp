@@ -138,6 +138,7 @@ Err ik_error(kin::IkStatus s) {
     case kin::IkStatus::OutOfLimits: return Err::joint_limits;
     case kin::IkStatus::NoSolutionOfType: return Err::wrong_type;
     case kin::IkStatus::Aborted: return Err::aborted;
+    case kin::IkStatus::Discontinuous: return Err::configuration_jump;
     default: return Err::orientation;
   }
 }

@@ -173,7 +173,9 @@
   X(24, busy, "busy", "another waiting command of this port is running")                    \
   X(25, overflow, "input overflow", "bytes were lost (receive buffer full) in this line")   \
   X(26, aborted, "aborted by stop",                                                          \
-    "a waiting command ended by ! or M112, or a move whose IK was still running ended by !")
+    "a waiting command ended by ! or M112, or a move whose IK was still running ended by !") \
+  X(27, configuration_jump, "the line leaves its configuration",                             \
+    "a G1 point its type reaches only by another configuration: the arm would jump")
 
 // Real-time bytes, acted on in the receive interrupt before line assembly.
 #define REDARM_REALTIME(X)                                                               \
