@@ -92,6 +92,11 @@ struct Search {
     take<0>(elbows, psi, step);
     take<1>(elbows, psi, step);
   }
+  // A feasible configuration: among the preferred types' best, or the others'.
+  void keep(uint32_t cost, Bam psi, uint8_t type) {
+    (preferred[type] ? pref : other).offer(cost, psi, type);
+  }
+  void keep(const Cand& x) { keep(x.cost, x.psi, x.type); }
   // One elbow of the sample just taken, by a constant index: on the AVR the fields are then
   // direct addresses, not pointers kept in the frame. An elbow left out is unreachable.
   template <uint8_t e>
@@ -108,8 +113,7 @@ struct Search {
       sliver_psi = psi;
     }
     if (cost != kNoCost) {
-      const uint8_t type = out.type[e];
-      (preferred[type] ? pref : other).offer(cost, psi, type);
+      keep(cost, psi, out.type[e]);
     } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
       miss_score = out.miss[e];
       miss_psi = psi;
@@ -312,7 +316,7 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
       return emit(a, req, current, s.t, c, out);
     }
     s.held_elbows = (int16_t)s.t.cur[1] < 0 ? 2 : 1;
-    if (held.cost != kNoCost) ((s.prefer >> held.type) & 1 ? s.pref : s.other).offer(held);
+    if (held.cost != kNoCost) s.keep(held);
   }
   // The preferred types alone first, then (only when they are not feasible at all) the others.
   s.by_violation = false;
@@ -330,7 +334,7 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
     Cand sliver;
     if (!s.pref.n && s.sliver_viol <= kSliverCloseBam &&
         close_in(s, s.sliver_psi, s.miss_elbow, &sliver))
-      (s.preferred[sliver.type] ? s.pref : s.other).offer(sliver);
+      s.keep(sliver);
   }
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {

@@ -53,9 +53,8 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
   // branch: a jump that would throw the tool off the line.
   if (max_step_rad > 0.0f) {
     for (int i = 0; i < 3; ++i) {
-      float d = fabsf(r.q.rad[i] - prev.rad[i]);  // both in (-pi, pi]: the short way round
-      if (d > 3.14159265f) d = 6.28318531f - d;
-      if (d > max_step_rad) return kin::IkStatus::Discontinuous;
+      if (fabsf(kin::wrap_angle(r.q.rad[i] - prev.rad[i])) > max_step_rad)
+        return kin::IkStatus::Discontinuous;
     }
   }
   *out = r.q;
