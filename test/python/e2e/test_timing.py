@@ -38,8 +38,11 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
 
 
 def _at_line_start(robot):
-    """Motors on, the tool at X180 Y-80 (where the timing lines start), idle: the trace's cycle."""
+    """Motors on, the tool at X180 Y-80 (where the timing lines start), idle: the trace's cycle.
+    By way of the home pose, so that the configuration there (the least motion from the pose
+    before) is the same whichever test ran before."""
     robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
     robot.ok("G0 X180 Y-80")
     robot.wait_idle()
     robot.trace.poll()
