@@ -140,16 +140,22 @@ def test_health_from_diagnostics(rig, driver):
     # to click at once and, under load, now and then waited for cards that never came).
     wait_until(lambda: el(driver, "hquery").is_displayed() and el(driver, "hquery").is_enabled(), 5,
                "the servo status button ready")
+    where = el(driver, "hquery").location
     el(driver, "hquery").click()
     all_cards = lambda: driver.execute_script(  # noqa: E731
         "return [...document.querySelectorAll('#servos .servo')].map(c => c.textContent)")
     try:
         cards = wait_until(lambda: [c for c in all_cards() if "servo 3" in c], 5, "servo cards")
     except AssertionError as exc:  # what the page said, for the next time this happens
-        log = [e.text for e in driver.find_elements(By.CSS_SELECTOR, "#log > *")][-12:]
+        log = driver.execute_script(  # textContent: the console tab is hidden, and .text of it is ''
+            "return [...document.querySelectorAll('#log > *')].slice(-12).map(e => e.textContent)")
         raise AssertionError(f"{exc}; cards {all_cards()!r}; note {el(driver, 'hnote').text!r}; "
-                             f"conn {el(driver, 'conn').text!r}; log tail {log!r}") from exc
+                             f"conn {el(driver, 'conn').text!r}; log tail {log!r}; "
+                             f"the fake Mega got {mega.received[-6:]!r}") from exc
     assert any("7.4 V" in c and "temperature (raw)98" in c and "faultok" in c for c in cards), cards
+    # cards that arrive while the pointer heads for the button must not move it (a CI run once
+    # clicked where it had been, as the status card rendered above it, and read no servo)
+    assert el(driver, "hquery").location == where
     assert driver.execute_script("return document.querySelectorAll('#servos .servo.bad').length") == 0
     shot(driver, "health")
 
