@@ -85,8 +85,9 @@ def test_both_ports_at_once_replies_routed_right(robot):
             assert abs(float(t["X"]) - x) < 0.05 and abs(float(t["Y"]) - y) < 0.05, (port, a, r)
 
 
-def _jog_targets(robot, since_cyc):
-    """The servo positions of each S_JOG the MCU sent after since_cyc (counts, per servo)."""
+def _jog_targets(robot, since_cyc, playtime=False):
+    """The servo positions of each S_JOG the MCU sent after since_cyc (counts, per servo),
+    each with its playtime (ticks of 11.2 ms) first when asked."""
     import sys
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "test" / "sim" / "bench"))
@@ -96,7 +97,8 @@ def _jog_targets(robot, since_cyc):
     for i, cmd in bus_trace.packets(raw):
         if cmd == 0x06 and i + raw[i + 2] <= len(raw):
             body = raw[i + 8:i + raw[i + 2]]  # playtime, then LSB, MSB, SET, ID per servo
-            out.append([body[k] | ((body[k + 1] & 0x7F) << 8) for k in range(0, len(body), 4)])
+            counts = [body[k] | ((body[k + 1] & 0x7F) << 8) for k in range(0, len(body), 4)]
+            out.append((raw[i + 7], counts) if playtime else counts)
     return out
 
 
@@ -122,3 +124,34 @@ def test_a_g1_that_would_jump_to_another_configuration_stops_before_the_jump(rob
     assert len(jogs) > 20 and max(steps) <= 15, (len(jogs), max(steps))  # measured: 2 counts
     assert robot.status()["state"] == "stopped"
     robot.ok("M999")
+
+
+def test_a_g1_from_the_stretched_arm_keeps_the_joint_speed_limit(robot):
+    """Near the stretched arm a short step of the tool turns theta2 fast: the first segments
+    of this line asked for up to 25 servo counts in one 11.2 ms tick (725 deg/s against
+    M203's 300) before the executor paced them; now every S_JOG's step per tick of its
+    playtime is within the limit (10.3 counts, and one for the counts' rounding)."""
+    robot.ok("M999")
+    robot.ok("M17")
+    paced_before = int(_m122(robot).get("segments_paced", 0))
+    robot.trace.poll()
+    start = robot.trace.events[-1]["cyc"]
+    robot.ok("G0 A0 B0 C0 D0")  # its S_JOG (at least one) gives the counts the line starts from
+    robot.wait_idle()
+    robot.ok("G1 X200 Y120 F6000")
+    robot.ok("M400", timeout_s=60)
+    robot.trace.poll()
+    jogs = _jog_targets(robot, start, playtime=True)
+    prev, worst = jogs[0][1], 0.0
+    for ticks, counts in jogs[1:]:
+        worst = max(worst, max(abs(a - b) for a, b in zip(counts, prev)) / max(ticks, 1))
+        prev = counts
+    print(f"{len(jogs)} S_JOGs, fastest step {worst:.1f} counts per tick")
+    limit = 300 * 0.0112 / COUNT_DEG  # counts per tick at 300 deg/s
+    assert len(jogs) > 20 and worst <= limit + 1, (len(jogs), worst, limit)  # measured: 9.0
+    paced = int(_m122(robot)["segments_paced"]) - paced_before
+    assert paced > 0, paced  # measured: 2
+
+
+def _m122(robot):
+    return dict(w.split(":", 1) for w in " ".join(robot.ok("M122").data).split() if ":" in w)

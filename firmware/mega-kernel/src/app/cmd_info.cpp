@@ -114,6 +114,7 @@ Err cmd_M122(Ctx& c) {
   o.pstr(RA_PSTR(" stack_margin:")).u32(board::stack_never_used()).pstr(RA_PSTR(" loop_max_us:")).u32(k.loop_max_us);
   o.pstr(RA_PSTR(" segment_hz:")).fixed(k.exec.segment_rate_hz(), 1);
   o.pstr(RA_PSTR(" segment_ik_max_us:")).u32(k.exec.take_ik_max_us());
+  o.pstr(RA_PSTR(" segments_paced:")).u32(k.exec.segments_paced());
   o.pstr(RA_PSTR(" line_to_jog_us:")).u32(k.line_to_jog_us);
   o.pstr(RA_PSTR(" jog_call_us:")).u32(k.jog_call_us).pstr(RA_PSTR(" parse_us:")).u32(k.parse_us);
   o.pstr(RA_PSTR(" handler_us:")).u32(k.handler_us).end();

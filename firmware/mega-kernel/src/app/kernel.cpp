@@ -231,6 +231,7 @@ void begin() {
   k.planner.reset(home);
   k.exec.reset(home);
   k.exec.set_sink(&joint_sink());
+  k.exec.set_limits(&speed_limits());  // refreshed in place when M203 changes them
   dispatch_begin();
   servo_begin(board::micros_now());
   kin::set_ik_abort_poll(stop_requested);

@@ -42,6 +42,7 @@ float wrap(float a) {
 void Executor::reset(const PlanPose& at) {
   now_ = from_ = to_ = at;
   active_ = false;
+  pace_n_ = pace_k_ = 0;
   next_.block = nullptr;
 }
 
@@ -66,10 +67,13 @@ void Executor::start(const Block& b, uint32_t at_us) {
   // first too, so that it is not later at the junction than any other segment.
   const bool prepared = next_.block == &b;
   const bool first_out = prepared && next_.st == kin::IkStatus::Ok;
+  pace_n_ = pace_k_ = 0;
+  uint32_t late_us = 0;  // a paced first segment delays the line by this
   if (one_jog || first_out) {
     cur_.port = b.port;  // for an error of the send
     if (one_jog) send(b.a, b.duration_ms);  // the block's targets as they are: no copy first
-    else send(next_.q, next_.seg_dt_ms);
+    else late_us = send_segment(now_.q, next_.q, next_.seg_dt_ms, next_.inv_seg_dt_ms, at_us,
+                                at_us + (uint32_t)(next_.seg_dt_ms * 1000.0f));
   }
   cur_ = b;
   active_ = true;
@@ -116,7 +120,12 @@ void Executor::start(const Block& b, uint32_t at_us) {
     seg_first_us_ = at_us;
     if (first_out) {  // sent above
       seg_ = 1;
+      start_us_ += late_us;
       segment_sent(next_.q, at_us);
+    } else {
+      seg_span_ms_ = seg_dt_ms_;
+      inv_seg_span_ms_ = inv_seg_dt_ms_;
+      next_due_us_ = at_us;  // its first segment: now (the pose's 4 ms timer held it back)
     }
   }
   next_.block = nullptr;  // used, or for another block
@@ -174,22 +183,79 @@ void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
   seg_last_us_ = at_us;
   if (seg_ == segs_) to_.q = seg_next_;
   ahead_seg_ = 0;
+  next_due_us_ = segment_due_us();
   if (seg_ < segs_) {
-    next_due_us_ = start_us_ + (uint32_t)(seg_ * seg_dt_ms_ * 1000.0f);
     ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
     ahead_seg_ = (uint16_t)(seg_ + 1);
-  } else {
-    next_due_us_ = start_us_ + (uint32_t)(cur_.duration_ms * 1000.0f);
   }
+  if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * pace_ms_ * 1000.0f);
+}
+
+uint32_t Executor::segment_due_us() const {
+  const float ms = seg_ < segs_ ? seg_ * seg_dt_ms_ : cur_.duration_ms;
+  return start_us_ + (uint32_t)(ms * 1000.0f);
+}
+
+// Near a singular pose a short step of the tool can ask a joint for more than its speed (the
+// planner checks the line every 20 mm only): such a segment goes out as n pieces along the
+// joints' straight line, dt apart like every segment, n just enough for the limits. Pieces
+// closer together, sent with dt's playtime, left the servos behind and then over the limit
+// to catch up (a model of them: 395 deg/s against 300); with their own playtime, under
+// 5.6 ms, they would be sent as 0 ticks.
+uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q, float dt_ms,
+                                float inv_dt_ms, uint32_t at_us, uint32_t reach_us) {
+  pace_n_ = pace_k_ = 0;
+  seg_span_ms_ = dt_ms;
+  inv_seg_span_ms_ = inv_dt_ms;
+  const float need_ms = lim_ ? fabs_max_delta_time_ms(from, q, *lim_, 1.0f) : 0.0f;
+  if (!(need_ms > dt_ms)) {  // the usual case (and NaN: nothing to pace by)
+    send(q, dt_ms);
+    return 0;
+  }
+  ++paced_;
+  pace_n_ = (uint16_t)ceilf(need_ms * inv_dt_ms);
+  pace_ms_ = dt_ms;
+  pace_from_ = from;
+  pace_t0_us_ = at_us;
+  seg_span_ms_ = pace_n_ * dt_ms;
+  inv_seg_span_ms_ = inv_dt_ms / pace_n_;
+  pace_k_ = 1;
+  kin::Joints p;
+  lerp_joints(from, q, 1.0f / pace_n_, &p);
+  send(p, dt_ms);
+  // Reached n segments' time from now (a late send had less than dt left of its time).
+  const int32_t late_us = (int32_t)(at_us + (uint32_t)(seg_span_ms_ * 1000.0f) - reach_us);
+  return late_us > 0 ? (uint32_t)late_us : 0;
+}
+
+// The paced segment's next piece, when due (late: the one due now, skipping those missed).
+void Executor::pace_due(uint32_t now_us) {
+  if ((int32_t)(now_us - next_due_us_) < 0) return;
+  uint16_t k = (uint16_t)(pace_k_ + 1);
+  while (k < pace_n_ && (int32_t)(now_us - pace_t0_us_) >= (int32_t)(k * pace_ms_ * 1000.0f)) ++k;
+  pace_k_ = k;
+  if (k == pace_n_) {
+    send(seg_next_, seg_dt_ms_);
+    next_due_us_ = segment_due_us();
+    return;
+  }
+  kin::Joints p;
+  lerp_joints(pace_from_, seg_next_, (float)k / pace_n_, &p);
+  send(p, seg_dt_ms_);
+  next_due_us_ = pace_t0_us_ + (uint32_t)(k * pace_ms_ * 1000.0f);
 }
 
 // Line block: segment k is sent at (k-1) * dt and reached at k * dt, with IK at its point.
 bool Executor::step_line(uint32_t t_us) {
   const float dt_ms = seg_dt_ms_;
-  float t_ms = t_us * 0.001f;
+  // Signed: a paced segment at a line's start moves its block time back past now.
+  float t_ms = (float)(int32_t)t_us * 0.001f;
+  const uint32_t now_us = start_us_ + t_us;
   // One segment per pass at most: when late (a slow IK, a long reply), jump to the segment
   // due now rather than sending every missed one, which would only make us later still.
-  if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
+  if (pacing()) {
+    pace_due(now_us);
+  } else if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
     uint16_t due = (uint16_t)(t_ms * inv_seg_dt_ms_) + 1;
     // At least the next: just past its time, the reciprocal's rounding can floor t / dt to
     // the segment before, which went out already (its IK again, then a duplicate jog).
@@ -209,18 +275,25 @@ bool Executor::step_line(uint32_t t_us) {
       err_port_ = cur_.port;
       return true;
     }
-    send(q, dt_ms);
-    segment_sent(q, start_us_ + t_us);
+    const uint32_t late_us = send_segment(seg_next_, q, dt_ms, inv_seg_dt_ms_, now_us,
+                                          start_us_ + (uint32_t)(due * dt_ms * 1000.0f));
+    if (late_us) {  // the rest of the line later by as much: block time moves back
+      start_us_ += late_us;
+      t_us -= late_us;
+      t_ms = (float)(int32_t)t_us * 0.001f;
+    }
+    segment_sent(q, now_us);
   }
   float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
-  const bool done = f >= 1.0f && seg_ == segs_;
+  if (f < 0.0f) f = 0.0f;
+  const bool done = f >= 1.0f && seg_ == segs_ && !pacing();
   // The pose estimate (status, M114, the FT90M pulses) every few ms, not every pass: its
   // float work (~0.15 ms) lengthened every pass, and so the jitter of each segment's send.
   // None when done: the caller sets the pose to the line's end, and starts the next block.
   if (!done && t_us - pose_us_ >= kPoseEveryUs) {
     pose_us_ = t_us;
-    float f_seg = dt_ms > 0 ? (t_ms - (seg_ - 1) * dt_ms) * inv_seg_dt_ms_ : 1.0f;
+    float f_seg = dt_ms > 0 ? (t_ms - seg_ * dt_ms + seg_span_ms_) * inv_seg_span_ms_ : 1.0f;
     if (f_seg > 1.0f) f_seg = 1.0f;
     if (f_seg < 0.0f) f_seg = 0.0f;
     lerp_joints(seg_prev_, seg_next_, f_seg, &now_.q);
@@ -274,6 +347,7 @@ void Executor::update(uint32_t now_us, Queue* q) {
 
 void Executor::fail(Err e, Queue* q) {
   if (sink_) sink_->stop();
+  pace_n_ = pace_k_ = 0;
   q->clear();
   next_.block = nullptr;
   active_ = false;
@@ -283,6 +357,7 @@ void Executor::fail(Err e, Queue* q) {
 
 void Executor::stop(Queue* q) {
   if (sink_) sink_->stop();
+  pace_n_ = pace_k_ = 0;
   q->clear();
   next_.block = nullptr;
   active_ = false;

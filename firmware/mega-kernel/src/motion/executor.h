@@ -32,6 +32,9 @@ class Executor {
  public:
   Executor() : sink_(nullptr), active_(false), blocks_done_(0), err_(proto::Err::Ok) {}
   void set_sink(JointSink* sink) { sink_ = sink; }
+  // The joints' speed limits a line's segments keep (M203's, without M220's factor: the
+  // planner's checks apply that); none set: segments are not paced.
+  void set_limits(const SpeedLimits* lim) { lim_ = lim; }
   void reset(const PlanPose& at);
   void update(uint32_t now_us, Queue* q);
   // Abort: the servos hold, the queue is cleared, the present pose is the estimate.
@@ -48,6 +51,9 @@ class Executor {
   // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
   bool take_error(proto::Err* e, uint8_t* port);
   float segment_rate_hz() const;  // of the last line, measured
+  // Line segments that asked a joint to move faster than its limit, so went out as paced
+  // pieces (since boot).
+  uint32_t segments_paced() const { return paced_; }
   // Longest IK of a segment since the last call (microseconds, board clock).
   uint32_t take_ik_max_us() {
     uint32_t v = ik_max_us_;
@@ -68,12 +74,21 @@ class Executor {
   void prepare_next(const Queue& q);
   // After segment seg_ (joints q) went out at at_us: the bookkeeping and the next one's IK.
   void segment_sent(const kin::Joints& q, uint32_t at_us);
+  // Sends a segment from joints `from` to q, due to be reached at reach_us: whole when the
+  // joints' limits allow it in dt_ms, else its first of several pieces (pace_due sends the
+  // rest) spanning the time the limits need. Returns how late (us) that makes the line.
+  uint32_t send_segment(const kin::Joints& from, const kin::Joints& q, float dt_ms,
+                        float inv_dt_ms, uint32_t at_us, uint32_t reach_us);
+  uint32_t segment_due_us() const;  // when the segment after seg_ (or the block's end) is due
+  void pace_due(uint32_t now_us);
+  bool pacing() const { return pace_k_ < pace_n_; }
   static constexpr int32_t kLongOverdueUs = 40000;
   void fail(proto::Err e, Queue* q);
   void send(const kin::Joints& q, float ms);
   void send(const float* joint_rad, float ms);
 
   JointSink* sink_;
+  const SpeedLimits* lim_ = nullptr;
   bool active_;
   Block cur_;
   uint32_t start_us_;
@@ -95,6 +110,13 @@ class Executor {
   uint32_t seg_count_, seg_first_us_, seg_last_us_;
   uint32_t ik_max_us_ = 0;
   uint32_t next_due_us_ = 0;
+  // A paced segment: pace_n_ pieces of pace_ms_ from pace_from_ to seg_next_, the first sent
+  // at pace_t0_us_; pace_k_ sent so far. seg_span_ms_: the present segment's duration.
+  uint16_t pace_n_ = 0, pace_k_ = 0;
+  float pace_ms_ = 0;
+  uint32_t pace_t0_us_ = 0, paced_ = 0;
+  kin::Joints pace_from_;
+  float seg_span_ms_ = 0, inv_seg_span_ms_ = 0;
   struct NextLine {
     const Block* block;  // the queue slot prepared for; nullptr: none
     kin::Pose from;

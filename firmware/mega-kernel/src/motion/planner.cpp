@@ -35,36 +35,6 @@ float wrap_pi(float a) {
   return a;
 }
 
-// The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
-// a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
-// on the G0 latency path). The maxima are taken on the bits (the values are >= 0).
-float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
-                             float factor) {
-  float worst = 0;
-  uint32_t worst_bits = 0;
-  if (lim.joint_rates_equal) {
-    for (uint8_t j = 0; j < 4; ++j) {
-      const float d = fabsf(b.rad[j] - a.rad[j]);
-      const uint32_t bits = float_bits(d);
-      if (nonneg_greater(bits, worst_bits)) {
-        worst = d;
-        worst_bits = bits;
-      }
-    }
-    worst *= lim.joint_ms_per_rad[0];
-  } else {
-    for (uint8_t j = 0; j < 4; ++j) {
-      const float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
-      const uint32_t bits = float_bits(t);
-      if (nonneg_greater(bits, worst_bits)) {
-        worst = t;
-        worst_bits = bits;
-      }
-    }
-  }
-  return float_bits(factor) == float_bits(1.0f) ? worst : worst / factor;
-}
-
 // The default arm's joint limits as order keys, worked out once: computed in the loop below
 // they were ~70 cycles of every move's limit test.
 struct LimitKeys {
@@ -108,6 +78,36 @@ float clamp_factor(float f) {
 }
 
 }  // namespace
+
+// The slowest joint's time from precomputed ms per radian: one multiplication per joint, and
+// a division only under a speed factor (float division is ~500 cycles on the AVR, and this is
+// on the G0 latency path). The maxima are taken on the bits (the values are >= 0).
+float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
+                             float factor) {
+  float worst = 0;
+  uint32_t worst_bits = 0;
+  if (lim.joint_rates_equal) {
+    for (uint8_t j = 0; j < 4; ++j) {
+      const float d = fabsf(b.rad[j] - a.rad[j]);
+      const uint32_t bits = float_bits(d);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = d;
+        worst_bits = bits;
+      }
+    }
+    worst *= lim.joint_ms_per_rad[0];
+  } else {
+    for (uint8_t j = 0; j < 4; ++j) {
+      const float t = fabsf(b.rad[j] - a.rad[j]) * lim.joint_ms_per_rad[j];
+      const uint32_t bits = float_bits(t);
+      if (nonneg_greater(bits, worst_bits)) {
+        worst = t;
+        worst_bits = bits;
+      }
+    }
+  }
+  return float_bits(factor) == float_bits(1.0f) ? worst : worst / factor;
+}
 
 void fill_joint_rates(SpeedLimits* lim) {
   for (uint8_t j = 0; j < 4; ++j) {

@@ -50,6 +50,9 @@ struct SpeedLimits {
 };
 // joint_ms_per_rad from joint_deg_s (four divisions: callers cache the result).
 void fill_joint_rates(SpeedLimits* lim);
+// The slowest joint's time from a to b (ms) within lim, divided by the speed factor.
+float fabs_max_delta_time_ms(const kin::Joints& a, const kin::Joints& b, const SpeedLimits& lim,
+                             float factor);
 
 class Planner {
  public:
