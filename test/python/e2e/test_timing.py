@@ -159,6 +159,29 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     assert pose["type"] == "LL", pose
 
 
+def test_commands_refused_during_a_line_do_not_hold_its_segments_up(robot):
+    """While a long G1 runs, a G1, a G0 and an M2301 to a point outside the joint limits:
+    their IK falls back to the float selector (tens of ms), which gives way to each jog due
+    and starts again after it, so each is refused only when the line has ended. Stretches of
+    float work without a poll of the abort (5.3 ms between the fast search's fallback and the
+    interval search; 2.2 ms per cut of the theta3 boundaries) made the jogs late meanwhile:
+    max 14.9 ms between two S_JOGs (G1), 12.6 (M2301), 11.3 (G0) on the kernel before; and
+    with those polled, 11.35 until the IK gave way 2 ms before a jog rather than 1."""
+    for cmd, want in (("G1 X-314.8 Y107", "error:13"), ("G0 X-314.8 Y107", "error:13"),
+                      ("M2301 X-314.8 Y107", "types:none")):
+        start = _at_line_start(robot)
+        robot.ok("G1 X260 Y90 F3000")
+        time.sleep(0.05)
+        r = robot.cmd(cmd, timeout_s=60)
+        robot.wait_idle(timeout_s=60)
+        robot.trace.poll()
+        jogs = bus_trace.sjog_times(robot.trace.events, start)
+        gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+        print(f"G1 with {cmd} refused meanwhile: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+        assert want in r.final, r
+        assert len(jogs) > 300 and gaps[-1] < 11.3, (len(jogs), gaps[-1])  # measured: 11.10 to 11.18
+
+
 def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
     """A long G1 while the status is asked for as the web UI and the D1 ask (`?` every 50 ms),
     then reported every 100 ms (M154): a status line is about 3.6 ms of FK and formatting, so

@@ -32,7 +32,10 @@ constexpr uint32_t kWifiTimeoutMs = 15000;
 // The IK's abort poll: a `!` on either command port makes a long search give way (the loop
 // then takes the byte and stops as usual); so does a jog due soon while a move is planned.
 bool yield_on = false, yielded = false;
-constexpr int32_t kYieldUs = 1000;
+// Soon: within the longest float stretch between two polls (1.24 ms, measured while a refused
+// M2301 was tried again during a line) and the way out after it (0.36 to 0.58 ms). At 1 ms
+// the jogs of a line came up to 0.35 ms late meanwhile (11.35 ms between two S_JOGs).
+constexpr int32_t kYieldUs = 2000;
 bool stop_requested() {
   if ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
       board::kRtStop)

@@ -85,7 +85,8 @@ int psi_boundaries(const ArmModel& arm, float tx, float ty, float* psi, int capa
   const float t2 = tx * tx + ty * ty;
   const float a = t2 + l3 * l3, b = 2.0f * l3 * sqrt(t2), alpha = atan2(ty, tx);
   const float r2_of_c2[4] = {1.0f, -1.0f, cos(arm.min_rad[1]), cos(arm.max_rad[1])};
-  for (int i = 0; i < 4; ++i) add_radius(&c, a, b, alpha, l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * r2_of_c2[i]);
+  for (int i = 0; i < 4 && !aborted(); ++i)
+    add_radius(&c, a, b, alpha, l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * r2_of_c2[i]);
   // theta1 at a limit (or at the wrap, pi) fixes joint 2.
   const float t1_at[3] = {arm.min_rad[0], arm.max_rad[0], kPi};
   for (int i = 0; i < 3 && !aborted(); ++i) add_joint2(&c, arm, tx, ty, l1 * cos(t1_at[i]), l1 * sin(t1_at[i]));
@@ -99,7 +100,9 @@ int psi_boundaries(const ArmModel& arm, float tx, float ty, float* psi, int capa
     const float d = sqrt(d2);
     float jx[2], jy[2];
     const int n = circle_cut(0.0f, 0.0f, l1, tx, ty, d, jx, jy);
-    for (int j = 0; j < n; ++j) add_theta3(&c, l2, tx, ty, jx[j], jy[j], (l2 + l3 * c3) / d, l3 * s3 / d);
+    // polled per cut too: a pass of this loop is about 2 ms of float work on the AVR
+    for (int j = 0; j < n && !aborted(); ++j)
+      add_theta3(&c, l2, tx, ty, jx[j], jy[j], (l2 + l3 * c3) / d, l3 * s3 / d);
   }
   return c.count;
 }

@@ -154,6 +154,7 @@ uint8_t elbows_of(TypeMask m) {
 }
 
 void search(uint8_t elbows, uint8_t grid_points) {
+  if (detail::aborted()) return;  // its setup is float-free but not short: out at once
   Search& s = g_search;
   const FxArm& a = *s.a;
   Target& t = s.t;

@@ -183,7 +183,7 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
     const float d = wrap_angle(seed - wlo) < 0.0f ? wrap_angle(seed - wlo) + kTwoPi : wrap_angle(seed - wlo);
     if (d > whi - wlo) seed = (d - (whi - wlo)) < (kTwoPi - d) ? wrap_angle(whi) : wrap_angle(wlo);
   }
-  for (int e = 0; e < 2; ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
+  for (int e = 0; e < 2 && !aborted(); ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
   bool any_type = false, any_phi = false;
   search_pieces(ctx, iv, wlo, whi, &best, &any_type, &any_phi);
   if (aborted()) {
@@ -234,9 +234,13 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
   IkResult out;
   detail::SelectCtx ctx;
   if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
-  if (detail::select_track(ctx, &out)) return out;
-  if (detail::select_local(ctx, &out)) return out;
-  detail::select_global(ctx, &out);
+  // Polled between the paths (each a few ms of float work on the AVR without a poll of its
+  // own): a planner's IK gives way to a jog due within a millisecond, and a gap of 5.3 ms
+  // here made each jog of a running line 3 ms late while a refused G1 was tried again.
+  if (!detail::aborted() && detail::select_track(ctx, &out)) return out;
+  if (!detail::aborted() && detail::select_local(ctx, &out)) return out;
+  if (detail::aborted()) out.status = IkStatus::Aborted;  // the global path's setup: 1.9 ms
+  else detail::select_global(ctx, &out);
   if (out.status != IkStatus::Ok) out.q = ctx.current;
   return out;
 }
