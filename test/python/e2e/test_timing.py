@@ -138,15 +138,18 @@ def test_a_chain_of_long_lines_across_the_workspace_keeps_the_servo_period(robot
 
 def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot):
     """While a long G1 runs: three M2301 queries (about 15 ms of IK each, more than a segment's
-    gap) and a G0 that needs the type check (about 9 ms). Their IK gives way to each jog due and
-    starts again after it, so the line keeps the servo period (without that: 21 to 25 ms
-    between two S_JOGs); the queries are answered, the G0 runs after the line, to its type."""
+    gap) and a G0 that needs the type check (about 9 ms). The jogs due meanwhile go out from
+    their IK's polls, so the line keeps the servo period (without that: 21 to 25 ms between
+    two S_JOGs); the queries are answered, and the G0 too while the line runs (at its end
+    when the IK gave way to each jog and started again), then runs after the line, to its
+    type."""
     start = _at_line_start(robot)
     robot.ok("G1 X260 Y90 F3000")
     for _ in range(3):  # planned at different phases of the segments
         time.sleep(0.05)
         robot.ok("M2301 X-180 Y-160")  # a query: never queued, never yields
     robot.ok("G0 X-180 Y-160")
+    assert robot.status()["state"] == "moving"  # answered while the line runs
     robot.wait_idle(timeout_s=60)
     robot.trace.poll()
     jogs = bus_trace.sjog_times(robot.trace.events, start)
@@ -161,25 +164,35 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
 
 def test_commands_refused_during_a_line_do_not_hold_its_segments_up(robot):
     """While a long G1 runs, a G1, a G0 and an M2301 to a point outside the joint limits:
-    their IK falls back to the float selector (tens of ms), which gives way to each jog due
-    and starts again after it, so each is refused only when the line has ended. Stretches of
-    float work without a poll of the abort (5.3 ms between the fast search's fallback and the
-    interval search; 2.2 ms per cut of the theta3 boundaries) made the jogs late meanwhile:
-    max 14.9 ms between two S_JOGs (G1), 12.6 (M2301), 11.3 (G0) on the kernel before; and
-    with those polled, 11.35 until the IK gave way 2 ms before a jog rather than 1."""
+    their IK falls back to the float selector (tens of ms), and runs through with the jogs
+    sent from its polls; each is answered while the line still runs (measured: 0.14 to 0.26 s
+    after it was sent; at the line's end, 3.5 s, when the IK gave way to every jog).
+    Stretches of float work without a poll of the abort (35 ms of isolated boundary points,
+    5.3 ms between the fast search's fallback and the interval search, 2.2 ms per cut of the
+    theta3 boundaries) made the jogs late meanwhile: max 14.9 ms between two S_JOGs (G1),
+    12.6 (M2301), 11.3 (G0) on the kernel before."""
     for cmd, want in (("G1 X-314.8 Y107", "error:13"), ("G0 X-314.8 Y107", "error:13"),
                       ("M2301 X-314.8 Y107", "types:none")):
         start = _at_line_start(robot)
         robot.ok("G1 X260 Y90 F3000")
         time.sleep(0.05)
+        t0 = robot.sim.control("stats")["t_s"]
         r = robot.cmd(cmd, timeout_s=60)
+        answered_s = robot.sim.control("stats")["t_s"] - t0
+        moving = robot.status()["state"] == "moving"
         robot.wait_idle(timeout_s=60)
         robot.trace.poll()
         jogs = bus_trace.sjog_times(robot.trace.events, start)
         gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
-        print(f"G1 with {cmd} refused meanwhile: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+        print(f"G1 with {cmd} refused meanwhile: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms, "
+              f"answered after {answered_s:.2f} s")
         assert want in r.final, r
-        assert len(jogs) > 300 and gaps[-1] < 11.3, (len(jogs), gaps[-1])  # measured: 11.10 to 11.18
+        assert moving and answered_s < 1.0, answered_s
+    # the jogs sent from within the float selector's deepest frames: measured 1,122 bytes left
+    words = " ".join(robot.ok("M122").data).split()
+    margin = int(dict(w.split(":", 1) for w in words if ":" in w)["stack_margin"])
+    assert margin > 900, margin
+        assert len(jogs) > 300 and gaps[-1] < 11.3, (len(jogs), gaps[-1])  # measured: 11.09 to 11.15
 
 
 def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
@@ -244,7 +257,7 @@ def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments
     """M2412 plays a taught sequence of G1 points, nine times over: 54 lines. The first is
     planned on an idle arm, the next 47 while the first lines run, the last 6 at junctions, as
     queue slots free up (a point's FK and its line's checks: about 10 ms on the AVR). Like a G1
-    sent meanwhile, each waits for a gap between jogs and gives way to a jog due, so the lines
+    sent meanwhile, each waits for a gap between jogs and sends a jog due from its IK, so the lines
     keep the servo period while M2412 plans (without that: 15.0 ms between two S_JOGs)."""
     robot.ok("M17")
     robot.ok("M2413")

@@ -157,8 +157,6 @@ Err cmd_M2301(Ctx& c) {
   uint32_t t0 = board::micros_now();
   Err e = k.planner.solve_target(x, y, has_phi, phi, policy, &q);
   uint32_t ik_us = board::micros_now() - t0;
-  // Gave way to a jog (the arm moves): nothing written, the dispatcher asks again after it.
-  if ((st == kin::IkStatus::Aborted || e == Err::aborted) && ik_yielded()) return Err::aborted;
   c.ok_begin();
   c.out.pstr(RA_PSTR(" reach:")).u32(e == Err::Ok ? 1 : 0).pstr(RA_PSTR(" types:"));
   bool any = false;

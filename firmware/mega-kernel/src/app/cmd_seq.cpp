@@ -93,8 +93,7 @@ Err cmd_M2411(Ctx& c) {
 
 // scratch: [0] log cursor, [1] loops left, [2] points queued, [3] 1 when point_tool holds the
 // point at the cursor. A runs_ik command (a point planned per call, while the points before it
-// run): a plan that gave way to a jog (Err::aborted) leaves them all as they were, so the
-// dispatcher's retry plans the same point.
+// run): a plan stopped by `!` (Err::aborted) leaves them all as they were.
 Err cmd_M2412(Ctx& c) {
   Kernel& k = kernel();
   if (seq::clearing()) return kAgain;

@@ -54,15 +54,8 @@ constexpr uint8_t kBytesPerPass = 96;
 // G0's 2, a type change's 9) starts only when the executor's next jog is not due sooner than
 // this: started just before a segment of the line that runs, it held that segment up (14.8 ms
 // between two S_JOGs while a host streamed G1 lines, against the servos' 11.2 ms period).
-// When a jog falls due all the same, the IK gives way to it (ik_yield_to_jogs) and the
-// command starts again after it.
+// When a jog falls due all the same, it goes out from the IK's polls (ik_sends_due_jogs).
 constexpr int32_t kPlanWindowUs = 8000;
-// How often a call gives way before it runs whatever is due: about 11 s of segments. One
-// that needs more than a segment's gap (M2301's ~15 ms, solve_nearest's up to 190 ms) so waits
-// for the end of motion, while the line runs undisturbed; the bound only keeps another port's
-// endless stream from holding it for ever. It counts per call that runs through: a G0's
-// whole command, each point of an M2412 (a long playback would use up a bound per command).
-constexpr uint16_t kMaxYields = 1000;
 
 // A jog due within the plan window, or due already: the executor sends it later in this
 // pass, and a command started first would make it later still.
@@ -78,7 +71,6 @@ struct PortState {
   EarlyParse early;  // of the line being received, into `parsed` (never while pending)
   uint32_t scratch[4];
   uint32_t busy_ms;
-  uint16_t yields;  // times the pending command's IK gave way to a jog (ik_yield_to_jogs)
   PortStats stats;
 };
 PortState ports[board::kCommandPorts];
@@ -175,25 +167,15 @@ void run(uint8_t port, PortState& p) {
   if ((d.flags & kIk) && !k.check_mode && jog_due_soon()) return;  // held: a jog first
   Ctx c = {port, p.parsed.words, Out(port), p.first_call, p.scratch, false};
   uint32_t t_fn = board::micros_now();
-  // The IK gives way to a jog due (then the call runs afresh after it), a bounded number of
-  // times: another port's stream must not keep it waiting for ever.
-  const bool may_yield =
-      (d.flags & kIk) && k.exec.active() && !k.check_mode && p.yields < kMaxYields;
-  ik_yield_to_jogs(may_yield);
+  // A jog due while the IK runs goes out from its polls.
+  ik_sends_due_jogs((d.flags & kIk) && k.exec.active() && !k.check_mode);
   // A report (nothing queued, synced or solved; not M112's stop) may send a due segment from
   // a wait for transmit space.
   const bool report = !(d.flags & (kQueued | kSync | kIk)) && !is_emergency_stop(d);
   reports_may_run_jogs(report);
   Err e = d.fn(c);
   reports_may_run_jogs(false);
-  ik_yield_to_jogs(false);
-  if (may_yield && e == Err::aborted && ik_yielded()) {
-    // The handler queued, changed and wrote nothing (its scratch as before the call):
-    // first_call stays as it was, and the retry waits for the window again.
-    ++p.yields;
-    return;
-  }
-  p.yields = 0;
+  ik_sends_due_jogs(false);
   if (e == Err::Ok && (d.flags & kQueued)) kick_motion();
   kernel().handler_us = board::micros_now() - t_fn;
   p.first_call = false;
@@ -252,7 +234,6 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   p.pending = true;
   p.first_call = true;
   p.abort = false;
-  p.yields = 0;
   memset(p.scratch, 0, sizeof(p.scratch));
   p.busy_ms = now_ms;
   run(port, p);

@@ -30,19 +30,39 @@ uint32_t heartbeat_ms;
 bool blink;  // toggles with the heartbeat, every 500 ms: no 32-bit division in every pass
 constexpr uint32_t kWifiTimeoutMs = 15000;
 // The IK's abort poll: a `!` on either command port makes a long search give way (the loop
-// then takes the byte and stops as usual); so does a jog due soon while a move is planned.
-bool yield_on = false, yielded = false;
-// Soon: within the longest float stretch between two polls (1.24 ms, measured while a refused
-// M2301 was tried again during a line) and the way out after it (0.36 to 0.58 ms). At 1 ms
-// the jogs of a line came up to 0.35 ms late meanwhile (11.35 ms between two S_JOGs).
-constexpr int32_t kYieldUs = 2000;
+// then takes the byte and stops as usual). While a move is planned, the jogs due go out from
+// it (run_due_jog_within_ik).
+bool jogs_within_ik = false, within_ik_busy = false;
+void run_due_jog_within_ik();
 bool stop_requested() {
   if ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
       board::kRtStop)
     return true;
-  if (!yield_on) return false;
-  if (the_kernel.exec.jog_due_within(board::micros_now(), kYieldUs)) yielded = true;
-  return yielded;
+  if (jogs_within_ik) run_due_jog_within_ik();
+  return false;
+}
+
+// A planner's IK while the arm moves (a refused target's proof by the float selector, tens
+// of ms; a type change's check, 9) runs to its end, and each jog due meanwhile goes out from
+// its polls: waited for to its time, then sent as the loop would, with the segments' IK on
+// held psi only (the search's state is the planner's). The IK used to give way to each jog
+// and start again after it instead: one that did not fit between two jogs was answered only
+// when the line had ended (a G1 refused 3.5 s after it was sent; now 0.16 s), and the jogs
+// came up to 0.35 ms late from the way out of the IK. Looked for this long before it is
+// due: the float code's longest stretches between two polls are about 2.2 ms.
+constexpr int32_t kWithinIkEarlyUs = 3000;
+void run_due_jog_within_ik() {
+  Kernel& k = the_kernel;
+  if (within_ik_busy || !k.exec.jog_due_within(board::micros_now(), kWithinIkEarlyUs)) return;
+  within_ik_busy = true;
+  while (!k.exec.jog_due_within(board::micros_now(), 1)) {
+  }
+  // Until it went out: the executor's own test of the time (in float ms) may say "not yet"
+  // for a few microseconds more; a segment it cannot work out here leaves it due at once.
+  for (uint8_t i = 0; i < 64 && k.exec.jog_due_within(board::micros_now(), 1); ++i)
+    k.exec.update_within_ik(board::micros_now(), &k.queue);
+  if (bus().jog_waiting()) bus().update(board::micros_now());
+  within_ik_busy = false;
 }
 
 // While a report waits for transmit-ring space (M122's 767 bytes against a 256-byte ring are
@@ -194,11 +214,7 @@ bool jog_before_output() {
   return the_kernel.exec.jog_due_within(board::micros_now(), kOutputWindowUs);
 }
 
-void ik_yield_to_jogs(bool on) {
-  yield_on = on;
-  if (on) yielded = false;
-}
-bool ik_yielded() { return yielded; }
+void ik_sends_due_jogs(bool on) { jogs_within_ik = on; }
 
 void kick_motion() {
   Kernel& k = the_kernel;

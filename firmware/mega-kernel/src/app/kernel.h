@@ -59,12 +59,10 @@ void begin();  // setup(): board, settings, bus, banner
 void kick_motion();
 void step();   // loop(): one pass
 
-// While on (the dispatcher, around a runs_ik command while the arm moves), the IK gives way
-// to the executor: its abort poll says stop when a jog is due within 1 ms, so a slow search
-// (a type change's 9 ms, M2301's 15, solve_nearest's up to 190) does not hold a running
-// line's segment up; the command starts again after the jog. ik_yielded(): it gave way so.
-void ik_yield_to_jogs(bool on);
-bool ik_yielded();
+// While on (the dispatcher, around a runs_ik command while the arm moves), the jogs due go
+// out from the IK's abort polls, so a slow search (a type change's 9 ms, M2301's 15,
+// solve_nearest's up to 190) does not hold a running line's segment up, and runs through.
+void ik_sends_due_jogs(bool on);
 
 // A jog is due within kOutputWindowUs: long output (a status line is about 3.6 ms of FK and
 // formatting, M114 as much) waits for it, then has a segment's gap. Printed first, the web

@@ -25,7 +25,7 @@ __attribute__((noinline)) void fall_back(const ArmModel& arm, const IkRequest& r
   ++fast_ik_stats().fallbacks;
   if (detail::aborted()) {  // nothing moves: q is the current pose, theta4 clamped
     // (not by detail::prepare: its checks of the arm and input are float work on the way
-    // out of a planner's IK that gives way to a jog due, which waits for it)
+    // out of an IK that `!` stops)
     out->q = current;
     const float t4 = current.rad[3];
     if (t4 < arm.min_rad[3]) out->q.rad[3] = arm.min_rad[3];

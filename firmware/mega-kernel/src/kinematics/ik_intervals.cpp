@@ -106,6 +106,12 @@ IkStatus feasible_psi_123(const ArmModel& arm, float x_mm, float y_mm, PsiInterv
   bool any = false;
   for (int i = 0; i < n; ++i) {
     for (int e = 0; e < 2; ++e) {
+      // Polled: where nothing is feasible every boundary is such a point, each a solve of
+      // ~1 ms on the AVR, 35 ms in all for a refused target
+      if (aborted()) {
+        clear(out);
+        return IkStatus::Aborted;
+      }
       // A boundary with nothing feasible on either side may still be one isolated
       // configuration (the stretched arm at full reach): test the point itself.
       const bool left = i > 0 && piece[i - 1][e] >= 0, right = i + 1 < n && piece[i][e] >= 0;

@@ -40,6 +40,9 @@ struct Best {
 float eval_psi(const SelectCtx& ctx, float psi, Elbow e, TypeMask types, Best* best,
                bool prune = true) {
   if (prune && circle_distance(psi, ctx.psi_cur_rad) >= best->cost) return 1e30f;
+  // Polled at every evaluation (~1 ms on the AVR): a golden section's twenty would go by
+  // without a poll while jogs wait on them (kernel.cpp, run_due_jog_within_ik).
+  if (aborted()) return 1e30f;
   Joints q;
   const float c = eval_at(ctx, psi, cos(psi), sin(psi), e, types, &q);
   if (c >= 0.0f && c < best->cost) {
@@ -235,8 +238,8 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
   detail::SelectCtx ctx;
   if (!detail::prepare(arm, req, current, &ctx, &out)) return out;
   // Polled between the paths (each a few ms of float work on the AVR without a poll of its
-  // own): a planner's IK gives way to a jog due within a millisecond, and a gap of 5.3 ms
-  // here made each jog of a running line 3 ms late while a refused G1 was tried again.
+  // own): the kernel sends a line's due jogs from a planner's polls, and a gap of 5.3 ms
+  // here made them up to 3 ms late while a refused G1 was planned.
   if (!detail::aborted() && detail::select_track(ctx, &out)) return out;
   if (!detail::aborted() && detail::select_local(ctx, &out)) return out;
   if (detail::aborted()) out.status = IkStatus::Aborted;  // the global path's setup: 1.9 ms

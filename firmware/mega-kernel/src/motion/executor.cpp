@@ -140,7 +140,8 @@ void Executor::prepare_next(const Queue& q) {
   next_.inv_seg_dt_ms = inverse(next_.seg_dt_ms);
   next_.inv_duration_ms = inverse(n->duration_ms);
   next_.st = segment_ik(*n, next_.from, next_.segs, 1, to_.q, &next_.q);
-  next_.block = n;
+  // Not worked out (within a planner's IK): again on a later pass.
+  next_.block = next_.st == kin::IkStatus::Aborted ? nullptr : n;
 }
 
 // Joint block: position estimate is linear in time (the servo's own profile is close to it).
@@ -168,7 +169,8 @@ kin::IkStatus Executor::segment_ik(const Block& b, const kin::Pose& from, uint16
   uint32_t t_ik = board::micros_now();
   // A step that jumps to another configuration stops the line there (error 27).
   kin::IkStatus st = line_step(lerp(from.x_mm, b.a[0], s), lerp(from.y_mm, b.a[1], s), has_phi,
-                               wrap(phi), (kin::SolutionType)b.type, prev, out, kLineJumpRad);
+                               wrap(phi), (kin::SolutionType)b.type, prev, out, kLineJumpRad,
+                               !within_ik_);
   t_ik = board::micros_now() - t_ik;
   if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
   return st;
@@ -186,7 +188,8 @@ void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
   next_due_us_ = segment_due_us();
   if (seg_ < segs_) {
     ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
-    ahead_seg_ = (uint16_t)(seg_ + 1);
+    // Not worked out (within a planner's IK): when it falls due.
+    if (ahead_st_ != kin::IkStatus::Aborted) ahead_seg_ = (uint16_t)(seg_ + 1);
   }
   if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * pace_ms_ * 1000.0f);
 }
@@ -269,6 +272,10 @@ bool Executor::step_line(uint32_t t_us) {
     } else {
       st = segment_ik(cur_, line_from_, segs_, due, seg_next_, &q);
     }
+    if (st == kin::IkStatus::Aborted) {  // within a planner's IK: after it
+      deferred_ = true;
+      return false;
+    }
     seg_ = due;
     if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
       err_ = ik_error(st);
@@ -304,6 +311,7 @@ bool Executor::step_line(uint32_t t_us) {
 }
 
 void Executor::update(uint32_t now_us, Queue* q) {
+  if (!within_ik_) deferred_ = false;
   for (uint8_t guard = 0; guard < 4; ++guard) {
     if (!active_) {
       const Block* b = q->front();
@@ -343,6 +351,13 @@ void Executor::update(uint32_t now_us, Queue* q) {
     // than a segment, then from now).
     start(*next, (now_us - end_us) < 11200u ? end_us : now_us);
   }
+}
+
+void Executor::update_within_ik(uint32_t now_us, Queue* q) {
+  if (deferred_) return;  // its held-psi solve (~1.3 ms) failed once: not at every poll
+  within_ik_ = true;
+  update(now_us, q);
+  within_ik_ = false;
 }
 
 void Executor::fail(Err e, Queue* q) {

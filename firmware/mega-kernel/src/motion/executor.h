@@ -37,6 +37,9 @@ class Executor {
   void set_limits(const SpeedLimits* lim) { lim_ = lim; }
   void reset(const PlanPose& at);
   void update(uint32_t now_us, Queue* q);
+  // update() from inside a planner's IK (its polls): the selector's search is the planner's
+  // then, so a segment that needs it (held psi failing) waits for the next plain update().
+  void update_within_ik(uint32_t now_us, Queue* q);
   // Abort: the servos hold, the queue is cleared, the present pose is the estimate.
   void stop(Queue* q);
   bool active() const { return active_; }
@@ -89,6 +92,8 @@ class Executor {
 
   JointSink* sink_;
   const SpeedLimits* lim_ = nullptr;
+  bool within_ik_ = false;  // update_within_ik: line steps without the selector's search
+  bool deferred_ = false;   // a segment needed it: no more tries until a plain update()
   bool active_;
   Block cur_;
   uint32_t start_us_;

@@ -39,9 +39,10 @@ bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
 
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
-                        float max_step_rad) {
+                        float max_step_rad, bool may_search) {
   float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
   if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+  if (!may_search) return kin::IkStatus::Aborted;
   // Near a limit or the edge of reach the held psi fails: the least joint motion from the
   // last segment of the same type, so psi slides just as much as it must (jumps of psi
   // between segments would bow the path between them; the fixed-point selector keeps this

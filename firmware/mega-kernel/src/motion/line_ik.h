@@ -21,9 +21,11 @@ constexpr float kLineJumpRad = 0.25f;
 
 // The next point of a line: held psi first, the nearest solution of the type otherwise; when
 // that moves a joint more than max_step_rad (0: no bound), Discontinuous and *out untouched.
+// Without may_search, where held psi fails: Aborted (the selector's search state is in use by
+// a planner's IK that this step runs inside), *out untouched.
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
-                        float max_step_rad = 0.0f);
+                        float max_step_rad = 0.0f, bool may_search = true);
 
 }  // namespace motion
 }  // namespace redarm
