@@ -138,6 +138,7 @@ __attribute__((noinline)) bool select_local(const SelectCtx& ctx, IkResult* out)
   float total = 0.0f;
   bool converged = false;
   for (int it = 0; it < 4; ++it) {
+    if (aborted()) return false;  // each step is about 1 ms of float work on the AVR
     bool feasible;
     float gain = 0.0f;
     const float delta =
