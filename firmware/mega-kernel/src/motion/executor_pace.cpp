@@ -1,0 +1,61 @@
+// The executor's paced segments: a line's segment that would ask a joint for more than its
+// speed goes out as pieces a segment apart (executor.cpp sends the rest of a line).
+#include <math.h>
+
+#include "motion/executor.h"
+#include "motion/joint_lerp.h"
+
+namespace redarm {
+namespace motion {
+
+// Near a singular pose a short step of the tool can ask a joint for more than its speed (the
+// planner checks the line every 20 mm only): such a segment goes out as n pieces along the
+// joints' straight line, dt apart like every segment, n just enough for the limits. Pieces
+// closer together, sent with dt's playtime, left the servos behind and then over the limit
+// to catch up (a model of them: 395 deg/s against 300); with their own playtime, under
+// 5.6 ms, they would be sent as 0 ticks.
+uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q, float dt_ms,
+                                float inv_dt_ms, uint32_t at_us, uint32_t reach_us) {
+  pace_n_ = pace_k_ = 0;
+  seg_span_ms_ = dt_ms;
+  inv_seg_span_ms_ = inv_dt_ms;
+  const float need_ms = lim_ ? fabs_max_delta_time_ms(from, q, *lim_, 1.0f) : 0.0f;
+  if (!(need_ms > dt_ms)) {  // the usual case (and NaN: nothing to pace by)
+    send(q, dt_ms);
+    return 0;
+  }
+  ++paced_;
+  pace_n_ = (uint16_t)ceilf(need_ms * inv_dt_ms);
+  pace_ms_ = dt_ms;
+  pace_from_ = from;
+  pace_t0_us_ = at_us;
+  seg_span_ms_ = pace_n_ * dt_ms;
+  inv_seg_span_ms_ = inv_dt_ms / pace_n_;
+  pace_k_ = 1;
+  kin::Joints p;
+  lerp_joints(from, q, 1.0f / pace_n_, &p);
+  send(p, dt_ms);
+  // Reached n segments' time from now (a late send had less than dt left of its time).
+  const int32_t late_us = (int32_t)(at_us + (uint32_t)(seg_span_ms_ * 1000.0f) - reach_us);
+  return late_us > 0 ? (uint32_t)late_us : 0;
+}
+
+// The paced segment's next piece, when due (late: the one due now, skipping those missed).
+void Executor::pace_due(uint32_t now_us) {
+  if ((int32_t)(now_us - next_due_us_) < 0) return;
+  uint16_t k = (uint16_t)(pace_k_ + 1);
+  while (k < pace_n_ && (int32_t)(now_us - pace_t0_us_) >= (int32_t)(k * pace_ms_ * 1000.0f)) ++k;
+  pace_k_ = k;
+  if (k == pace_n_) {
+    send(seg_next_, seg_dt_ms_);
+    next_due_us_ = segment_due_us();
+    return;
+  }
+  kin::Joints p;
+  lerp_joints(pace_from_, seg_next_, (float)k / pace_n_, &p);
+  send(p, seg_dt_ms_);
+  next_due_us_ = pace_t0_us_ + (uint32_t)(k * pace_ms_ * 1000.0f);
+}
+
+}  // namespace motion
+}  // namespace redarm
