@@ -24,13 +24,9 @@ __attribute__((noinline)) void fall_back(const ArmModel& arm, const IkRequest& r
                                          const Joints& current, TypeMask prefer, IkResult* out) {
   ++fast_ik_stats().fallbacks;
   if (detail::aborted()) {  // nothing moves: q is the current pose, theta4 clamped
-    // (not by detail::prepare: its checks of the arm and input are float work on the way
-    // out of an IK that `!` stops)
-    out->q = current;
-    const float t4 = current.rad[3];
-    if (t4 < arm.min_rad[3]) out->q.rad[3] = arm.min_rad[3];
-    if (t4 > arm.max_rad[3]) out->q.rad[3] = arm.max_rad[3];
-    out->type = classify(current);
+    // (not all of detail::prepare: its checks of the arm and input are float work on the
+    // way out of an IK that `!` stops)
+    detail::hold_current(arm, current, out);
     out->status = IkStatus::Aborted;
     return;
   }

@@ -186,7 +186,7 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
     const float d = wrap_angle(seed - wlo) < 0.0f ? wrap_angle(seed - wlo) + kTwoPi : wrap_angle(seed - wlo);
     if (d > whi - wlo) seed = (d - (whi - wlo)) < (kTwoPi - d) ? wrap_angle(whi) : wrap_angle(wlo);
   }
-  for (int e = 0; e < 2 && !aborted(); ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
+  for (int e = 0; e < 2; ++e) eval_psi(ctx, seed, (Elbow)e, ctx.allowed, &best);
   bool any_type = false, any_phi = false;
   search_pieces(ctx, iv, wlo, whi, &best, &any_type, &any_phi);
   if (aborted()) {
@@ -206,14 +206,18 @@ void select_global(const SelectCtx& ctx, IkResult* out) {
 
 namespace detail {
 
-bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
-             IkResult* out, bool check_arm) {
+void hold_current(const ArmModel& arm, const Joints& current, IkResult* out) {
   out->q = current;
   const float t4 = current.rad[3];
   if (detail::finite_f(t4)) {  // theta4 kept: clamp it, the arm never leaves its limits
     out->q.rad[3] = t4 < arm.min_rad[3] ? arm.min_rad[3] : t4 > arm.max_rad[3] ? arm.max_rad[3] : t4;
   }
   out->type = classify(current);
+}
+
+bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
+             IkResult* out, bool check_arm) {
+  hold_current(arm, current, out);
   out->status = IkStatus::InvalidInput;
   bool ok = (!check_arm || detail::arm_valid(arm)) && detail::finite_f(req.x_mm) && detail::finite_f(req.y_mm) &&
             (!req.has_phi || detail::finite_f(req.phi_rad)) && (req.allowed & kAllTypes) &&

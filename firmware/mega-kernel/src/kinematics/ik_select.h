@@ -20,6 +20,9 @@ struct SelectCtx {
 // Checks the request (InvalidInput in *out when it is bad: q = current, theta4 clamped) and
 // fills ctx; false when invalid. check_arm = false skips the arm: for solve_track's cached
 // path, whose cache holds only a validated arm (see ik_track_cache.h).
+// The answer that moves nothing: the current joints, theta4 clamped into its limits (the arm
+// never leaves them), and their type; the status is the caller's.
+void hold_current(const ArmModel& arm, const Joints& current, IkResult* out);
 bool prepare(const ArmModel& arm, const IkRequest& req, const Joints& current, SelectCtx* ctx,
              IkResult* out, bool check_arm = true);
 

@@ -171,6 +171,8 @@ kin::IkStatus Executor::segment_ik(const Block& b, const kin::Pose& from, uint16
                                !within_ik_);
   t_ik = board::micros_now() - t_ik;
   if (t_ik > ik_max_us_) ik_max_us_ = t_ik;
+  // Needed the search within a planner's IK: no more tries (each ~1.3 ms) until it ends
+  if (st == kin::IkStatus::Aborted) deferred_ = true;
   return st;
 }
 
@@ -189,7 +191,7 @@ void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
     // Not worked out (within a planner's IK): when it falls due.
     if (ahead_st_ != kin::IkStatus::Aborted) ahead_seg_ = (uint16_t)(seg_ + 1);
   }
-  if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * pace_ms_ * 1000.0f);
+  if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * seg_dt_ms_ * 1000.0f);
 }
 
 uint32_t Executor::segment_due_us() const {
@@ -221,10 +223,7 @@ bool Executor::step_line(uint32_t t_us) {
     } else {
       st = segment_ik(cur_, line_from_, segs_, due, seg_next_, &q);
     }
-    if (st == kin::IkStatus::Aborted) {  // within a planner's IK: after it
-      deferred_ = true;
-      return false;
-    }
+    if (st == kin::IkStatus::Aborted) return false;  // within a planner's IK: after it
     seg_ = due;
     if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
       err_ = ik_error(st);

@@ -115,10 +115,10 @@ class Executor {
   uint32_t seg_count_, seg_first_us_, seg_last_us_;
   uint32_t ik_max_us_ = 0;
   uint32_t next_due_us_ = 0;
-  // A paced segment: pace_n_ pieces of pace_ms_ from pace_from_ to seg_next_, the first sent
-  // at pace_t0_us_; pace_k_ sent so far. seg_span_ms_: the present segment's duration.
+  // A paced segment: pace_n_ pieces a segment (seg_dt_ms_) apart from pace_from_ to
+  // seg_next_, the first sent at pace_t0_us_; pace_k_ sent so far. seg_span_ms_: the present
+  // segment's duration.
   uint16_t pace_n_ = 0, pace_k_ = 0;
-  float pace_ms_ = 0;
   uint32_t pace_t0_us_ = 0, paced_ = 0;
   kin::Joints pace_from_;
   float seg_span_ms_ = 0, inv_seg_span_ms_ = 0;

@@ -26,7 +26,6 @@ uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q, f
   }
   ++paced_;
   pace_n_ = (uint16_t)ceilf(need_ms * inv_dt_ms);
-  pace_ms_ = dt_ms;
   pace_from_ = from;
   pace_t0_us_ = at_us;
   seg_span_ms_ = pace_n_ * dt_ms;
@@ -44,7 +43,7 @@ uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q, f
 void Executor::pace_due(uint32_t now_us) {
   if ((int32_t)(now_us - next_due_us_) < 0) return;
   uint16_t k = (uint16_t)(pace_k_ + 1);
-  while (k < pace_n_ && (int32_t)(now_us - pace_t0_us_) >= (int32_t)(k * pace_ms_ * 1000.0f)) ++k;
+  while (k < pace_n_ && (int32_t)(now_us - pace_t0_us_) >= (int32_t)(k * seg_dt_ms_ * 1000.0f)) ++k;
   pace_k_ = k;
   if (k == pace_n_) {
     send(seg_next_, seg_dt_ms_);
@@ -54,7 +53,7 @@ void Executor::pace_due(uint32_t now_us) {
   kin::Joints p;
   lerp_joints(pace_from_, seg_next_, (float)k / pace_n_, &p);
   send(p, seg_dt_ms_);
-  next_due_us_ = pace_t0_us_ + (uint32_t)(k * pace_ms_ * 1000.0f);
+  next_due_us_ = pace_t0_us_ + (uint32_t)(k * seg_dt_ms_ * 1000.0f);
 }
 
 }  // namespace motion
