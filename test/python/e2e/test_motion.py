@@ -102,28 +102,27 @@ def _jog_targets(robot, since_cyc, playtime=False):
     return out
 
 
-def test_a_g1_that_would_jump_to_another_configuration_stops_before_the_jump(robot):
+def test_a_g1_that_would_jump_to_another_configuration_is_refused_before_it_starts(robot):
     """From this RL pose (theta2 and theta3 near their limits) the line's psi runs out of the
     configuration part way: the nearest RL solution beyond is another configuration. The
     line used to go on through one S_JOG of 206 servo counts (67 degrees in 11 ms, the tool
-    thrown off the line); now it stops at the last point of its configuration with error 27
-    (@error, then @stop: the state is stopped until M999)."""
+    thrown off the line); then it stopped there with error 27 (@error, @stop) after 20 mm
+    checks had passed it. Now the planner walks its path point by point first: error 27 is
+    the G1's own reply, nothing moves, and the state stays holding (no M999 needed)."""
     robot.ok("M999")
     robot.ok("M17")
     robot.ok("G0 A-40.8153 B88.3780 C-84.7111 D0")
     robot.wait_idle()
+    before = robot.joints()
     robot.trace.poll()
     start = robot.trace.events[-1]["cyc"]
-    robot.ok("G1 X279.9 Y153.83 F3000")  # accepted: its 20 mm checks pass
-    r = robot.cmd("M400", timeout_s=60)
-    assert r.code == 26 and any(e.startswith("@error code:27") for e in r.events), r
+    r = robot.cmd("G1 X279.9 Y153.83 F3000")
+    assert r.code == 27 and not r.events, r
+    robot.ok("M400")
     robot.trace.poll()
-    jogs = _jog_targets(robot, start)
-    steps = [max(abs(a - b) for a, b in zip(p, q)) for p, q in zip(jogs, jogs[1:])]
-    print(f"line stopped after {len(jogs)} S_JOGs, largest step {max(steps)} counts")
-    assert len(jogs) > 20 and max(steps) <= 15, (len(jogs), max(steps))  # measured: 2 counts
-    assert robot.status()["state"] == "stopped"
-    robot.ok("M999")
+    assert _jog_targets(robot, start) == []  # no S_JOG since the G0's
+    assert robot.status()["state"] == "holding"  # motors on, not stopped: no M999 needed
+    assert max(abs(a - b) for a, b in zip(robot.joints(), before)) < 0.01
 
 
 def test_a_g1_from_the_stretched_arm_keeps_the_joint_speed_limit(robot):

@@ -74,6 +74,28 @@ def test_g1_segments_come_faster_than_the_servo_period(robot):
     assert gaps[-1] < 11.3, gaps[-1]
 
 
+def test_a_long_g1_is_checked_point_by_point_within_a_short_wait(robot):
+    """The planner walks a G1's path at every millimetre before it queues it (a line the
+    executor cannot follow is refused, not stopped mid-way): for this 192 mm line, the
+    newline's stop bit to the first S_JOG and to the reply."""
+    start = _at_line_start(robot)
+    robot.trace.poll()
+    mark = len(robot.trace.events)
+    robot.ok("G1 X260 Y90 F3000")
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    done = bus_trace.line_end_cycle(robot.trace.events[mark:])
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
+    first_ms = (jogs[0] - done) / CPU_HZ * 1e3
+    reply = next(e["cyc"] for e in robot.trace.events[mark:]
+                 if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx" and e["cyc"] > done)
+    print(f"192 mm G1: newline -> first S_JOG {first_ms:.1f} ms, -> reply "
+          f"{(reply - done) / CPU_HZ * 1e3:.1f} ms")
+    # measured: 29.6 ms to the first S_JOG, 11.0 before the path's check (188 points, about
+    # 0.1 ms each); a host streaming lines has the next ones planned while this one runs
+    assert first_ms < 45, first_ms
+
+
 def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     """Ten queued G1 lines of about 17 mm: at each junction the next line's first segment was
     worked out while the line before ran, so it goes out on time like any other."""

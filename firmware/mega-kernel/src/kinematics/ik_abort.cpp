@@ -14,6 +14,8 @@ void set_ik_abort_poll(IkAbortPoll poll) {
   g_latched = false;
 }
 
+bool ik_abort_requested() { return g_poll != nullptr && g_poll(); }
+
 namespace detail {
 
 bool aborted() {

@@ -72,6 +72,8 @@ const char* ik_status_text(IkStatus s);
 // takes tens of milliseconds. nullptr (the default): never.
 typedef bool (*IkAbortPoll)();
 void set_ik_abort_poll(IkAbortPoll poll);
+// The same poll, asked now, for a caller's own long loop of solves (a G1's check).
+bool ik_abort_requested();
 
 struct Solution {
   Joints q;  // theta4 = 0 unless an orientation was asked for
@@ -165,6 +167,24 @@ IkResult solve_nearest(const ArmModel& arm, const IkRequest& req, const Joints& 
 void prepare_fast_ik(const ArmModel& arm);
 IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joints& current,
                             TypeMask prefer = 0);
+// A line's points with link 3 held at current's psi (theta1 + theta2 + theta3) and the elbow
+// of `type`, for checking a G1's path (ik_fast_held.cpp): the tool from (x0, y0) to (x1, y1),
+// phi from phi0 turning by dphi when has_phi, at fractions k / n for k = first..n, each solved
+// in fixed point (about 1,300 cycles a point on the ATmega2560, the joints within 1e-3 rad).
+struct LinePoints {
+  float x0_mm, y0_mm, x1_mm, y1_mm;
+  bool has_phi;
+  float phi0_rad, dphi_rad;
+  uint16_t n;
+};
+// Ok when every point is reached within the limits and of that type; else OutOfLimits or
+// Unreachable for the first that is not (*next_k; psi must slide there, or the type cannot
+// reach it), Aborted when the abort poll (asked every few points) says stop, InvalidInput.
+// *reached: the joints of the last point reached (theta4 as solve_nearest_fast's), current
+// when none was.
+IkStatus held_psi_run_fast(const ArmModel& arm, const LinePoints& line, uint16_t first,
+                           const Joints& current, SolutionType type, uint16_t* next_k,
+                           Joints* reached);
 // What solve_nearest_fast did (for tests and benchmarks; not reentrant).
 struct FastIkStats {
   uint32_t calls;

@@ -37,16 +37,14 @@ bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
   return true;
 }
 
-kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
-                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
-                        float max_step_rad, bool may_search) {
-  float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
-  if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
-  if (!may_search) return kin::IkStatus::Aborted;
-  // Near a limit or the edge of reach the held psi fails: the least joint motion from the
-  // last segment of the same type, so psi slides just as much as it must (jumps of psi
-  // between segments would bow the path between them; the fixed-point selector keeps this
-  // within a segment's time on the AVR).
+namespace {
+
+// Held psi failed: the least joint motion from the last point of the same type, so psi slides
+// just as much as it must (jumps of psi between segments would bow the path between them;
+// the fixed-point selector keeps this within a segment's time on the AVR).
+kin::IkStatus nearest_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
+                           kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
+                           float max_step_rad) {
   kin::IkRequest req = {x_mm, y_mm, has_phi, phi_rad, kin::type_bit(type)};
   kin::IkResult r = kin::solve_nearest_fast(kin::default_arm(), req, prev);
   if (r.status != kin::IkStatus::Ok) return r.status;
@@ -61,6 +59,39 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
   return kin::IkStatus::Ok;
+}
+
+// Without phi the selector's (x, y) is the wrist: the tool less l4 along the orientation held
+// (line_ik's own point).
+void selector_point(float x_mm, float y_mm, bool has_phi, float phi_rad, float* wx, float* wy) {
+  const float l4 = kin::default_arm().link_mm[3];
+  *wx = x_mm;
+  *wy = y_mm;
+  if (!has_phi && l4 != 0.0f) {
+    *wx -= l4 * cosf(phi_rad);
+    *wy -= l4 * sinf(phi_rad);
+  }
+}
+
+}  // namespace
+
+kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
+                        kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
+                        float max_step_rad, bool may_search) {
+  float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
+  if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+  if (!may_search) return kin::IkStatus::Aborted;
+  float wx, wy;
+  selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);
+  return nearest_step(wx, wy, has_phi, phi_rad, type, prev, out, max_step_rad);
+}
+
+kin::IkStatus line_step_nearest(float x_mm, float y_mm, bool has_phi, float phi_rad,
+                                kin::SolutionType type, const kin::Joints& prev,
+                                kin::Joints* out) {
+  float wx, wy;
+  selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);
+  return nearest_step(wx, wy, has_phi, phi_rad, type, prev, out, kLineJumpRad);
 }
 
 }  // namespace motion

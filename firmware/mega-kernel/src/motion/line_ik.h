@@ -27,5 +27,11 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
                         float max_step_rad = 0.0f, bool may_search = true);
 
+// line_step's way on where held psi fails, with max_step_rad = kLineJumpRad: for the planner's
+// check of a line, which solves the held psi points itself (kin::held_psi_run_fast).
+kin::IkStatus line_step_nearest(float x_mm, float y_mm, bool has_phi, float phi_rad,
+                                kin::SolutionType type, const kin::Joints& prev,
+                                kin::Joints* out);
+
 }  // namespace motion
 }  // namespace redarm

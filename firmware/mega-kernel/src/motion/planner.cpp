@@ -6,6 +6,7 @@
 #include "board/system.h"
 #include "common/float_bits.h"
 #include "motion/ft90m.h"
+#include "motion/line_check.h"
 #include "motion/line_ik.h"
 
 namespace redarm {
@@ -17,10 +18,9 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 constexpr float kMinMoveMs = 11.2f;     // one servo control period
-// The check before a line is queued: IK every 20 mm, at most 4 points (one IK is 1 to 2 ms
-// on the AVR, and the loop is blocked meanwhile: the dispatcher plans only when no jog is due
-// within 8 ms, see app/dispatch.cpp). Between them the executor's own IK at every segment is
-// the check; a failure there stops motion.
+// A line's duration (the joints' speed limits) from its IK every 20 mm, at most 4 points, in
+// floats as the executor solves it: its path is checked point by point before (line_check.h);
+// between these points a segment that turns a joint too fast is paced by the executor.
 constexpr float kLineCheckStepMm = 20.0f;
 constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
@@ -193,6 +193,8 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   kin::Joints prev = pose_.q;
   float worst_ms = 0;
   for (uint8_t k = 1; k <= n; ++k) {
+    // Its float IK has no polls of its own: a jog due meanwhile goes out from here (a stop too).
+    if (kin::ik_abort_requested()) return Err::aborted;
     float s = (float)k / n;
     // The same steps as the executor's (held psi, else the nearest of the type), coarser.
     kin::Joints q;
@@ -205,6 +207,12 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
     prev = q;
     board::watchdog_kick();  // each IK is bounded; several in a row may not be
   }
+  // Then the path point by point: a line that cannot be followed to its end is refused
+  // before it starts, at its first point that fails (about 6 % of random lines were stopped
+  // mid-way between the points above).
+  uint16_t points;
+  Err path = check_line_path(start, end, has_phi, cur, pose_.q, &points);
+  if (path != Err::Ok) return path;
   float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
   float tool_ms = len / (feed / 60.0f * factor) * 1000.0f;
   float joint_ms = worst_ms * n;
