@@ -51,6 +51,30 @@ TEST(FastLines, ASegmentInACornerOfTwoLimitsStaysOnTheFastPath) {
   }
 }
 
+TEST(FastLines, AStepAlongTheTypeBoundaryKeepsTheNearSliver) {
+  // Three steps of a random G1 (at 1.09, 0.8 and 0.55 mm spacing) sliding along theta3 = 0 in
+  // RL with theta1 near its limit: the feasible psi is a sliver whose coarse sample has theta3
+  // a hair on the wrong side of 0 when solved precisely. The selector took its type's far
+  // branch instead (1.6 rad of motion, the line stopped with error 27); the least is 0.004.
+  const ArmModel& arm = default_arm();
+  const uint32_t cases[][5] = {
+      {3217158587u, 1066303533u, 3122056164u, 1128239486u, 3278161673u},
+      {3217123200u, 1066306750u, 3129621223u, 1128315956u, 3278094730u},
+      {3217547039u, 1066240801u, 3116961755u, 1127517326u, 3278793865u}};
+  for (const auto& c : cases) {
+    const Joints prev = {{of_bits(c[0]), of_bits(c[1]), of_bits(c[2]), 0.0f}};
+    const IkRequest req = {of_bits(c[3]), of_bits(c[4]), false, 0.0f, type_bit(SolutionType::RL)};
+    const IkResult got = solve_nearest_fast(arm, req, prev);
+    ASSERT_EQ(got.status, IkStatus::Ok);
+    EXPECT_EQ(got.type, SolutionType::RL);
+    const IkResult want = solve_nearest_global(arm, req, prev);
+    ASSERT_EQ(want.status, IkStatus::Ok);
+    EXPECT_LT(joint_distance(want.q, prev), 0.005f);
+    EXPECT_LT(joint_distance(got.q, prev), joint_distance(want.q, prev) + 0.002f);  // 0.0037 got
+    EXPECT_LT(xy_error_mm(arm, got.q, req.x_mm, req.y_mm), 0.1f);
+  }
+}
+
 TEST(FastLines, LinesOfShortStepsRarelyLeaveTheFastPath) {
   // Straight lines of 0.5 mm steps between random poses, each step from the last answer with
   // its type alone. A line that leaves the type's workspace ends there (the kernel refuses

@@ -117,11 +117,11 @@ TEST(PlannerLineCheck, RandomLinesThatArePlannedRunToTheirEnd) {
     stopped += r.stopped != proto::Err::Ok;
   }
   printf("random lines: %d planned, %d stopped mid-way\n", planned, stopped);
-  // Measured: 603 planned, 4 stopped (sliding along theta3 = 0, where RL meets RR: whether
-  // a point lands just inside the type depends on where the points fall); with the planner's
-  // four checks alone, 635 and 35 of the same lines.
+  // Measured: 604 planned, none stopped; with the planner's four checks alone 635 and 35 of
+  // the same lines (4 still stopped with the check before the selector kept the sliver along
+  // theta3 = 0: FastLines.AStepAlongTheTypeBoundaryKeepsTheNearSliver).
   EXPECT_GT(planned, 550);
-  EXPECT_LE(stopped, planned / 100);
+  EXPECT_LE(stopped, 3);
 }
 
 int g_polls = 0, g_stop_after = 0;

@@ -247,6 +247,18 @@ __attribute__((noinline, cold)) bool close_in(Search& s, Bam psi, uint8_t e, Can
   return false;
 }
 
+bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r);
+
+// close_in about candidate b.c[i] (elbow e), taken as finish takes its precise solve (rare;
+// out of line, so the common path stays as it was).
+__attribute__((noinline, cold)) bool close_by_a_hair(Search& s, const Best& b, uint8_t i,
+                                                     uint8_t e, Cand* out) {
+  Cand r;
+  if (!close_in(s, b.c[i].psi, e, &r) || !takes(s, b, i, r)) return false;
+  *out = r;
+  return true;
+}
+
 // Whether a precise solve of candidate b.c[i] is one finish takes: feasible, of an allowed
 // type, as preferred as the sample was.
 bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r) {
@@ -254,8 +266,12 @@ bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r) {
          s.preferred[r.type] == s.preferred[b.c[i].type];
 }
 
-// The first candidate whose precise solve keeps the limits and type.
-bool finish(const Search& s, const Best& b, Cand* out) {
+// The first candidate whose precise solve keeps the limits and type. One the precise solve
+// misses by a hair (theta3 a few binary angles on the wrong side of 0, where the coarse
+// atan2's 2e-3 rad decided the type) is closed in on before a costlier one is taken: a G1
+// sliding along theta3 = 0 got the far branch of its type (1.6 rad away, error 27) where
+// the nearest is 0.004 rad away.
+bool finish(Search& s, const Best& b, Cand* out) {
   for (uint8_t i = 0; i < b.n; ++i) {
     Cand r[2];
     const uint8_t e = (b.c[i].type & 2) ? 1 : 0;
@@ -264,6 +280,8 @@ bool finish(const Search& s, const Best& b, Cand* out) {
       *out = r[e];
       return true;
     }
+    if (r[e].violation <= kSliverCloseBam && i + 1 < b.n && close_by_a_hair(s, b, i, e, out))
+      return true;
   }
   return false;
 }
