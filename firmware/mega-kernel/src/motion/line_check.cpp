@@ -13,7 +13,9 @@ namespace motion {
 
 using proto::Err;
 
-Err check_line_path(const kin::Pose& start, const kin::Pose& end, bool has_phi,
+// Out of line: its locals are on the stack only while it runs, not under a G0's IK (LTO
+// folded them into plan_move's frame: 72 bytes more of the deepest stack).
+__attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin::Pose& end, bool has_phi,
                     kin::SolutionType type, const kin::Joints& q0, uint16_t* points) {
   *points = 0;
   const float dx = end.x_mm - start.x_mm, dy = end.y_mm - start.y_mm;
