@@ -9,11 +9,7 @@
 #include <vector>
 
 #include "board/clock.h"
-#include "board/native/fake_board.h"
-#include "kinematics/kinematics.h"
-#include "motion/executor.h"
-#include "motion/planner.h"
-#include "motion/queue.h"
+#include "g1_rig.h"
 
 namespace {
 
@@ -37,15 +33,7 @@ class RecordingSink : public motion::JointSink {
   void stop() override {}
 };
 
-motion::SpeedLimits limits(float deg_s) {
-  motion::SpeedLimits lim;
-  memset(&lim, 0, sizeof(lim));
-  for (int j = 0; j < 4; ++j) lim.joint_deg_s[j] = deg_s;
-  lim.z_mm_s = 50;
-  lim.grip_pct_s = 200;
-  motion::fill_joint_rates(&lim);
-  return lim;
-}
+motion::SpeedLimits limits(float deg_s) { return g1rig::joint_limits(deg_s); }
 
 struct LineRun {
   bool planned;
@@ -57,38 +45,10 @@ struct LineRun {
 // G1 from joints q0 to (x, y) at feed mm/min, planned and run (passes 50 us apart).
 LineRun run_g1(const kin::Joints& q0, float x_mm, float y_mm, float feed, bool pace,
                const motion::SpeedLimits& lim) {
-  fake::reset_all();
-  motion::PlanPose at;
-  memset(&at, 0, sizeof(at));
-  at.q = q0;
-  motion::Planner planner;
-  planner.reset(at);
-  motion::Queue queue;
-  motion::Executor ex;
   RecordingSink sink;
-  ex.set_sink(&sink);
-  if (pace) ex.set_limits(&lim);
-  ex.reset(at);
-  motion::MoveRequest m;
-  memset(&m, 0, sizeof(m));
-  m.linear = true;
-  m.has = motion::kHasX | motion::kHasY;
-  m.x_mm = x_mm;
-  m.y_mm = y_mm;
-  m.feed_per_min = feed;
-  m.speed_factor = 1;
-  m.type_override = motion::kNoOverride;
-  LineRun r = {false, {}, 0, 0};
-  if (planner.plan_move(m, motion::kPolicyAny, lim, false, &queue) != proto::Err::Ok) return r;
-  r.planned = true;
-  r.planned_ms = queue.front()->duration_ms;
-  for (int k = 0; k < 400000 && (ex.active() || !queue.empty()); ++k) {
-    ex.update(board::micros_now(), &queue);
-    fake::advance_us(50);
-  }
-  r.jogs = sink.jogs;
-  r.paced = ex.segments_paced();
-  return r;
+  const g1rig::Result r = g1rig::run_g1(q0, x_mm, y_mm, feed, lim, pace, &sink);
+  if (r.planned != proto::Err::Ok) return LineRun{false, {}, 0, 0};
+  return LineRun{true, sink.jogs, r.planned_ms, r.paced};
 }
 
 // The fastest joint rate (deg/s) the jogs ask: each one's step from the one before over the

@@ -4,12 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "board/clock.h"
-#include "board/native/fake_board.h"
-#include "kinematics/kinematics.h"
-#include "motion/executor.h"
-#include "motion/planner.h"
-#include "motion/queue.h"
+#include "g1_rig.h"
 
 namespace {
 
@@ -21,56 +16,10 @@ class NullSink : public motion::JointSink {
   void stop() override {}
 };
 
-motion::SpeedLimits limits() {
-  motion::SpeedLimits lim;
-  memset(&lim, 0, sizeof(lim));
-  for (int j = 0; j < 4; ++j) lim.joint_deg_s[j] = 300;
-  lim.z_mm_s = 50;
-  lim.grip_pct_s = 200;
-  motion::fill_joint_rates(&lim);
-  return lim;
-}
-
-struct G1 {
-  proto::Err planned;   // plan_move's answer
-  proto::Err stopped;   // the executor's runtime error (Ok: it ran to the end)
-  bool queue_empty;     // after planning
-  kin::Joints planned_q;  // the planner's pose after planning
-};
-
-// G1 from joints q0 to (x, y) at 100 mm/s, planned and (when accepted) run to its end.
-G1 run_g1(const kin::Joints& q0, float x_mm, float y_mm) {
-  fake::reset_all();
-  const motion::SpeedLimits lim = limits();
-  motion::PlanPose at;
-  memset(&at, 0, sizeof(at));
-  at.q = q0;
-  motion::Planner planner;
-  planner.reset(at);
-  motion::Queue queue;
-  motion::Executor ex;
+// G1 from joints q0 to (x, y) at 100 mm/s, within 300 deg/s a joint.
+g1rig::Result run_g1(const kin::Joints& q0, float x_mm, float y_mm) {
   NullSink sink;
-  ex.set_sink(&sink);
-  ex.set_limits(&lim);
-  ex.reset(at);
-  motion::MoveRequest m;
-  memset(&m, 0, sizeof(m));
-  m.linear = true;
-  m.has = motion::kHasX | motion::kHasY;
-  m.x_mm = x_mm;
-  m.y_mm = y_mm;
-  m.feed_per_min = 6000;
-  m.speed_factor = 1;
-  m.type_override = motion::kNoOverride;
-  G1 r = {planner.plan_move(m, motion::kPolicyAny, lim, false, &queue), proto::Err::Ok,
-          queue.empty(), planner.pose().q};
-  for (int k = 0; k < 400000 && (ex.active() || !queue.empty()); ++k) {
-    ex.update(board::micros_now(), &queue);
-    fake::advance_us(50);
-  }
-  uint8_t port;
-  ex.take_error(&r.stopped, &port);
-  return r;
+  return g1rig::run_g1(q0, x_mm, y_mm, 6000, g1rig::joint_limits(300), true, &sink);
 }
 
 TEST(PlannerLineCheck, ALineTheExecutorWouldStopMidWayIsRefusedBeforeItStarts) {
@@ -88,7 +37,7 @@ TEST(PlannerLineCheck, ALineTheExecutorWouldStopMidWayIsRefusedBeforeItStarts) {
        proto::Err::configuration_jump},
   };
   for (const Case& c : cases) {
-    const G1 r = run_g1(c.q0, c.x_mm, c.y_mm);
+    const g1rig::Result r = run_g1(c.q0, c.x_mm, c.y_mm);
     EXPECT_EQ(r.planned, c.want) << c.x_mm;
     EXPECT_TRUE(r.queue_empty);
     for (int j = 0; j < 4; ++j) EXPECT_EQ(r.planned_q.rad[j], c.q0.rad[j]);  // nothing changed
@@ -108,7 +57,7 @@ TEST(PlannerLineCheck, RandomLinesThatArePlannedRunToTheirEnd) {
     for (int i = 0; i < 3; ++i) q0.rad[i] = arm.min_rad[i] + (arm.max_rad[i] - arm.min_rad[i]) * uniform();
     for (int i = 0; i < 3; ++i) q1.rad[i] = arm.min_rad[i] + (arm.max_rad[i] - arm.min_rad[i]) * uniform();
     const kin::Pose b = kin::forward(arm, q1);
-    const G1 r = run_g1(q0, b.x_mm, b.y_mm);
+    const g1rig::Result r = run_g1(q0, b.x_mm, b.y_mm);
     if (r.planned != proto::Err::Ok) {
       EXPECT_TRUE(r.queue_empty);
       continue;
@@ -133,12 +82,12 @@ TEST(PlannerLineCheck, TheCheckPollsAsItGoesAndGivesWayToAStop) {
   g_polls = 0;
   g_stop_after = 1000000;
   kin::set_ik_abort_poll(poll_counting);
-  const G1 ok = run_g1(q0, p0.x_mm, p0.y_mm - 100.0f);  // 100 mm: 100 points
+  const g1rig::Result ok = run_g1(q0, p0.x_mm, p0.y_mm - 100.0f);  // 100 mm: 100 points
   EXPECT_EQ(ok.planned, proto::Err::Ok);
   EXPECT_GE(g_polls, 25);  // every 4 points (about 0.3 ms on the AVR)
   g_polls = 0;
   g_stop_after = 12;  // a `!` half-way through the check
-  const G1 stop = run_g1(q0, p0.x_mm, p0.y_mm - 100.0f);
+  const g1rig::Result stop = run_g1(q0, p0.x_mm, p0.y_mm - 100.0f);
   kin::set_ik_abort_poll(nullptr);
   EXPECT_EQ(stop.planned, proto::Err::aborted);
   EXPECT_TRUE(stop.queue_empty);
