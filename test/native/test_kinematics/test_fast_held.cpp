@@ -42,10 +42,10 @@ bool stop_at_the_third_poll() { return ++g_polls >= 3; }
 
 }  // namespace
 
-TEST(FastHeld, RunsOfPointsAgreeWithTheFloatSolveAtTheSamePsi) {
+TEST(FastHeld, RunsOfPointsAgreeWithTheFloatSolveAndSlideAlongLimits) {
   const ArmModel& arm = default_arm();
   Rng rng(77);
-  int lines = 0, whole = 0, points = 0, differ = 0;
+  int lines = 0, whole = 0, slid = 0, shorter = 0;
   float worst = 0, worst_mm = 0;
   for (int i = 0; i < 4000; ++i) {
     const bool has_phi = i % 2 == 1;
@@ -64,35 +64,22 @@ TEST(FastHeld, RunsOfPointsAgreeWithTheFloatSolveAtTheSamePsi) {
     ASSERT_EQ(st == IkStatus::Ok, next == l.n + 1);
     ++lines;
     whole += st == IkStatus::Ok;
-    // Every point before next is reached by the float solve too, and next is not, but
-    // within the fixed point's margins of a limit or the reach.
-    for (uint16_t k = 1; k <= next && k <= l.n; ++k) {
-      Joints want;
-      const bool ok = float_held(arm, l, k, cur, type, &want);
-      ++points;
-      if (ok != (k < next)) {
-        ++differ;
-        if (ok) {
-          EXPECT_TRUE(at_an_edge(arm, want, has_phi)) << i << " " << k;
-        }
-      }
+    // The float solve at the held psi reaches no farther, but where its last point lies
+    // within the fixed point's margins of an edge; farther when psi slid along a limit.
+    uint16_t k_float = 1;
+    Joints want;
+    while (k_float <= l.n && float_held(arm, l, k_float, cur, type, &want)) ++k_float;
+    if (next < k_float) {
+      float_held(arm, l, next, cur, type, &want);
+      shorter += !at_an_edge(arm, want, has_phi);
     }
+    slid += next > k_float;
     if (next == 1) {
       for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(got.rad[j], cur.rad[j]);
       continue;
     }
-    Joints want;
-    const bool want_ok = float_held(arm, l, (uint16_t)(next - 1), cur, type, &want);
-    ASSERT_TRUE(want_ok || at_an_edge(arm, got, has_phi))
-        << i << " next " << next << " st " << (int)st << " got " << got.rad[0] << " " << got.rad[1]
-        << " " << got.rad[2] << " " << got.rad[3];
     EXPECT_TRUE(within_limits(arm, got));
     EXPECT_EQ(classify(got), type);
-    // theta2 turns by r dr / (l1 l2 sin theta2) for a change dr of |P2|: positions in 1/64 mm
-    // (P2 within about 0.02 mm) make that some 3e-4 rad / |sin theta2|, the tool's point not.
-    float d = 0;
-    for (int j = 0; j < kJointCount; ++j) d = fmaxf(d, fabsf(wrap_angle(got.rad[j] - want.rad[j])));
-    if (want_ok) worst = fmaxf(worst, d * fabsf(sinf(want.rad[1])));
     const float s = (float)(next - 1) / l.n;
     const Pose p = forward(arm, got);
     worst_mm = fmaxf(worst_mm, hypotf(p.x_mm - (l.x0_mm + (l.x1_mm - l.x0_mm) * s),
@@ -100,13 +87,92 @@ TEST(FastHeld, RunsOfPointsAgreeWithTheFloatSolveAtTheSamePsi) {
     if (has_phi) {
       EXPECT_NEAR(wrap_angle(p.phi_rad - (l.phi0_rad + l.dphi_rad * s)), 0.0f, 3e-4f);
     }
+    // Against the float solve at the answer's own psi: theta2 turns by r dr / (l1 l2 sin
+    // theta2) for a change dr of |P2|, and positions in 1/64 mm (P2 within about 0.02 mm)
+    // make that some 3e-4 rad / |sin theta2|.
+    Joints ref = got;
+    const LinePoints at = {l.x0_mm + (l.x1_mm - l.x0_mm) * s, l.y0_mm + (l.y1_mm - l.y0_mm) * s,
+                           0, 0, has_phi, l.phi0_rad + l.dphi_rad * s, 0, 1};
+    if (float_held(arm, at, 0, got, type, &ref)) {
+      float d = 0;
+      for (int j = 0; j < kJointCount; ++j) d = fmaxf(d, fabsf(wrap_angle(got.rad[j] - ref.rad[j])));
+      worst = fmaxf(worst, d * fabsf(sinf(ref.rad[1])));
+    }
   }
-  printf("held psi runs: %d lines (%d whole), %d points, %d differ at an edge; worst joint "
-         "%.2e rad times |sin theta2|, tool %.3f mm\n", lines, whole, points, differ, worst, worst_mm);
+  printf("held psi runs: %d lines (%d whole, %d slid past the held psi's reach, %d shorter); "
+         "worst joint %.2e rad times |sin theta2|, tool %.3f mm\n", lines, whole, slid, shorter,
+         worst, worst_mm);
   EXPECT_GT(whole, 1000);
-  EXPECT_LT(differ, points / 1000);
+  EXPECT_GT(slid, 200);
+  EXPECT_LE(shorter, lines / 1000);
   EXPECT_LT(worst, 1e-3f);
   EXPECT_LT(worst_mm, 0.1f);
+}
+
+TEST(FastHeld, PointByPointAlongALimitTheJointsMoveSmoothly) {
+  // A line whose held psi drives theta1 into its limit early: each point from the last, as
+  // the kernel's segments take it (a run of one point), psi slides and theta1 stays on its
+  // limit; where even that fails the kernel asks the selector (not here).
+  const ArmModel& arm = default_arm();
+  Rng rng(5);
+  int lines = 0, slides = 0;
+  float worst_step = -1, worst_edge = 0;
+  int slid_points = 0;
+  for (int i = 0; i < 400 && lines < 40; ++i) {
+    Joints q = random_joints(arm, &rng);
+    q.rad[0] = arm.max_rad[0] - 0.01f;
+    const Pose a = forward(arm, q);
+    // 60 mm across joint 1's radius: the way theta1 turns toward its limit
+    const float ang = atan2f(a.y_mm, a.x_mm) + kPiF / 2;
+    const LinePoints l = {a.x_mm, a.y_mm, a.x_mm + 60 * cosf(ang), a.y_mm + 60 * sinf(ang),
+                          false, 0, 0, 60};
+    const SolutionType type = classify(q);
+    uint16_t k_float = 1;
+    Joints want;
+    while (k_float <= l.n && float_held(arm, l, k_float, q, type, &want)) ++k_float;
+    if (k_float > l.n) continue;  // held psi reached it all: no slide here
+    uint16_t k = 1;
+    for (; k <= l.n; ++k) {
+      uint16_t next;
+      Joints got;
+      const float s = (float)k / l.n;
+      const float x = l.x0_mm + (l.x1_mm - l.x0_mm) * s, y = l.y0_mm + (l.y1_mm - l.y0_mm) * s;
+      const LinePoints one = {x, y, x, y, false, 0, 0, 1};  // point k alone, from the last
+      if (held_psi_run_fast(arm, one, 1, q, type, &next, &got) != IkStatus::Ok) break;
+      // Where held psi fails, psi slides just far enough: the joint at fault ends on its limit
+      // (5 binary angles inside, and the linear model's error: 0.0013 rad at most), so psi
+      // moves about as far as the least joint motion's does (the float selector's exact
+      // answer, with theta1 right on the float limit: 0.019 rad of psi apart at most).
+      Joints held;
+      const LinePoints at = {x, y, 0, 0, false, 0, 0, 1};
+      if (!float_held(arm, at, 0, q, type, &held)) {
+        float edge = fabsf(got.rad[2]);  // theta3 = 0 bounds the type too
+        for (int j = 0; j < 3; ++j)
+          edge = fminf(edge, fminf(fabsf(got.rad[j] - arm.min_rad[j]), fabsf(got.rad[j] - arm.max_rad[j])));
+        // (near full stretch psi slides along the edge of reach instead, and the rates
+        // saturate: not there)
+        if (fabsf(got.rad[1]) > 0.15f) worst_edge = fmaxf(worst_edge, edge);
+        const IkResult least = solve_nearest_global(arm, {x, y, false, 0, type_bit(type)}, q);
+        const float psi0 = q.rad[0] + q.rad[1] + q.rad[2];
+        if (least.status == IkStatus::Ok)
+          worst_step = fmaxf(worst_step, fabsf(wrap_angle(got.rad[0] + got.rad[1] + got.rad[2] - psi0)) -
+                                         fabsf(wrap_angle(least.q.rad[0] + least.q.rad[1] + least.q.rad[2] - psi0)));
+        ++slid_points;
+      }
+      EXPECT_TRUE(within_limits(arm, got));
+      q = got;
+    }
+    ++lines;
+    slides += k > k_float;
+  }
+  printf("along theta1's limit: %d lines, %d slid on past the held psi's reach; %d points slid, "
+         "each with a joint within %.5f rad of its limit, psi at most %.4f rad farther than the "
+         "least motion's\n", lines, slides, slid_points, worst_edge, worst_step);
+  EXPECT_GE(lines, 20);
+  EXPECT_GT(slides, lines / 2);
+  EXPECT_GT(slid_points, 100);
+  EXPECT_LT(worst_edge, 0.005f);
+  EXPECT_LT(worst_step, 0.03f);
 }
 
 TEST(FastHeld, BadInputAStopAndAnUnreachableLineChangeNothing) {

@@ -122,15 +122,21 @@ def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
     robot.wait_idle()
     robot.trace.poll()
     start = robot.trace.events[-1]["cyc"]
+    mark = len(robot.trace.events)
     robot.ok("G1 X-54.3 Y163.8 F3000")
     robot.wait_idle(timeout_s=60)
     robot.trace.poll()
     jogs = bus_trace.sjog_times(robot.trace.events, start)
     gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
-    print(f"G1 from a corner of two limits: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+    first_ms = (jogs[0] - bus_trace.line_end_cycle(robot.trace.events[mark:])) / CPU_HZ * 1e3
+    print(f"G1 from a corner of two limits: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms, the first "
+          f"{first_ms:.1f} ms after the newline")
     assert len(jogs) > 250  # a late segment is skipped: 228 before
-    # measured: max 11.08 ms, the IK of a segment at most 6.6 ms (M122)
+    # measured: max 11.08 to 11.19 ms, the IK of a segment at most 6.6 ms (M122)
     assert gaps[-1] < 11.3, gaps[-1]
+    # Its path checked point by point, psi sliding along the limits: 44.7 ms (242 when the
+    # full selector solved each of those points; 17.6 before the path was checked)
+    assert first_ms < 90, first_ms
 
 
 def test_a_chain_of_long_lines_across_the_workspace_keeps_the_servo_period(robot):

@@ -177,9 +177,11 @@ struct LinePoints {
   float phi0_rad, dphi_rad;
   uint16_t n;
 };
-// Ok when every point is reached within the limits and of that type; else OutOfLimits or
-// Unreachable for the first that is not (*next_k; psi must slide there, or the type cannot
-// reach it), Aborted when the abort poll (asked every few points) says stop, InvalidInput.
+// Where a joint limit (or theta3's sign) or the edge of reach forbids the held psi, psi
+// slides just far enough (Newton steps on the joints' rates; |P2| at its bound, closed form;
+// at most 0.1 rad a point) and is held from there. Ok when every point is reached within the
+// limits and of that type; else OutOfLimits or Unreachable for the first that is not even
+// so (*next_k), Aborted when the abort poll (asked every few points) says stop, InvalidInput.
 // *reached: the joints of the last point reached (theta4 as solve_nearest_fast's), current
 // when none was.
 IkStatus held_psi_run_fast(const ArmModel& arm, const LinePoints& line, uint16_t first,

@@ -1,5 +1,5 @@
-// The dense check of a line's path: runs of held psi in fixed point (about 0.1 ms a point on
-// the AVR), the nearest solution of the type where psi must slide.
+// The dense check of a line's path: runs of held (or slid) psi in fixed point (about 0.1 ms a
+// point on the AVR), the nearest solution of the type where even that fails.
 #include "motion/line_check.h"
 
 #include <math.h>
@@ -15,8 +15,9 @@ using proto::Err;
 
 // Out of line: its locals are on the stack only while it runs, not under a G0's IK (LTO
 // folded them into plan_move's frame: 72 bytes more of the deepest stack).
-__attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin::Pose& end, bool has_phi,
-                    kin::SolutionType type, const kin::Joints& q0, uint16_t* points) {
+__attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin::Pose& end,
+                                              bool has_phi, kin::SolutionType type,
+                                              const kin::Joints& q0, uint16_t* points) {
   *points = 0;
   const float dx = end.x_mm - start.x_mm, dy = end.y_mm - start.y_mm;
   const float dphi = has_phi ? kin::wrap_angle(end.phi_rad - start.phi_rad) : 0.0f;

@@ -73,6 +73,29 @@ void selector_point(float x_mm, float y_mm, bool has_phi, float phi_rad, float* 
   }
 }
 
+// Held psi failed: psi slid just enough for the joints to keep their limits, in fixed point
+// (kin::held_psi_run_fast on the one point: some 5,000 cycles on the AVR, where the search
+// is some 20,000, and it leaves the search's state alone, so it runs within a planner's IK).
+bool slide_step(float x_mm, float y_mm, bool has_phi, float phi_rad, kin::SolutionType type,
+                const kin::Joints& prev, kin::Joints* out, float max_step_rad) {
+  float wx, wy;
+  selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);
+  const kin::LinePoints one = {wx, wy, wx, wy, has_phi, phi_rad, 0.0f, 1};
+  uint16_t next;
+  kin::Joints q;
+  if (kin::held_psi_run_fast(kin::default_arm(), one, 1, prev, type, &next, &q) !=
+      kin::IkStatus::Ok)
+    return false;
+  if (max_step_rad > 0.0f) {
+    for (int i = 0; i < 3; ++i) {
+      if (fabsf(kin::wrap_angle(q.rad[i] - prev.rad[i])) > max_step_rad) return false;
+    }
+  }
+  *out = q;
+  if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, q);
+  return true;
+}
+
 }  // namespace
 
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
@@ -80,6 +103,8 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         float max_step_rad, bool may_search) {
   float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
   if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
+  if (slide_step(x_mm, y_mm, has_phi, phi_rad, type, prev, out, max_step_rad))
+    return kin::IkStatus::Ok;
   if (!may_search) return kin::IkStatus::Aborted;
   float wx, wy;
   selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);

@@ -19,16 +19,18 @@ bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
 // servos, at 300 deg/s, cover 0.06 rad in a segment's 11.2 ms; the jumps seen are 0.7 to 1.6).
 constexpr float kLineJumpRad = 0.25f;
 
-// The next point of a line: held psi first, the nearest solution of the type otherwise; when
-// that moves a joint more than max_step_rad (0: no bound), Discontinuous and *out untouched.
-// Without may_search, where held psi fails: Aborted (the selector's search state is in use by
-// a planner's IK that this step runs inside), *out untouched.
+// The next point of a line: held psi first (floats); where a limit or the edge of reach
+// forbids it, psi slid just far enough (fixed point, kin::held_psi_run_fast on the one point);
+// the nearest solution of the type otherwise. When that moves a joint more than max_step_rad
+// (0: no bound), Discontinuous and *out untouched. Without may_search, where neither holds
+// nor slides: Aborted (the selector's search state is in use by a planner's IK that this
+// step runs inside), *out untouched.
 kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         kin::SolutionType type, const kin::Joints& prev, kin::Joints* out,
                         float max_step_rad = 0.0f, bool may_search = true);
 
-// line_step's way on where held psi fails, with max_step_rad = kLineJumpRad: for the planner's
-// check of a line, which solves the held psi points itself (kin::held_psi_run_fast).
+// line_step's last way on, the nearest of the type, with max_step_rad = kLineJumpRad: for the
+// planner's check of a line, which holds and slides psi itself (kin::held_psi_run_fast).
 kin::IkStatus line_step_nearest(float x_mm, float y_mm, bool has_phi, float phi_rad,
                                 kin::SolutionType type, const kin::Joints& prev,
                                 kin::Joints* out);
