@@ -34,7 +34,7 @@ bool move_inside(int16_t v, int16_t lo, int16_t hi, int16_t rate, int32_t* d, bo
 // Held psi leaves a joint (or theta3's sign) just outside: psi slid by Newton steps on the
 // joints' linear model (their rates at the solve, ik_fast_rates.cpp) until they keep their
 // limits, as the selector's nearest solution of the type does along a limit (its search is
-// some 20,000 cycles a point on the AVR, this some 5,000). True with *c the feasible solve.
+// some 20,000 cycles a point on the AVR, this about 3,000). True with *c the feasible solve.
 bool slide(const fast::FxArm& a, const fast::Target& t, uint8_t e, fast::Cand* c) {
   using fast::Bam;
   int32_t total = 0;

@@ -74,7 +74,7 @@ void selector_point(float x_mm, float y_mm, bool has_phi, float phi_rad, float* 
 }
 
 // Held psi failed: psi slid just enough for the joints to keep their limits, in fixed point
-// (kin::held_psi_run_fast on the one point: some 5,000 cycles on the AVR, where the search
+// (kin::held_psi_run_fast on the one point: about 3,000 cycles on the AVR, where the search
 // is some 20,000, and it leaves the search's state alone, so it runs within a planner's IK).
 bool slide_step(float x_mm, float y_mm, bool has_phi, float phi_rad, kin::SolutionType type,
                 const kin::Joints& prev, kin::Joints* out, float max_step_rad) {
