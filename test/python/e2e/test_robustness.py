@@ -247,7 +247,8 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     right behind it ends that IK early, the G0 gets error:26 and nothing of it moves. When the
     loop is still busy with the bus as the newline comes in (up to a pass, ~0.1 ms; the `!` is
     one byte, 87 us, behind), the `!` is taken first: then the G0 is read once the arm is
-    stopped and refused with error:16. Either way nothing moves and the stop is not held up."""
+    stopped and refused with error:16 (or error:26 after @stop, when it had begun before the
+    stop). Either way nothing moves and the stop is not held up."""
     robot.ok("M999")
     robot.ok("M17")
     robot.ok("G0 A17.19 B34.38 C-22.92 D5.73")  # type RL; RL cannot reach X-180 Y-160
@@ -260,27 +261,33 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     replies = [l for l in lines if l.startswith("ok") or l.startswith("error")]
     if not replies:  # the stop was taken first: the G0's reply follows it
         after = robot.usb.read_until(lambda l: l.startswith("ok") or l.startswith("error"), 5)
-        assert after and after[-1].startswith("error:16"), (lines, after)
+        # error:16 when the G0 was read after the stop; error:26 when it had begun (a pass in
+        # which it waited) and the stop came before its IK (seen once on a loaded host)
+        assert after and after[-1].startswith(("error:16", "error:26")), (lines, after)
     else:
         assert replies[0].startswith("error:26"), lines
-    time.sleep(0.3)
-    robot.trace.poll()
-    ev = robot.trace.events[mark:]
+    # The trace reaches the file a little after the port's bytes (later still on a loaded
+    # host): read it until the @stop line's bytes are in it.
+    t_stop = None
+    deadline = time.monotonic() + 10
+    while t_stop is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+        robot.trace.poll()
+        ev = robot.trace.events[mark:]
+        tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
+        out = b""
+        for e in tx:
+            out += bytes.fromhex(e["hex"])
+            if b"@stop" in out:
+                t_stop = e["t_s"]
+                break
+    assert t_stop is not None
     frame = 10 / 117647
     rx = [(e["t_s"] + k * frame, b) for e in ev if e["kind"] == "uart" and e["port"] == "usb"
           and e["dir"] == "rx" for k, b in enumerate(bytes.fromhex(e["hex"]))]
     t_bang = next(t for t, b in rx if b == ord("!")) + frame
-    tx = [e for e in ev if e["kind"] == "uart" and e["port"] == "usb" and e["dir"] == "tx"]
-    out = b""
-    t_stop = None
-    for e in tx:
-        out += bytes.fromhex(e["hex"])
-        if b"@stop" in out:
-            t_stop = e["t_s"]
-            break
-    assert t_stop is not None
     print(f"@stop {1000 * (t_stop - t_bang):.2f} ms after the '!' reached the MCU")
-    # Measured 1.2 to 2.9 ms, most of it the error line ahead of @stop on the wire. Without
+    # Measured 0.4 to 2.9 ms by run, most of it the error line ahead of @stop on the wire. Without
     # the abort this G0's IK runs on to its end: M2301 X-180 Y-160 from this pose says
     # us:13424 (us:70728 before the type check was in fixed point).
     assert t_stop - t_bang < 0.006, t_stop - t_bang
