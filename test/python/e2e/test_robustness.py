@@ -253,6 +253,7 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     robot.ok("M17")
     robot.ok("G0 A17.19 B34.38 C-22.92 D5.73")  # type RL; RL cannot reach X-180 Y-160
     robot.wait_idle()
+    time.sleep(0.3)  # the servo models settled, and their samples in the trace
     before_q = robot.joints()
     robot.trace.poll()
     mark = len(robot.trace.events)
@@ -291,5 +292,6 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     # the abort this G0's IK runs on to its end: M2301 X-180 Y-160 from this pose says
     # us:13424 (us:70728 before the type check was in fixed point).
     assert t_stop - t_bang < 0.006, t_stop - t_bang
+    time.sleep(0.3)  # the servo models' samples of after the stop, in the trace too
     assert all(abs(a - b) < 0.5 for a, b in zip(robot.joints(), before_q))
     robot.ok("M999")
