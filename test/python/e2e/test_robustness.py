@@ -219,6 +219,9 @@ def test_ten_thousand_lines_of_garbage(robot):
     stop_reader.set()
     t.join(2)
     wall = time.monotonic() - t0
+    # What the kernel still says (replies to the last garbage, a line the thread read half of)
+    # is not the next test's: once the port is quiet, it starts from a clean line.
+    robot.usb.drain(0.5)
     text = b"".join(received)
     print(f"10,000 garbage lines ({len(payload)} bytes) answered in {wall:.1f} s wall")
     if b"FIRMWARE_NAME:redarm" not in text:
@@ -249,6 +252,7 @@ def test_stop_byte_during_a_slow_ik_is_not_held_up(robot):
     one byte, 87 us, behind), the `!` is taken first: then the G0 is read once the arm is
     stopped and refused with error:16 (or error:26 after @stop, when it had begun before the
     stop). Either way nothing moves and the stop is not held up."""
+    robot.usb.drain(0.2)  # a clean line to start from, whatever ran before
     robot.ok("M999")
     robot.ok("M17")
     robot.ok("G0 A17.19 B34.38 C-22.92 D5.73")  # type RL; RL cannot reach X-180 Y-160
