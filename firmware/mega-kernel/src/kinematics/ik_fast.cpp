@@ -247,7 +247,12 @@ __attribute__((noinline, cold)) bool close_in(Search& s, Bam psi, uint8_t e, Can
   return false;
 }
 
-bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r);
+// Whether a precise solve of candidate b.c[i] is one finish takes: feasible, of an allowed
+// type, as preferred as the sample was.
+bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r) {
+  return r.cost != kNoCost && ((s.t.allowed >> r.type) & 1) &&
+         s.preferred[r.type] == s.preferred[b.c[i].type];
+}
 
 // close_in about candidate b.c[i] (elbow e), taken as finish takes its precise solve (rare;
 // out of line, so the common path stays as it was).
@@ -257,13 +262,6 @@ __attribute__((noinline, cold)) bool close_by_a_hair(Search& s, const Best& b, u
   if (!close_in(s, b.c[i].psi, e, &r) || !takes(s, b, i, r)) return false;
   *out = r;
   return true;
-}
-
-// Whether a precise solve of candidate b.c[i] is one finish takes: feasible, of an allowed
-// type, as preferred as the sample was.
-bool takes(const Search& s, const Best& b, uint8_t i, const Cand& r) {
-  return r.cost != kNoCost && ((s.t.allowed >> r.type) & 1) &&
-         s.preferred[r.type] == s.preferred[b.c[i].type];
 }
 
 // The first candidate whose precise solve keeps the limits and type. One the precise solve

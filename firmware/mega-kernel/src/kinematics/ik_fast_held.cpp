@@ -17,18 +17,23 @@ constexpr int16_t kSlideInsideBam = 2;    // a slid joint ends this far inside i
 constexpr int32_t kSlideMaxBam = 1024;    // 0.1 rad of psi a point: beyond, the selector's job
 constexpr uint8_t kSlideSteps = 3;
 
-// The psi move that brings v inside [lo, hi] on the linear model (rate per 128 of psi);
-// false when v is inside already (*d untouched) or the rate cannot do it.
-bool move_inside(int16_t v, int16_t lo, int16_t hi, int16_t rate, int32_t* d, bool* ok) {
+// Widens the psi move *d to bring v inside [lo, hi] on the linear model (rate per 128 of
+// psi); nothing when v is inside already; *ok false when the rate cannot do it.
+void move_inside(int16_t v, int16_t lo, int16_t hi, int16_t rate, int32_t* d, bool* ok) {
   int32_t need;
   if (v < lo) need = (int32_t)lo - v + kSlideInsideBam;
   else if (v > hi) need = (int32_t)hi - v - kSlideInsideBam;
-  else return false;
-  if (rate == 0) return *ok = false, true;
+  else return;
+  if (rate == 0) {
+    *ok = false;
+    return;
+  }
   const int32_t m = need * 128 / rate;
-  if (*d != 0 && (m < 0) != (*d < 0)) return *ok = false, true;  // two joints pull apart
+  if (*d != 0 && (m < 0) != (*d < 0)) {  // two joints pull apart
+    *ok = false;
+    return;
+  }
   if (m < 0 ? m < *d : m > *d) *d = m;
-  return true;
 }
 
 // Held psi leaves a joint (or theta3's sign) just outside: psi slid by Newton steps on the
@@ -37,6 +42,8 @@ bool move_inside(int16_t v, int16_t lo, int16_t hi, int16_t rate, int32_t* d, bo
 // some 20,000 cycles a point on the AVR, this about 3,000). True with *c the feasible solve.
 bool slide(const fast::FxArm& a, const fast::Target& t, uint8_t e, fast::Cand* c) {
   using fast::Bam;
+  // theta3's sign: the type's (bit 0 of the allowed type: theta3 < 0).
+  const bool neg3 = (t.allowed & 0xA) != 0;  // RL or LL
   int32_t total = 0;
   for (uint8_t step = 0; step < kSlideSteps; ++step) {
     int16_t rate[4];
@@ -45,8 +52,6 @@ bool slide(const fast::FxArm& a, const fast::Target& t, uint8_t e, fast::Cand* c
     bool ok = true;
     for (uint8_t j = 0; j < (t.has_phi ? 4 : 3) && ok; ++j)
       move_inside((int16_t)c->q[j], a.lo[j], a.hi[j], rate[j], &d, &ok);
-    // theta3's sign: the type's (bit 0 of the allowed type: theta3 < 0).
-    const bool neg3 = (t.allowed & 0xA) != 0;  // RL or LL
     if (ok) move_inside((int16_t)c->q[2], neg3 ? -32768 : 0, neg3 ? -1 : 32767, rate[2], &d, &ok);
     total += d;
     if (!ok || d == 0 || total > kSlideMaxBam || total < -kSlideMaxBam) return false;

@@ -170,7 +170,7 @@ IkResult solve_nearest_fast(const ArmModel& arm, const IkRequest& req, const Joi
 // A line's points with link 3 held at current's psi (theta1 + theta2 + theta3) and the elbow
 // of `type`, for checking a G1's path (ik_fast_held.cpp): the tool from (x0, y0) to (x1, y1),
 // phi from phi0 turning by dphi when has_phi, at fractions k / n for k = first..n, each solved
-// in fixed point (about 1,300 cycles a point on the ATmega2560, the joints within 1e-3 rad).
+// in fixed point (about 1,500 cycles a point on the ATmega2560, the joints within 1e-3 rad).
 struct LinePoints {
   float x0_mm, y0_mm, x1_mm, y1_mm;
   bool has_phi;

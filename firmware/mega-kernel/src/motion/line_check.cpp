@@ -17,8 +17,7 @@ using proto::Err;
 // folded them into plan_move's frame: 72 bytes more of the deepest stack).
 __attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin::Pose& end,
                                               bool has_phi, kin::SolutionType type,
-                                              const kin::Joints& q0, uint16_t* points) {
-  *points = 0;
+                                              const kin::Joints& q0) {
   const float dx = end.x_mm - start.x_mm, dy = end.y_mm - start.y_mm;
   const float dphi = has_phi ? kin::wrap_angle(end.phi_rad - start.phi_rad) : 0.0f;
   float n_f = ceilf(sqrtf(dx * dx + dy * dy) / kLinePathStepMm);
@@ -38,10 +37,10 @@ __attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin:
     if (next > k) {
       prev = reached;
       if (!has_phi) prev.rad[3] = wrist_for_phi(start.phi_rad, reached);
-      *points = (uint16_t)(next - 1);
     }
     if (run == kin::IkStatus::Ok) break;
-    // Point `next`: psi must slide (a limit, the edge of reach), as the executor's step does.
+    // Point `next`: psi neither holds nor slides there; the nearest of the type, as the
+    // executor's step then takes.
     if (kin::ik_abort_requested()) return Err::aborted;
     const float s = next * (1.0f / line.n);
     const float phi = has_phi ? kin::wrap_angle(start.phi_rad + dphi * s) : start.phi_rad;
@@ -50,7 +49,6 @@ __attribute__((noinline)) Err check_line_path(const kin::Pose& start, const kin:
                                                phi, type, prev, &q);
     if (st != kin::IkStatus::Ok) return ik_error(st);
     prev = q;
-    *points = next;
     k = (uint16_t)(next + 1);
     board::watchdog_kick();
   }

@@ -20,9 +20,9 @@ constexpr uint16_t kLinePathPointsMax = 2000;
 // else its error (unreachable, joint limits, wrong type, configuration jump) and the line
 // must not start; Err::aborted when the IK's poll asks to stop (a `!`). The poll runs every
 // few points, so a line that moves meanwhile gets its segments (the kernel sends them from
-// there). *points: how many were solved.
+// there).
 proto::Err check_line_path(const kin::Pose& start, const kin::Pose& end, bool has_phi,
-                           kin::SolutionType type, const kin::Joints& q0, uint16_t* points);
+                           kin::SolutionType type, const kin::Joints& q0);
 
 }  // namespace motion
 }  // namespace redarm

@@ -39,6 +39,15 @@ bool line_ik(float x_mm, float y_mm, float psi_rad, bool has_phi, float phi_rad,
 
 namespace {
 
+// A step that moves a joint farther than max_step_rad (0: no bound): another configuration.
+bool jumps(const kin::Joints& prev, const kin::Joints& q, float max_step_rad) {
+  if (!(max_step_rad > 0.0f)) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (fabsf(kin::wrap_angle(q.rad[i] - prev.rad[i])) > max_step_rad) return true;
+  }
+  return false;
+}
+
 // Held psi failed: the least joint motion from the last point of the same type, so psi slides
 // just as much as it must (jumps of psi between segments would bow the path between them;
 // the fixed-point selector keeps this within a segment's time on the AVR).
@@ -50,12 +59,7 @@ kin::IkStatus nearest_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
   if (r.status != kin::IkStatus::Ok) return r.status;
   // Where the current configuration's set of psi ends, the nearest of the type is another
   // branch: a jump that would throw the tool off the line.
-  if (max_step_rad > 0.0f) {
-    for (int i = 0; i < 3; ++i) {
-      if (fabsf(kin::wrap_angle(r.q.rad[i] - prev.rad[i])) > max_step_rad)
-        return kin::IkStatus::Discontinuous;
-    }
-  }
+  if (jumps(prev, r.q, max_step_rad)) return kin::IkStatus::Discontinuous;
   *out = r.q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, r.q);
   return kin::IkStatus::Ok;
@@ -76,21 +80,16 @@ void selector_point(float x_mm, float y_mm, bool has_phi, float phi_rad, float* 
 // Held psi failed: psi slid just enough for the joints to keep their limits, in fixed point
 // (kin::held_psi_run_fast on the one point: about 3,000 cycles on the AVR, where the search
 // is some 20,000, and it leaves the search's state alone, so it runs within a planner's IK).
-bool slide_step(float x_mm, float y_mm, bool has_phi, float phi_rad, kin::SolutionType type,
+// (wx, wy): the selector's point (selector_point).
+bool slide_step(float wx, float wy, bool has_phi, float phi_rad, kin::SolutionType type,
                 const kin::Joints& prev, kin::Joints* out, float max_step_rad) {
-  float wx, wy;
-  selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);
   const kin::LinePoints one = {wx, wy, wx, wy, has_phi, phi_rad, 0.0f, 1};
   uint16_t next;
   kin::Joints q;
   if (kin::held_psi_run_fast(kin::default_arm(), one, 1, prev, type, &next, &q) !=
       kin::IkStatus::Ok)
     return false;
-  if (max_step_rad > 0.0f) {
-    for (int i = 0; i < 3; ++i) {
-      if (fabsf(kin::wrap_angle(q.rad[i] - prev.rad[i])) > max_step_rad) return false;
-    }
-  }
+  if (jumps(prev, q, max_step_rad)) return false;
   *out = q;
   if (!has_phi) out->rad[3] = wrist_for_phi(phi_rad, q);
   return true;
@@ -103,11 +102,11 @@ kin::IkStatus line_step(float x_mm, float y_mm, bool has_phi, float phi_rad,
                         float max_step_rad, bool may_search) {
   float psi = prev.rad[0] + prev.rad[1] + prev.rad[2];
   if (line_ik(x_mm, y_mm, psi, has_phi, phi_rad, type, out)) return kin::IkStatus::Ok;
-  if (slide_step(x_mm, y_mm, has_phi, phi_rad, type, prev, out, max_step_rad))
-    return kin::IkStatus::Ok;
-  if (!may_search) return kin::IkStatus::Aborted;
   float wx, wy;
   selector_point(x_mm, y_mm, has_phi, phi_rad, &wx, &wy);
+  if (slide_step(wx, wy, has_phi, phi_rad, type, prev, out, max_step_rad))
+    return kin::IkStatus::Ok;
+  if (!may_search) return kin::IkStatus::Aborted;
   return nearest_step(wx, wy, has_phi, phi_rad, type, prev, out, max_step_rad);
 }
 

@@ -210,8 +210,7 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   // Then the path point by point: a line that cannot be followed to its end is refused
   // before it starts, at its first point that fails (about 6 % of random lines were stopped
   // mid-way between the points above).
-  uint16_t points;
-  Err path = check_line_path(start, end, has_phi, cur, pose_.q, &points);
+  Err path = check_line_path(start, end, has_phi, cur, pose_.q);
   if (path != Err::Ok) return path;
   float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
   float tool_ms = len / (feed / 60.0f * factor) * 1000.0f;
