@@ -8,6 +8,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "test" / "sim" / "b
 import bus_trace  # noqa: E402  (the bench's trace helpers: one way to read the bus)
 
 CPU_HZ = bus_trace.CPU_HZ
+# The DRS-0101's control period: a line's servos get a new target within each of theirs (the
+# issue's "at the servo's own control period or faster"), whatever else the kernel does.
+SERVO_PERIOD_MS = 11.2
 
 
 def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
@@ -31,7 +34,7 @@ def test_joint_g0_reaches_the_bus_within_1_5_ms(robot):
         lat.append((jogs[0] - done) / CPU_HZ * 1e3)
     print(f"joint G0 newline -> S_JOG: min {min(lat):.3f} mean {sum(lat) / len(lat):.3f} "
           f"max {max(lat):.3f} ms")
-    # measured on this kernel: 0.77 to 0.88 ms (it was 1.7 to 2.0 ms before: the jog now goes
+    # measured on this kernel: 0.40 to 0.49 ms (it was 1.7 to 2.0 ms before: the jog now goes
     # out ahead of the reply, words are parsed as they arrive, and the planner and the bus
     # conversions lost their float divisions); 1.2 ms leaves room, the issue's bound is 1.5
     assert max(lat) < 1.2, lat
@@ -62,16 +65,16 @@ def _g1_periods_ms(robot, lines):
 
 
 def test_g1_segments_come_faster_than_the_servo_period(robot):
-    """A long G1: new targets at 89.3 Hz or faster (median), none more than 11.3 ms apart."""
+    """A long G1: new targets at 89.3 Hz or faster (median), each within the servo period."""
     count, gaps = _g1_periods_ms(robot, ["G1 X260 Y90 F3000"])
     assert count > 100
     median = gaps[len(gaps) // 2]
     print(f"G1: {count} S_JOG, median period {median:.2f} ms ({1e3 / median:.1f} Hz), "
           f"max {gaps[-1]:.2f} ms")
-    # measured: median 10.99 ms, max 11.17 ms (before: median 11.22-11.27 ms, max 11.5 ms):
-    # the servos get a new target within each of their 11.2 ms periods
+    # measured: median 10.98 ms, max 11.08 to 11.09 ms (before: median 11.22-11.27 ms, max
+    # 11.5 ms): the servos get a new target within each of their 11.2 ms periods
     assert 1e3 / median >= 89.3 + 1.0, median
-    assert gaps[-1] < 11.3, gaps[-1]
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
 
 
 def test_a_long_g1_is_checked_point_by_point_within_a_short_wait(robot):
@@ -104,12 +107,12 @@ def test_a_stream_of_short_g1_lines_keeps_the_servo_period(robot):
     assert count > 250
     median = gaps[len(gaps) // 2]
     print(f"G1 stream: {count} S_JOG, median period {median:.2f} ms, max {gaps[-1]:.2f} ms")
-    # measured: median 10.97 ms, max 11.07 to 11.15 ms; up to 11.29 before the executor skipped
+    # measured: median 10.97 ms, max 11.09 to 11.13 ms; up to 11.29 before the executor skipped
     # its float work between segments and ran again after the bus work; 14.95 ms before the
     # next line was planned out of a segment's time, and 13.9 to 14.0 ms at every junction
     # before its FK and first IK were worked out ahead
     assert 1e3 / median >= 89.3 + 1.0, median
-    assert gaps[-1] < 11.3, gaps[-1]
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
 
 
 def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
@@ -132,8 +135,8 @@ def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
     print(f"G1 from a corner of two limits: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms, the first "
           f"{first_ms:.1f} ms after the newline")
     assert len(jogs) > 250  # a late segment is skipped: 228 before
-    # measured: max 11.08 to 11.19 ms, the IK of a segment at most 6.6 ms (M122)
-    assert gaps[-1] < 11.3, gaps[-1]
+    # measured: max 11.07 to 11.09 ms, the IK of a segment at most 6.6 ms (M122)
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
     # Its path checked point by point, psi sliding along the limits: 44.7 ms (242 when the
     # full selector solved each of those points; 17.6 before the path was checked)
     assert first_ms < 90, first_ms
@@ -160,8 +163,10 @@ def test_a_chain_of_long_lines_across_the_workspace_keeps_the_servo_period(robot
         assert len(jogs) > 50, (x, y)
         worst.append(max((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:])))
     print("chain of lines: max gap per line " + " ".join(f"{w:.2f}" for w in worst) + " ms")
-    # measured: 11.03 to 11.34 ms per line (a status poll's reply in a segment's time)
-    assert max(worst) < 11.5, worst
+    # measured: 11.02 to 11.11 ms per line; 11.03 to 11.38 before each segment's send plan was
+    # worked out ahead: a paced segment's float work (~0.3 ms, its pieces and the joints'
+    # speeds) and the pose estimate's (~0.2 ms) were done in the pass it fell due in
+    assert max(worst) < SERVO_PERIOD_MS, worst
 
 
 def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot):
@@ -184,9 +189,9 @@ def test_a_type_change_planned_during_a_line_does_not_hold_its_segments_up(robot
     line = jogs[:-1]  # the last jog is the G0's
     gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(line[1:], line[2:]))
     print(f"G1 with a type-change G0 planned meanwhile: {len(line)} S_JOG, max {gaps[-1]:.2f} ms")
-    # measured: 11.10 to 11.31 ms by run; jogs sent from within an IK come up to about 0.2 ms
-    # late (as in the refused-commands test below; cause not found)
-    assert gaps[-1] < 11.5, gaps[-1]
+    # measured: 11.08 to 11.09 ms by run (11.10 to 11.31 before the send plans were worked
+    # out ahead: the jogs sent from within an IK were up to 0.2 ms late from that)
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
     r = robot.ok("M114")
     pose = r.tokens(r.data[0])
     assert pose["type"] == "LL", pose
@@ -218,9 +223,9 @@ def test_commands_refused_during_a_line_do_not_hold_its_segments_up(robot):
               f"answered after {answered_s:.2f} s")
         assert want in r.final, r
         assert moving and answered_s < 1.0, answered_s
-        # measured: 11.07 to 11.34 ms by run (the line alone: 11.08 to 11.15); the jogs sent
-        # from within the IK come up to about 0.2 ms late, from a cause not found yet
-        assert len(jogs) > 300 and gaps[-1] < 11.5, (len(jogs), gaps[-1])
+        # measured: 11.08 to 11.09 ms by run (11.07 to 11.34 before the send plans were
+        # worked out ahead)
+        assert len(jogs) > 300 and gaps[-1] < SERVO_PERIOD_MS, (len(jogs), gaps[-1])
     # the jogs sent from within the float selector's deepest frames: measured 1,122 bytes left
     words = " ".join(robot.ok("M122").data).split()
     margin = int(dict(w.split(":", 1) for w in words if ":" in w)["stack_margin"])
@@ -250,9 +255,9 @@ def test_status_reports_during_a_line_do_not_hold_its_segments_up(robot):
     print(f"G1 with status polls and reports: {len(jogs)} S_JOG, {answered} status lines, median "
           f"{gaps[len(gaps) // 2]:.2f} ms, max {gaps[-1]:.2f} ms")
     assert answered >= 30 + 5, answered
-    # measured: max 11.20 to 11.28 ms (the status lines' bytes, sent by interrupt, slow the
-    # segments' IK a little); 17.3 to 17.7 ms before
-    assert gaps[-1] < 11.5, gaps[-1]
+    # measured: max 11.05 ms (11.20 to 11.28 before the send plans were worked out ahead;
+    # 17.3 to 17.7 ms before a status line waited for a segment's gap)
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
     assert 1e3 / gaps[len(gaps) // 2] >= 89.3 + 1.0
 
 
@@ -280,9 +285,9 @@ def test_a_long_report_during_a_line_does_not_hold_its_segments_up(robot):
     jogs = bus_trace.sjog_times(robot.trace.events, start)
     gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
     print(f"G1 with M122 and M115 replies: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
-    # measured: max 11.08 to 11.68 ms (a report's own work between its writes, such as the
-    # stack's paint count, still holds a segment up a little); 47 to 51 ms before
-    assert gaps[-1] < 12.0, gaps[-1]
+    # measured: max 11.07 to 11.08 ms (11.08 to 11.68 before the send plans were worked out
+    # ahead); 47 to 51 ms before a segment went out from the reply's wait for ring space
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
 
 
 def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments_up(robot):
@@ -313,6 +318,6 @@ def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments
     gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
     print(f"M2412 playback while it plans: {len(jogs)} S_JOG, "
           f"median {gaps[len(gaps) // 2]:.2f} ms, max {gaps[-1]:.2f} ms")
-    # measured: max 11.14 to 11.16 ms (before: 14.96 to 14.98 ms, a point planned in a
-    # segment's time; its FK and line on one pass, ~10 ms, are more than the window leaves)
-    assert gaps[-1] < 11.3, gaps[-1]
+    # measured: max 11.14 ms (before: 14.96 to 14.98 ms, a point planned in a segment's time;
+    # its FK and line on one pass, ~10 ms, are more than the window leaves)
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]

@@ -26,6 +26,9 @@ uint16_t segments_of(const Block& b) {  // segments of 11.2 ms or less
 }
 
 constexpr uint32_t kPoseEveryUs = 4000;  // a line's pose estimate: 250 Hz is plenty
+// Nor in the last 0.5 ms before a jog is due: its float work (~0.2 ms) in the pass the jog
+// falls due in sent it that much late (11.2 to 11.3 ms between two S_JOGs).
+constexpr int32_t kPoseQuietUs = 500;
 
 
 float wrap(float a) {
@@ -70,8 +73,8 @@ void Executor::start(const Block& b, uint32_t at_us) {
   if (one_jog || first_out) {
     cur_.port = b.port;  // for an error of the send
     if (one_jog) send(b.a, b.duration_ms);  // the block's targets as they are: no copy first
-    else late_us = send_segment(now_.q, next_.q, next_.seg_dt_ms, next_.inv_seg_dt_ms, at_us,
-                                at_us + (uint32_t)(next_.seg_dt_ms * 1000.0f));
+    else late_us = send_segment(now_.q, next_.q, next_.plan, next_.seg_dt_ms, next_.inv_seg_dt_ms,
+                                at_us, at_us, 1);
   }
   cur_ = b;
   active_ = true;
@@ -106,6 +109,7 @@ void Executor::start(const Block& b, uint32_t at_us) {
       ahead_seg_ = 1;
       ahead_st_ = next_.st;
       ahead_q_ = next_.q;
+      ahead_plan_ = next_.plan;
     } else {
       line_from_ = kin::forward(kin::default_arm(), from_.q);
       segs_ = segments_of(b);
@@ -113,6 +117,7 @@ void Executor::start(const Block& b, uint32_t at_us) {
       inv_seg_dt_ms_ = inverse(seg_dt_ms_);
     }
     pose_us_ = 0;
+    ahead_skip_us_ = at_us + (uint32_t)(seg_dt_ms_ * 1000.0f);  // segment 2's time
     seg_prev_ = seg_next_ = from_.q;
     seg_count_ = 0;
     seg_first_us_ = at_us;
@@ -138,6 +143,8 @@ void Executor::prepare_next(const Queue& q) {
   next_.inv_seg_dt_ms = inverse(next_.seg_dt_ms);
   next_.inv_duration_ms = inverse(n->duration_ms);
   next_.st = segment_ik(*n, next_.from, next_.segs, 1, to_.q, &next_.q);
+  if (next_.st == kin::IkStatus::Ok)
+    plan_send(to_.q, next_.q, next_.seg_dt_ms, next_.inv_seg_dt_ms, &next_.plan);
   // Not worked out (within a planner's IK): again on a later pass.
   next_.block = next_.st == kin::IkStatus::Aborted ? nullptr : n;
 }
@@ -188,9 +195,12 @@ void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
   next_due_us_ = segment_due_us();
   if (seg_ < segs_) {
     ahead_st_ = segment_ik(cur_, line_from_, segs_, (uint16_t)(seg_ + 1), seg_next_, &ahead_q_);
+    if (ahead_st_ == kin::IkStatus::Ok)
+      plan_send(seg_next_, ahead_q_, seg_dt_ms_, inv_seg_dt_ms_, &ahead_plan_);
     // Not worked out (within a planner's IK): when it falls due.
     if (ahead_st_ != kin::IkStatus::Aborted) ahead_seg_ = (uint16_t)(seg_ + 1);
   }
+  ahead_skip_us_ = start_us_ + (uint32_t)((seg_ + 1) * seg_dt_ms_ * 1000.0f);
   if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * seg_dt_ms_ * 1000.0f);
 }
 
@@ -202,43 +212,58 @@ uint32_t Executor::segment_due_us() const {
 // Line block: segment k is sent at (k-1) * dt and reached at k * dt, with IK at its point.
 bool Executor::step_line(uint32_t t_us) {
   const float dt_ms = seg_dt_ms_;
-  // Signed: a paced segment at a line's start moves its block time back past now.
-  float t_ms = (float)(int32_t)t_us * 0.001f;
   const uint32_t now_us = start_us_ + t_us;
   // One segment per pass at most: when late (a slow IK, a long reply), jump to the segment
   // due now rather than sending every missed one, which would only make us later still.
   if (pacing()) {
     pace_due(now_us);
-  } else if (seg_ < segs_ && t_ms >= seg_ * dt_ms) {
-    uint16_t due = (uint16_t)(t_ms * inv_seg_dt_ms_) + 1;
-    // At least the next: just past its time, the reciprocal's rounding can floor t / dt to
-    // the segment before, which went out already (its IK again, then a duplicate jog).
-    if (due <= seg_) due = (uint16_t)(seg_ + 1);
-    if (due > segs_) due = segs_;
-    kin::Joints q;
-    kin::IkStatus st;
-    if (ahead_seg_ == due) {
-      q = ahead_q_;
-      st = ahead_st_;
+  } else if (seg_ < segs_) {
+    uint16_t due = 0;
+    if (ahead_seg_ == seg_ + 1 && (int32_t)(now_us - next_due_us_) >= 0 &&
+        (int32_t)(now_us - ahead_skip_us_) < 0) {
+      // The usual case, in integers: the segment worked out ahead is due, and not yet the
+      // one after it. Its jog goes out at once (the float work below took ~0.1 ms).
+      due = ahead_seg_;
     } else {
-      st = segment_ik(cur_, line_from_, segs_, due, seg_next_, &q);
+      // Signed: a paced segment at a line's start moves its block time back past now.
+      const float t_ms = (float)(int32_t)t_us * 0.001f;
+      if (t_ms >= seg_ * dt_ms) {
+        due = (uint16_t)((uint16_t)(t_ms * inv_seg_dt_ms_) + 1);
+        // At least the next: just past its time, the reciprocal's rounding can floor t / dt
+        // to the segment before, which went out already (its IK again, then a duplicate jog).
+        if (due <= seg_) due = (uint16_t)(seg_ + 1);
+        if (due > segs_) due = segs_;
+      }
     }
-    if (st == kin::IkStatus::Aborted) return false;  // within a planner's IK: after it
-    seg_ = due;
-    if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
-      err_ = ik_error(st);
-      err_port_ = cur_.port;
-      return true;
+    if (due) {
+      kin::Joints q;
+      kin::IkStatus st;
+      SendPlan plan;
+      const bool ahead = ahead_seg_ == due;
+      if (ahead) {
+        q = ahead_q_;
+        st = ahead_st_;
+      } else {
+        st = segment_ik(cur_, line_from_, segs_, due, seg_next_, &q);
+      }
+      if (st == kin::IkStatus::Aborted) return false;  // within a planner's IK: after it
+      seg_ = due;
+      if (st != kin::IkStatus::Ok) {  // this segment is never sent: motion stops here
+        err_ = ik_error(st);
+        err_port_ = cur_.port;
+        return true;
+      }
+      if (!ahead) plan_send(seg_next_, q, dt_ms, inv_seg_dt_ms_, &plan);
+      const uint32_t late_us = send_segment(seg_next_, q, ahead ? ahead_plan_ : plan, dt_ms,
+                                            inv_seg_dt_ms_, now_us, start_us_, due);
+      if (late_us) {  // the rest of the line later by as much: block time moves back
+        start_us_ += late_us;
+        t_us -= late_us;
+      }
+      segment_sent(q, now_us);
     }
-    const uint32_t late_us = send_segment(seg_next_, q, dt_ms, inv_seg_dt_ms_, now_us,
-                                          start_us_ + (uint32_t)(due * dt_ms * 1000.0f));
-    if (late_us) {  // the rest of the line later by as much: block time moves back
-      start_us_ += late_us;
-      t_us -= late_us;
-      t_ms = (float)(int32_t)t_us * 0.001f;
-    }
-    segment_sent(q, now_us);
   }
+  const float t_ms = (float)(int32_t)t_us * 0.001f;
   float f = cur_.duration_ms > 0 ? t_ms * inv_duration_ms_ : 1.0f;
   if (f > 1.0f) f = 1.0f;
   if (f < 0.0f) f = 0.0f;
@@ -246,7 +271,8 @@ bool Executor::step_line(uint32_t t_us) {
   // The pose estimate (status, M114, the FT90M pulses) every few ms, not every pass: its
   // float work (~0.15 ms) lengthened every pass, and so the jitter of each segment's send.
   // None when done: the caller sets the pose to the line's end, and starts the next block.
-  if (!done && t_us - pose_us_ >= kPoseEveryUs) {
+  if (!done && t_us - pose_us_ >= kPoseEveryUs &&
+      (int32_t)(next_due_us_ - now_us) >= kPoseQuietUs) {
     pose_us_ = t_us;
     float f_seg = dt_ms > 0 ? (t_ms - seg_ * dt_ms + seg_span_ms_) * inv_seg_span_ms_ : 1.0f;
     if (f_seg > 1.0f) f_seg = 1.0f;
@@ -270,9 +296,10 @@ void Executor::update(uint32_t now_us, Queue* q) {
     // Between a line's segments nothing is due but the pose estimate (every 4 ms): an integer
     // test skips step_line's float work on most passes. Shorter passes send a segment that
     // falls due in the middle of one sooner (the gaps between S_JOGs ranged 10.8 to 11.3 ms).
-    if (cur_.kind == BlockKind::Line && seg_ < segs_ && (int32_t)(next_due_us_ - now_us) > 0 &&
-        t_us - pose_us_ < kPoseEveryUs)
-      return;
+    if (cur_.kind == BlockKind::Line && seg_ < segs_) {
+      const int32_t until_us = (int32_t)(next_due_us_ - now_us);
+      if (until_us > 0 && (t_us - pose_us_ < kPoseEveryUs || until_us < kPoseQuietUs)) return;
+    }
     bool done;
     switch (cur_.kind) {
       case BlockKind::Line: done = step_line(t_us); break;

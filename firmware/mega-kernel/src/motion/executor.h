@@ -77,11 +77,21 @@ class Executor {
   void prepare_next(const Queue& q);
   // After segment seg_ (joints q) went out at at_us: the bookkeeping and the next one's IK.
   void segment_sent(const kin::Joints& q, uint32_t at_us);
-  // Sends a segment from joints `from` to q, due to be reached at reach_us: whole when the
-  // joints' limits allow it in dt_ms, else its first of several pieces (pace_due sends the
-  // rest) spanning the time the limits need. Returns how late (us) that makes the line.
-  uint32_t send_segment(const kin::Joints& from, const kin::Joints& q, float dt_ms,
-                        float inv_dt_ms, uint32_t at_us, uint32_t reach_us);
+  // How a segment from joints `from` to q goes out: whole when the joints' limits allow it
+  // in dt_ms (pace_n 0), else as pace_n pieces a segment apart, `first` the first of them.
+  // Worked out with the segment's IK, ahead, so that its jog alone is left for its time.
+  struct SendPlan {
+    uint16_t pace_n;
+    kin::Joints first;
+  };
+  void plan_send(const kin::Joints& from, const kin::Joints& q, float dt_ms, float inv_dt_ms,
+                 SendPlan* out) const;
+  // Sends segment `due` of the block that began at base_us, from joints `from` to q, as
+  // planned (pace_due sends the rest of a paced one, whose pieces span the time the limits
+  // need). Returns how late (us) that makes the line.
+  uint32_t send_segment(const kin::Joints& from, const kin::Joints& q, const SendPlan& plan,
+                        float dt_ms, float inv_dt_ms, uint32_t at_us, uint32_t base_us,
+                        uint16_t due);
   uint32_t segment_due_us() const;  // when the segment after seg_ (or the block's end) is due
   void pace_due(uint32_t now_us);
   bool pacing() const { return pace_k_ < pace_n_; }
@@ -102,12 +112,16 @@ class Executor {
   kin::Joints seg_prev_, seg_next_;
   uint16_t pieces_, piece_;   // joint: pieces sent so far
   uint16_t segs_, seg_;       // line: segments sent so far
-  // The next segment, solved right after the previous one was sent: when it falls due only
-  // the jog remains to be sent, so its time does not depend on a ~1.6 ms IK in that pass.
+  // The next segment, solved right after the previous one was sent, with its send plan:
+  // when it falls due only the jog remains to be sent (integer tests, no float), so its
+  // time depends neither on a ~1.6 ms IK in that pass nor on the ~0.3 ms of a paced
+  // segment's float work (which sent some 11.2 to 11.4 ms after the one before).
   uint16_t ahead_seg_;        // 0: none
   uint32_t pose_us_;          // when (block time) the pose estimate was last updated
   kin::IkStatus ahead_st_;
   kin::Joints ahead_q_;
+  SendPlan ahead_plan_;
+  uint32_t ahead_skip_us_ = 0;  // when the segment after it falls due (then it is late)
   float piece_ms_;
   uint32_t blocks_done_;
   proto::Err err_;
@@ -121,6 +135,11 @@ class Executor {
   uint16_t pace_n_ = 0, pace_k_ = 0;
   uint32_t pace_t0_us_ = 0, paced_ = 0;
   kin::Joints pace_from_;
+  // The piece after pace_k_ (seg_next_ for the last), worked out once pace_k_ went out, and
+  // when the one after it falls due (past then, pace_due skips to the piece due).
+  kin::Joints pace_next_;
+  uint32_t pace_skip_us_ = 0;
+  void pace_ahead();
   float seg_span_ms_ = 0, inv_seg_span_ms_ = 0;
   struct NextLine {
     const Block* block;  // the queue slot prepared for; nullptr: none
@@ -129,7 +148,8 @@ class Executor {
     float seg_dt_ms, inv_seg_dt_ms, inv_duration_ms;  // its divisions, done too
     kin::IkStatus st;
     kin::Joints q;  // its first segment
-  } next_ = {nullptr, {0, 0, 0, 0}, 0, 0, 0, 0, kin::IkStatus::Ok, {{0, 0, 0, 0}}};
+    SendPlan plan;  // and how it goes out
+  } next_ = {nullptr, {0, 0, 0, 0}, 0, 0, 0, 0, kin::IkStatus::Ok, {{0, 0, 0, 0}}, {0, {{0, 0, 0, 0}}}};
   // Per block, so a pass multiplies instead of dividing (four float divisions, ~130 us on the
   // AVR, made every pass's length and so the segments' send times jitter by that much).
   float inv_duration_ms_ = 0;  // 0 when the block has no duration
