@@ -11,6 +11,14 @@ CALIBRATION = {"M206", "M569", "M2510"}
 BAD_NUMBERS = ["nan", "inf", "-inf", "1e39", "-0", "", "1.2.3", "0x10", "+5", "99999999999"]
 
 
+def clean_state(robot):
+    """The kernel's modes back to their defaults (random lines set them: check mode, G91,
+    M220's factor, periodic reports...), on both ports' behalf; settings to the defaults."""
+    for line in ("M999", "M2303 S0", "G90", "M220 S100", "M154 S0", "M113 S2", "M2300 TANY",
+                 "M2304 S0", "M502"):
+        robot.ok(line)
+
+
 def random_value(rng, code, word):
     if word["type"] == "type":
         return rng.choice(["RR", "RL", "LR", "LL", "ANY", "KEEP", "XX"])
@@ -98,4 +106,70 @@ def test_random_commands_on_both_ports_at_once(robot):
         port.drain(0.3)
         robot.ok("M999", port=name)
         assert robot.ok("M115", port=name).data[0].startswith("FIRMWARE_NAME:redarm")
-    robot.ok("M502")  # what the random lines set (speeds, FT90M pulses) is not the next test's
+    clean_state(robot)  # what the random lines set is not the next test's
+
+
+def calibration(robot):
+    """The zero offsets (deg) and directions the kernel works with now (M503)."""
+    zero = dirs = None
+    for line in robot.ok("M503").data:
+        if line.startswith("M206"):
+            zero = [float(t[1:]) for t in line.split()[1:]]
+        elif line.startswith("M569"):
+            dirs = [float(t[1:]) for t in line.split()[1:]]
+    return zero, dirs
+
+
+def test_joint_limits_hold_under_random_calibrations(robot):
+    """Random lines with zero offsets and directions changed among them (M206, M569, M501,
+    M502), and after each change motors on and joint and Cartesian G0s, some out of range:
+    every S_JOG goal, read back through the calibration it was sent under, is a joint angle
+    within the joint's limits. (A hold's goal, the stop flag set, is where the servo is.)"""
+    rng = random.Random(11)
+    commands = [c for c in PROTOCOL["commands"] if c["code"] != "M2510"]
+    clean_state(robot)
+    robot.trace.poll()
+    windows = [(robot.trace.events[-1]["cyc"], calibration(robot))]
+    until = time.monotonic() + 25
+    while time.monotonic() < until:
+        r = rng.random()
+        if r < 0.1:  # offsets and directions a user might set (random_line's are mostly refused)
+            line = "M206 " + " ".join(f"{w}{rng.uniform(-40, 40):.1f}" for w in "ABCD" if rng.random() < 0.6)
+        elif r < 0.15:
+            line = "M569 " + " ".join(f"{w}{rng.choice((-1, 1))}" for w in "ABCD" if rng.random() < 0.6)
+        else:
+            line = random_line(rng, commands)
+        r = robot.cmd(line, timeout_s=30)
+        assert r.final is not None, line
+        if r.ok and line.split()[0] in ("M206", "M569", "M501", "M502"):
+            robot.cmd("M400", timeout_s=60)  # nothing sent under the old one comes after
+            robot.trace.poll()
+            windows.append((robot.trace.events[-1]["cyc"], calibration(robot)))
+            robot.cmd("M17")
+            for _ in range(4):
+                words = " ".join(f"{w}{rng.uniform(-100, 100):.1f}" for w in "ABCD" if rng.random() < 0.8)
+                robot.cmd(f"G0 {words} F18000", timeout_s=30)  # F: a random line's may be slow
+                robot.cmd(f"G0 X{rng.uniform(-350, 350):.1f} Y{rng.uniform(-350, 350):.1f}", timeout_s=30)
+        elif not r.ok and rng.random() < 0.3:
+            robot.cmd("M999")
+    robot.cmd("M400", timeout_s=60)
+    robot.trace.poll()
+    ids = [j["servo_id"] for j in ARM["joints"]]
+    checked = recalibrated = 0
+    for k, (since, (zero, dirs)) in enumerate(windows):
+        until_cyc = windows[k + 1][0] if k + 1 < len(windows) else float("inf")
+        events = [e for e in robot.trace.events if since <= e.get("cyc", -1) < until_cyc]
+        for servo, goal, setbits in jog_targets(events):
+            if servo not in ids or setbits & 0x21:  # JOG-invalid, or a hold
+                continue
+            j = ids.index(servo)
+            angle = dirs[j] * ((goal - 512) * COUNT_DEG - zero[j])
+            lim = ARM["joints"][j]
+            assert lim["min_deg"] - COUNT_DEG <= angle <= lim["max_deg"] + COUNT_DEG, \
+                (servo, goal, angle, zero, dirs)
+            checked += 1
+            recalibrated += zero[j] != 0 or dirs[j] != 1
+    print(f"calibration soak: {len(windows)} calibrations, {checked} goals checked, "
+          f"{recalibrated} of them under a changed one")
+    assert len(windows) > 15 and recalibrated > 20, (len(windows), recalibrated)
+    clean_state(robot)
