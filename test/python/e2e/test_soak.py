@@ -57,7 +57,8 @@ def test_random_commands_on_both_ports_at_once(robot):
     def host(name, rng, until):
         port = robot.port(name)
         sent[name] = answered[name] = 0
-        while time.monotonic() < until:
+        # 600 lines a port (about 15 s here), or a minute on a slow host
+        while sent[name] < 600 and time.monotonic() < until:
             r = rng.random()
             if r < 0.02:
                 port.write(b"!")
@@ -74,7 +75,7 @@ def test_random_commands_on_both_ports_at_once(robot):
                 return
             answered[name] += 1
 
-    until = time.monotonic() + 20
+    until = time.monotonic() + 60
     hosts = [threading.Thread(target=host, args=(n, random.Random(7 + i), until))
              for i, n in enumerate(("usb", "wifi"))]
     for h in hosts:
@@ -130,8 +131,8 @@ def test_joint_limits_hold_under_random_calibrations(robot):
     clean_state(robot)
     robot.trace.poll()
     windows = [(robot.trace.events[-1]["cyc"], calibration(robot))]
-    until = time.monotonic() + 25
-    while time.monotonic() < until:
+    until = time.monotonic() + 90  # 30 calibrations (about 20 s here), or 90 s on a slow host
+    while len(windows) <= 30 and time.monotonic() < until:
         r = rng.random()
         if r < 0.1:  # offsets and directions a user might set (random_line's are mostly refused)
             line = "M206 " + " ".join(f"{w}{rng.uniform(-40, 40):.1f}" for w in "ABCD" if rng.random() < 0.6)
@@ -145,7 +146,7 @@ def test_joint_limits_hold_under_random_calibrations(robot):
             robot.cmd("M400", timeout_s=60)  # nothing sent under the old one comes after
             robot.trace.poll()
             windows.append((robot.trace.events[-1]["cyc"], calibration(robot)))
-            robot.cmd("M17")
+            robot.cmd("M17")  # the change turned the motors off
             for _ in range(4):
                 words = " ".join(f"{w}{rng.uniform(-100, 100):.1f}" for w in "ABCD" if rng.random() < 0.8)
                 robot.cmd(f"G0 {words} F18000", timeout_s=30)  # F: a random line's may be slow
