@@ -194,6 +194,20 @@ def jog_targets(trace_events):
     return out
 
 
+def assert_jog_goals_within_limits(trace_events):
+    """Every S_JOG / I_JOG goal sent to a joint's servo (a JOG-invalid tag moves nothing) is
+    within its joint's limits, one count of slack, at the default calibration; how many."""
+    ids = [j["servo_id"] for j in ARM["joints"]]
+    lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
+    hi = [512 + j["max_deg"] / COUNT_DEG for j in ARM["joints"]]
+    checked = 0
+    for servo, goal, setbits in jog_targets(trace_events):
+        if servo in ids and not setbits & 0x20:
+            k = ids.index(servo)
+            assert lo[k] - 1 <= goal <= hi[k] + 1, f"servo {servo} sent to count {goal}"
+            checked += 1
+    return checked
+
 def kernel_or_skip(**kwargs):
     """Start the kernel; skip (with the reason) only when the ELF is not the redarm kernel yet."""
     if not KERNEL_ELF.exists():

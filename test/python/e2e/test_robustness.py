@@ -7,7 +7,7 @@ import pytest
 
 from redarm.paths import REPO_ROOT as ROOT
 
-from .robot import ARM, COUNT_DEG, jog_targets, kernel_or_skip
+from .robot import ARM, assert_jog_goals_within_limits, kernel_or_skip
 
 
 @pytest.fixture(scope="module")
@@ -232,13 +232,7 @@ def test_ten_thousand_lines_of_garbage(robot):
                              f"(payload kept in {artifact}); last output: {text[-400:]!r}")
     assert robot.reset_count() == boots_before, "the kernel reset under garbage"
     events = robot.trace.events[mark:]
-    lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
-    hi = [512 + j["max_deg"] / COUNT_DEG for j in ARM["joints"]]
-    ids = [j["servo_id"] for j in ARM["joints"]]
-    for servo, goal, setbits in jog_targets(events):
-        if servo in ids and not setbits & 0x20:  # a JOG-invalid tag moves nothing
-            k = ids.index(servo)
-            assert lo[k] - 1 <= goal <= hi[k] + 1, f"servo {servo} sent to count {goal}"
+    assert_jog_goals_within_limits(events)
     z = ARM["z_axis"]
     for e in events:
         if e["kind"] == "pwm" and e["active"] and e["pin"] == "z":

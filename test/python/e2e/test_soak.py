@@ -3,7 +3,7 @@ import random
 import threading
 import time
 
-from .robot import ARM, COUNT_DEG, FINAL, PROTOCOL, jog_targets
+from .robot import ARM, COUNT_DEG, FINAL, PROTOCOL, assert_jog_goals_within_limits, jog_targets
 
 # Calibration and IDs change what a joint's count means (and IDs make the servos silent):
 # left out, so that every S_JOG goal can be checked against the joints' limits.
@@ -90,15 +90,7 @@ def test_random_commands_on_both_ports_at_once(robot):
     assert sent == answered and min(sent.values()) > 300, (sent, answered)
     assert robot.reset_count() == boots, "the kernel reset"
     assert not [e for e in events if e["kind"] == "crash"]
-    ids = [j["servo_id"] for j in ARM["joints"]]
-    lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
-    hi = [512 + j["max_deg"] / COUNT_DEG for j in ARM["joints"]]
-    moved = 0
-    for servo, goal, setbits in jogs:
-        if servo in ids and not setbits & 0x20:  # a JOG-invalid tag moves nothing
-            k = ids.index(servo)
-            assert lo[k] - 1 <= goal <= hi[k] + 1, f"servo {servo} sent to count {goal}"
-            moved += 1
+    moved = assert_jog_goals_within_limits(events)
     assert moved > 40, moved  # the random moves did move the arm
     for name in ("usb", "wifi"):
         port = robot.port(name)

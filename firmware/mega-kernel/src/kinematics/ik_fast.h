@@ -57,6 +57,13 @@ struct Target {
   bool t4_clamped;  // the current theta4 was outside its limits (without phi it is kept)
 };
 
+// |W|^2, |W| and W's direction, from the wrist (t->wx, t->wy).
+inline void set_wrist_polar(Target* t) {
+  t->w2_q12 = fx::mul_s16_s16(t->wx, t->wx) + fx::mul_s16_s16(t->wy, t->wy);
+  t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
+  t->psi_w = fx::atan2_coarse(t->wy, t->wx);
+}
+
 // A configuration found by the search.
 struct Cand {
   Bam q[4];

@@ -73,10 +73,7 @@ bool slide_to_reach(const fast::FxArm& a, fast::Target* t, uint8_t e, fast::Cand
   int16_t px, py;
   fast::p2_at(a, *t, t->psi_cur, &px, &py);
   const bool beyond = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py) > a.r2_hi[e];
-  // psi_at_r2's |W| and its direction, of the point itself
-  t->w2_q12 = fx::mul_s16_s16(t->wx, t->wx) + fx::mul_s16_s16(t->wy, t->wy);
-  t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
-  t->psi_w = fx::atan2_coarse(t->wy, t->wx);
+  fast::set_wrist_polar(t);  // psi_at_r2's, of the point itself (the run steps wx, wy only)
   Bam at[2];
   const uint8_t n = fast::psi_at_r2(a, *t, beyond ? a.r2_hi[e] : a.r2_lo[e], at);
   if (n == 0) return false;

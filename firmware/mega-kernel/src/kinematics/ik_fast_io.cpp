@@ -52,10 +52,8 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
     return false;
   t->wx = (int16_t)wx_q6;
   t->wy = (int16_t)wy_q6;
-  t->w2_q12 = fx::mul_s16_s16(t->wx, t->wx) + fx::mul_s16_s16(t->wy, t->wy);
+  set_wrist_polar(t);
   if (t->w2_q12 > (a.reach_q6 + 64) * (a.reach_q6 + 64)) return false;
-  t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
-  t->psi_w = fx::atan2_coarse(t->wy, t->wx);
   current_bam(current, t->cur);
   // theta4 is kept (clamped into its limits) when no phi is asked for, as solve_nearest does.
   t->t4_clamped = (int16_t)t->cur[3] < a.lo[3] || (int16_t)t->cur[3] > a.hi[3];

@@ -201,12 +201,7 @@ void Executor::segment_sent(const kin::Joints& q, uint32_t at_us) {
     if (ahead_st_ != kin::IkStatus::Aborted) ahead_seg_ = (uint16_t)(seg_ + 1);
   }
   ahead_skip_us_ = start_us_ + (uint32_t)((seg_ + 1) * seg_dt_ms_ * 1000.0f);
-  if (pacing()) {
-    next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * seg_dt_ms_ * 1000.0f);
-    // Again with this line's dt: a prepared line's first segment is sent (and paced) before
-    // start() has set it.
-    pace_skip_us_ = pace_t0_us_ + (uint32_t)((pace_k_ + 1) * seg_dt_ms_ * 1000.0f);
-  }
+  if (pacing()) next_due_us_ = pace_t0_us_ + (uint32_t)(pace_k_ * seg_dt_ms_ * 1000.0f);
 }
 
 uint32_t Executor::segment_due_us() const {

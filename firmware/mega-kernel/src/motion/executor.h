@@ -139,7 +139,7 @@ class Executor {
   // when the one after it falls due (past then, pace_due skips to the piece due).
   kin::Joints pace_next_;
   uint32_t pace_skip_us_ = 0;
-  void pace_ahead();
+  void pace_ahead(float dt_ms);
   float seg_span_ms_ = 0, inv_seg_span_ms_ = 0;
   struct NextLine {
     const Block* block;  // the queue slot prepared for; nullptr: none

@@ -42,7 +42,7 @@ uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q,
   inv_seg_span_ms_ = inv_dt_ms / pace_n_;
   pace_k_ = 1;
   pace_next_ = q;  // seg_next_ is set to q once the segment is sent
-  pace_ahead();
+  pace_ahead(dt_ms);  // dt_ms: start() sends a prepared line's first before it sets seg_dt_ms_
   // Reached n segments' time from now (a late send had less than dt left of its time).
   const uint32_t reach_us = base_us + (uint32_t)(due * dt_ms * 1000.0f);
   const int32_t late_us = (int32_t)(at_us + (uint32_t)(seg_span_ms_ * 1000.0f) - reach_us);
@@ -50,11 +50,11 @@ uint32_t Executor::send_segment(const kin::Joints& from, const kin::Joints& q,
 }
 
 // After piece pace_k_ went out: the next one (pace_next_ holds the segment's end, the last
-// piece, on entry) and when the one after it falls due.
-void Executor::pace_ahead() {
+// piece, on entry) and when the one after it falls due, pieces dt_ms apart.
+void Executor::pace_ahead(float dt_ms) {
   const uint16_t k = (uint16_t)(pace_k_ + 1);
   if (k < pace_n_) lerp_joints(pace_from_, pace_next_, (float)k / pace_n_, &pace_next_);
-  pace_skip_us_ = pace_t0_us_ + (uint32_t)((k + 1) * seg_dt_ms_ * 1000.0f);
+  pace_skip_us_ = pace_t0_us_ + (uint32_t)((k + 1) * dt_ms * 1000.0f);
 }
 
 // The paced segment's next piece, when due (late: the one due now, skipping those missed).
@@ -71,16 +71,11 @@ void Executor::pace_due(uint32_t now_us) {
     next_due_us_ = segment_due_us();
     return;
   }
-  if (ahead) {
-    send(pace_next_, seg_dt_ms_);
-  } else {
-    kin::Joints p;
-    lerp_joints(pace_from_, seg_next_, (float)k / pace_n_, &p);
-    send(p, seg_dt_ms_);
-  }
+  if (!ahead) lerp_joints(pace_from_, seg_next_, (float)k / pace_n_, &pace_next_);  // late
+  send(pace_next_, seg_dt_ms_);
   next_due_us_ = pace_t0_us_ + (uint32_t)(k * seg_dt_ms_ * 1000.0f);
   pace_next_ = seg_next_;
-  pace_ahead();
+  pace_ahead(seg_dt_ms_);
 }
 
 }  // namespace motion
