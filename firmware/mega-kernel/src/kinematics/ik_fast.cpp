@@ -83,8 +83,11 @@ struct Search {
   Bam sliver_psi;
 
   void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    ++evals;
-    if (detail::aborted()) {  // a stop request: every sample from now on is "nothing"
+    // A stop request makes every sample from then on "nothing". Polled every 4th sample
+    // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
+    // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
+    // the IK runs go out from the polls well within their 3 ms lead.
+    if ((++evals & 3) == 1 && detail::aborted()) {
       last[0] = last[1] = kNoCost;
       return;
     }
