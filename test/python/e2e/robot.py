@@ -194,19 +194,26 @@ def jog_targets(trace_events):
     return out
 
 
-def assert_jog_goals_within_limits(trace_events):
-    """Every S_JOG / I_JOG goal sent to a joint's servo (a JOG-invalid tag moves nothing) is
-    within its joint's limits, one count of slack, at the default calibration; how many."""
+def assert_jog_goals_within_limits(trace_events, zero_deg=(0, 0, 0, 0), dirs=(1, 1, 1, 1),
+                                   skip_bits=0x20):
+    """Every S_JOG / I_JOG goal sent to a joint's servo, read back through the calibration it
+    was sent under (M206 zero offsets, M569 directions), is a joint angle within the joint's
+    limits, one count of slack. Goals with a bit of skip_bits set are left out (0x20: a
+    JOG-invalid tag moves nothing; 0x01: a hold's goal is where the servo is). Returns the
+    joint index of each goal checked."""
     ids = [j["servo_id"] for j in ARM["joints"]]
-    lo = [512 + j["min_deg"] / COUNT_DEG for j in ARM["joints"]]
-    hi = [512 + j["max_deg"] / COUNT_DEG for j in ARM["joints"]]
-    checked = 0
+    checked = []
     for servo, goal, setbits in jog_targets(trace_events):
-        if servo in ids and not setbits & 0x20:
-            k = ids.index(servo)
-            assert lo[k] - 1 <= goal <= hi[k] + 1, f"servo {servo} sent to count {goal}"
-            checked += 1
+        if servo not in ids or setbits & skip_bits:
+            continue
+        j = ids.index(servo)
+        angle = dirs[j] * ((goal - 512) * COUNT_DEG - zero_deg[j])
+        lim = ARM["joints"][j]
+        assert lim["min_deg"] - COUNT_DEG <= angle <= lim["max_deg"] + COUNT_DEG, \
+            (f"servo {servo} sent to count {goal}", angle, zero_deg, dirs)
+        checked.append(j)
     return checked
+
 
 def kernel_or_skip(**kwargs):
     """Start the kernel; skip (with the reason) only when the ELF is not the redarm kernel yet."""

@@ -3,7 +3,7 @@ import random
 import threading
 import time
 
-from .robot import ARM, COUNT_DEG, FINAL, PROTOCOL, assert_jog_goals_within_limits, jog_targets
+from .robot import FINAL, PROTOCOL, assert_jog_goals_within_limits, jog_targets
 
 # Calibration and IDs change what a joint's count means (and IDs make the servos silent):
 # left out, so that every S_JOG goal can be checked against the joints' limits.
@@ -90,7 +90,7 @@ def test_random_commands_on_both_ports_at_once(robot):
     assert sent == answered and min(sent.values()) > 300, (sent, answered)
     assert robot.reset_count() == boots, "the kernel reset"
     assert not [e for e in events if e["kind"] == "crash"]
-    moved = assert_jog_goals_within_limits(events)
+    moved = len(assert_jog_goals_within_limits(events))
     assert moved > 40, moved  # the random moves did move the arm
     for name in ("usb", "wifi"):
         port = robot.port(name)
@@ -147,21 +147,13 @@ def test_joint_limits_hold_under_random_calibrations(robot):
             robot.cmd("M999")
     robot.cmd("M400", timeout_s=60)
     robot.trace.poll()
-    ids = [j["servo_id"] for j in ARM["joints"]]
     checked = recalibrated = 0
     for k, (since, (zero, dirs)) in enumerate(windows):
         until_cyc = windows[k + 1][0] if k + 1 < len(windows) else float("inf")
         events = [e for e in robot.trace.events if since <= e.get("cyc", -1) < until_cyc]
-        for servo, goal, setbits in jog_targets(events):
-            if servo not in ids or setbits & 0x21:  # JOG-invalid, or a hold
-                continue
-            j = ids.index(servo)
-            angle = dirs[j] * ((goal - 512) * COUNT_DEG - zero[j])
-            lim = ARM["joints"][j]
-            assert lim["min_deg"] - COUNT_DEG <= angle <= lim["max_deg"] + COUNT_DEG, \
-                (servo, goal, angle, zero, dirs)
-            checked += 1
-            recalibrated += zero[j] != 0 or dirs[j] != 1
+        joints = assert_jog_goals_within_limits(events, zero, dirs, skip_bits=0x21)
+        checked += len(joints)
+        recalibrated += sum(zero[j] != 0 or dirs[j] != 1 for j in joints)
     print(f"calibration soak: {len(windows)} calibrations, {checked} goals checked, "
           f"{recalibrated} of them under a changed one")
     assert len(windows) > 15 and recalibrated > 20, (len(windows), recalibrated)
