@@ -106,3 +106,53 @@ def test_an_unreachable_target_leaves_the_stack_its_margin(robot):
     margin = int(tokens(" ".join(robot.ok("M122").data))["stack_margin"])
     # measured: 1,287 bytes (148 before the float selector's searches went out of line)
     assert margin > 1000, margin
+
+
+def test_m112_acts_when_it_arrives_not_when_the_lines_ahead_have_run(robot):
+    """M112 behind a full queue of dwells, held ones and an M400: its bytes stop the arm as
+    they come in (Marlin's emergency parser); it used to wait its turn, 3 s and more here.
+    Its own line then answers ok once, after the lines ahead of it, with one @stop."""
+    robot.ok("M999")
+    robot.ok("M17")
+    n_dwell = int(robot.status()["Q"]) + 3
+    robot.usb.send("\n".join(["G4 P3000"] * n_dwell + ["M400"]))
+    time.sleep(0.5)
+    finals = []
+    while True:
+        r = robot.reply(robot.usb, timeout_s=0.3)
+        if r.final is None:
+            break
+        finals.append(r.final)
+    n_before = len(finals)
+    assert n_before < n_dwell, finals  # the queue is full: the rest are held
+    sent = time.monotonic()
+    robot.usb.send("M112")
+    stop = robot.usb.read_until(lambda l: l.startswith("@stop"), 2.0)
+    assert stop and "reason:M112" in stop[-1], stop
+    assert time.monotonic() - sent < 0.5
+    while len(finals) < n_dwell + 2:
+        r = robot.reply(robot.usb, timeout_s=10)
+        assert r.final is not None, finals
+        finals.append(r.final)
+    assert finals[-1].startswith("ok"), finals  # M112's own line
+    held = finals[n_before:n_dwell]
+    assert held and all(f.startswith("error:16") for f in held), finals  # refused, not run
+    assert robot.status()["state"] == "stopped"
+    assert robot.usb.read_until(lambda l: l.startswith("@stop"), 0.5) is None  # one stop
+    robot.ok("M999")
+
+
+def test_m112_in_a_numbered_line_and_not_in_lookalikes(robot):
+    robot.ok("M999")
+    robot.ok("M17")
+    for line in ("M1120", "G4 P1 ; M112", "M11 2", "(M112)"):
+        robot.cmd(line)
+        assert robot.status()["state"] != "stopped", line
+    robot.ok("M110 N6")
+    line = "N7 M112"
+    cs = 0
+    for ch in line:
+        cs ^= ord(ch)
+    assert robot.cmd("%s*%d" % (line, cs)).ok
+    assert robot.status()["state"] == "stopped"
+    robot.ok("M999")

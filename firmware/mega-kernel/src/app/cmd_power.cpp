@@ -95,7 +95,13 @@ Err cmd_M18(Ctx& c) {
   return Err::Ok;
 }
 
-Err cmd_M112(Ctx&) {
+Err cmd_M112(Ctx& c) {
+  Kernel& k = kernel();
+  // Stopped already when its bytes came in: the line only answers (one @stop, one brake).
+  if (k.m112_early[c.port] && k.stopped) {
+    --k.m112_early[c.port];
+    return Err::Ok;
+  }
   stop_motion("M112", true);
   return Err::Ok;
 }
@@ -121,6 +127,7 @@ Err cmd_M999(Ctx& c) {
   if (bus().faulted()) return Err::fault;
   k.stopped = false;
   k.faulted = false;
+  k.m112_early[0] = k.m112_early[1] = 0;
   strcpy(k.fault_name, "none");
   resync_pose();
   return Err::Ok;

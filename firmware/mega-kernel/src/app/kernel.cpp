@@ -36,7 +36,7 @@ bool jogs_within_ik = false, within_ik_busy = false;
 void run_due_jog_within_ik();
 bool stop_requested() {
   if ((board::serial_peek_realtime(board::kPortUsb) | board::serial_peek_realtime(board::kPortWifi)) &
-      board::kRtStop)
+      (board::kRtStop | board::kRtEmergency))
     return true;
   if (jogs_within_ik) run_due_jog_within_ik();
   return false;
@@ -274,6 +274,10 @@ void step() {
   for (uint8_t port = 0; port < board::kCommandPorts; ++port) {
     uint8_t rt = board::serial_take_realtime((board::Port)port);
     if (rt & board::kRtStop) stop_motion("stop", false);
+    if (rt & board::kRtEmergency) {
+      stop_motion("M112", true);
+      if (k.m112_early[port] < 255) ++k.m112_early[port];
+    }
     if (rt & board::kRtStatus) k.status_owed |= (uint8_t)(1u << port);
   }
   print_owed_status();

@@ -22,6 +22,9 @@ struct Kernel {
   bool torque_on;
   bool stopped;          // latched by ! / M112 / a runtime error, cleared by M999
   bool faulted;          // latched servo fault, cleared by M999
+  // Per port: M112 lines already acted on as they came in (emergency_scan.h), whose own
+  // line is still to run: it then only answers. Cleared by M999.
+  uint8_t m112_early[2];
   bool check_mode;       // M2303
   bool relative;         // G91
   bool advanced_ok;      // M2304

@@ -11,7 +11,8 @@ enum Port : uint8_t { kPortUsb = 0, kPortWifi = 1, kPortBus = 2 };
 constexpr uint8_t kCommandPorts = 2;  // USB and Wi-Fi take command lines
 
 // Real-time flags set by the receive interrupt (execution context: ISR) and taken by the loop.
-enum Realtime : uint8_t { kRtStop = 0x01, kRtStatus = 0x02 };
+// kRtEmergency: a line "M112" came in (protocol/emergency_scan.h); its line still follows.
+enum Realtime : uint8_t { kRtStop = 0x01, kRtStatus = 0x02, kRtEmergency = 0x04 };
 
 void serial_begin(Port port, uint32_t baud);
 // Numbered-line mode of a command port: a real-time byte then counts only between lines

@@ -65,7 +65,9 @@
     "set the line number", "Per port. Also accepted as N<n> M110*<cs>.")                     \
   X(M, 112, kStoppedOk, "", "emergency stop",                                                \
     "Motion ends, the queue is cleared, the joint servos brake (repeated until every servo "  \
-    "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999.") \
+    "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999. " \
+    "It acts as its bytes come in, as ! does (a line M112 or N<n> M112*<cs>), not after the "  \
+    "lines queued or held ahead of it; its own ok follows theirs.")                          \
   X(M, 113, kStoppedOk, "S:float:s:interval (0 = off, default 2)",                           \
     "busy keepalive interval", "While a command waits (M400, M2412...) the port receives "   \
     "@busy lines at this interval.")                                                         \

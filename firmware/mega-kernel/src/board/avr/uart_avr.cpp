@@ -4,6 +4,7 @@
 #include <avr/io.h>
 
 #include "board/serial.h"
+#include "protocol/emergency_scan.h"
 
 namespace redarm {
 namespace board {
@@ -28,6 +29,7 @@ struct PortState {
   volatile bool at_boundary;  // the last byte ended a line
   volatile bool overflow;
   volatile uint32_t overruns;
+  proto::EmergencyScan scan;  // ISR only
 };
 
 Ring<256> rx_usb, tx_usb, rx_wifi, tx_wifi;
@@ -53,6 +55,7 @@ template <uint16_t N>
 inline void rx_command(Ring<N>& r, PortState& s, volatile uint8_t& ended, uint8_t c) {
   if (c == '!' || c == '?') {
     if (s.strict && !s.at_boundary) {
+      s.scan.feed(kDamageByte);
       rx_push(r, s, kDamageByte);
       return;
     }
@@ -61,6 +64,8 @@ inline void rx_command(Ring<N>& r, PortState& s, volatile uint8_t& ended, uint8_
   }
   s.at_boundary = (c == '\n' || c == '\r');
   if (s.at_boundary) ended = 1;
+  // Even when the ring is full: the stop does not wait for room, nor does it need the line.
+  if (s.scan.feed(c)) s.realtime |= kRtEmergency;
   rx_push(r, s, c);
 }
 

@@ -6,6 +6,7 @@
 #include "board/clock.h"
 #include "board/eeprom.h"
 #include "board/system.h"
+#include "protocol/emergency_scan.h"
 
 namespace redarm {
 namespace {
@@ -22,6 +23,7 @@ struct FakePort {
   bool overflow;
   bool line_end;
   uint32_t overruns;
+  proto::EmergencyScan scan;
   char txbuf[kTxKeep + 1];
   uint32_t txlen;
   uint32_t txpos;  // tx_pop position
@@ -72,6 +74,7 @@ uint16_t inject(board::Port port, const char* bytes, uint16_t n) {
     uint8_t c = (uint8_t)bytes[i];
     if (port != board::kPortBus && (c == '!' || c == '?')) {
       if (p.strict && !p.at_boundary) {
+        p.scan.feed(board::kDamageByte);
         push(p, board::kDamageByte);
       } else {
         p.realtime |= c == '!' ? board::kRtStop : board::kRtStatus;
@@ -79,6 +82,7 @@ uint16_t inject(board::Port port, const char* bytes, uint16_t n) {
     } else {
       if (port != board::kPortBus) p.at_boundary = (c == '\n' || c == '\r');
       if (port != board::kPortBus && p.at_boundary) p.line_end = true;
+      if (port != board::kPortBus && p.scan.feed(c)) p.realtime |= board::kRtEmergency;
       uint32_t before = p.overruns;
       push(p, c);
       if (p.overruns == before) ++fitted;
