@@ -156,3 +156,32 @@ def test_m112_in_a_numbered_line_and_not_in_lookalikes(robot):
     assert robot.cmd("%s*%d" % (line, cs)).ok
     assert robot.status()["state"] == "stopped"
     robot.ok("M999")
+
+
+def test_a_move_too_slow_for_the_executor_is_refused_on_its_line(robot):
+    """F far too low for a move's length (over 10 minutes) used to get ok, then stop the arm
+    mid-way (@error code:10, @stop); F0.005 on 6 degrees (1,200 minutes) ran with its times
+    wrapped. Now the line gets error:10, nothing is queued and nothing moves."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 X100 Y150")
+    robot.wait_idle()
+    before = robot.joints()
+    a6 = "A%.2f" % (float(robot.status()["A"]) + 6)  # 6 degrees away
+    for line in ("G1 X200 Y0 F0.001", "G1 A20 F0.001", "G1 %s F0.005" % a6, "G0 X150 Y100 F0.001"):
+        r = robot.cmd(line)
+        if line.startswith("G0"):
+            assert r.ok, (line, r)  # G0 runs at the joints' M203 speeds: F is only modal
+            robot.wait_idle()
+            robot.ok("G0 X100 Y150 F3000")
+            robot.wait_idle()
+            continue
+        assert r.code == 10, (line, r)
+        s = robot.status()
+        assert s["state"] == "holding", (line, s)  # not moving, not stopped
+    after = robot.joints()
+    assert all(abs(a - b) < 0.4 for a, b in zip(before, after)), (before, after)
+    r = robot.cmd("G1 %s F1" % a6)  # 6 degrees at 1 deg/min: 6 minutes, accepted
+    assert r.ok, r
+    robot.ok("M112")  # no need to wait 6 minutes
+    robot.ok("M999")

@@ -101,6 +101,21 @@ uint32_t type_letters_for(char letter, uint16_t number) {
 // M112, the emergency stop: it never waits for a jog and never sends one mid-way.
 bool is_emergency_stop(const CmdDef& d) { return d.letter == 'M' && d.number == 112; }
 
+}  // namespace
+
+void print_err_text(Out& o, Err e) {
+  for (uint8_t i = 0; i < sizeof(kErrRows) / sizeof(kErrRows[0]); ++i) {
+    ErrRow r;
+    ra_memcpy_pgm(&r, &kErrRows[i], sizeof(r));
+    if (r.code == (uint8_t)e) {
+      o.pstr(r.text);
+      return;
+    }
+  }
+}
+
+namespace {
+
 bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number || e == Err::no_checksum; }
 
 void reply_error(uint8_t port, PortState& p, Err e) {
@@ -112,14 +127,7 @@ void reply_error(uint8_t port, PortState& p, Err e) {
     o.pstr(RA_PSTR("resend:")).u32(p.stats.last_n + 1).ch(' ');
     ++p.stats.resends;
   }
-  for (uint8_t i = 0; i < sizeof(kErrRows) / sizeof(kErrRows[0]); ++i) {
-    ErrRow r;
-    ra_memcpy_pgm(&r, &kErrRows[i], sizeof(r));
-    if (r.code == (uint8_t)e) {
-      o.pstr(r.text);
-      break;
-    }
-  }
+  print_err_text(o, e);
   o.end();
   ++p.stats.errors;
 }

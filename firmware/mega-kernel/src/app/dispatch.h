@@ -5,6 +5,7 @@
 
 #include "board/serial.h"
 #include "protocol/command_table.h"
+#include "protocol/out.h"
 
 namespace redarm {
 namespace app {
@@ -33,6 +34,8 @@ struct PortStats {
 };
 const PortStats& port_stats(uint8_t port);
 void set_line_number(uint8_t port, uint32_t n);  // M110
+// An error code's text, as its error: reply and @error have it.
+void print_err_text(proto::Out& o, proto::Err e);
 
 }  // namespace app
 }  // namespace redarm

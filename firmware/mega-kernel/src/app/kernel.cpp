@@ -101,7 +101,10 @@ void print_owed_status() {
 
 void report_runtime_error(proto::Err e, uint8_t port) {
   proto::Out o(proto::kToBoth);
-  o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi").end();
+  o.pstr(RA_PSTR("@error code:")).u32((uint8_t)e).pstr(RA_PSTR(" port:")).str(port == 0 ? "usb" : "wifi");
+  o.pstr(RA_PSTR(" text:"));
+  print_err_text(o, e);
+  o.end();
   stop_motion("error", false);
 }
 

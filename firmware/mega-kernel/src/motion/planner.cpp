@@ -18,6 +18,10 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 constexpr float kMinMoveMs = 11.2f;     // one servo control period
+// The longest move: a slower one (an F far too low for its length) is refused on its line.
+// The executor counts a line's segments in 16 bits (54,545 of 11 ms here) and its times in
+// 32-bit microseconds; past them a move accepted with ok failed mid-way (error 10, stop).
+constexpr float kMaxMoveMs = 600000.0f;  // 10 minutes
 // A line's duration (the joints' speed limits) from its IK every 20 mm, at most 4 points, in
 // floats as the executor solves it: its path is checked point by point before (line_check.h);
 // between these points a segment that turns a joint too fast is paced by the executor.
@@ -300,7 +304,8 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   if (!(b.flags & (kBlkJoints | kBlkZ | kBlkGrip)) && b.kind == BlockKind::Joint) {
     return Err::Ok;  // nothing to move (e.g. "G0 F3000"): only modal state changed
   }
-  // dur >= 0: compared on the bits (NaN stays NaN, as with the float compare)
+  // dur >= 0: compared on the bits (NaN stays NaN, as with the float compare; it is refused)
+  if (!(float_bits(dur) <= float_bits(kMaxMoveMs))) return Err::bad_value;
   b.duration_ms = float_bits(dur) < float_bits(kMinMoveMs) ? kMinMoveMs : dur;
   b.z_mm = target.z_mm;
   b.grip_pct = target.grip_pct;
