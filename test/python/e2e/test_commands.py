@@ -133,6 +133,11 @@ def case_M114(robot):
     p = pos(robot)
     total = sum(float(p[k]) for k in "ABCD")
     assert -180.0 < float(p["R"]) <= 180.0 and abs(float(p["R"]) - (total + 360.0)) < 0.02, p
+    # At half a turn R shows 180.00, never -180.00 (the range is (-180, 180]).
+    robot.ok("G0 X200 Y0 R180 TRR")
+    robot.wait_idle()
+    assert pos(robot)["R"] == "180.00", pos(robot)
+    assert robot.status()["R"] == "180.00"
 
 
 def case_M115(robot):
@@ -296,10 +301,27 @@ def case_M2413(robot):
 
 def case_M2510(robot):
     robot.ok("M2510 A1 B2 C3 D4")
+    assert robot.cmd("M2510 A1.5").code == 10  # IDs are whole numbers
+    # A wrong ID faults the joint (no reply); M2510 still runs in the fault state, so the
+    # right ID and M999 mend it (both were refused with error:17 and 19).
+    r = robot.ok("M2510 A9")
+    if not any(e.startswith("@fault") for e in r.events):
+        assert robot.usb.read_until(lambda l: l.startswith("@fault"), 5.0), "no @fault"
+    assert robot.status()["state"] == "fault"
+    assert robot.cmd("M17").code == 17
+    robot.ok("M2510 A1")
+    robot.ok("M999")
+    assert robot.status()["state"] != "fault"
+    robot.ok("M17")
 
 
 def case_M2520(robot):
     robot.ok("M2520 P0 L1000 H2000")
+    r = robot.ok("M2520 P0")  # a query
+    assert r.data and r.tokens(r.data[0]) == {"P": "0", "L": "1000", "H": "2000"}, r
+    for bad in ("M2520 P0 L1500 H1500", "M2520 P1 L1000.5", "M2520 P0 H2600"):
+        assert robot.cmd(bad).code == 10, bad
+    assert robot.ok("M2520 P0").data[0] == r.data[0]  # unchanged
 
 
 def case_M2700(robot):

@@ -17,12 +17,17 @@ using proto::Out;
 
 namespace {
 
+// The tool's R as shown: phi (the sum of the joints, up to two turns either way) within one
+// turn, (-180, 180] as G0's R takes it, at the two decimals printed: -179.999 showed -180.00.
+float shown_r_deg(float phi_rad) {
+  const float d = motion::rad_to_deg(kin::wrap_angle(phi_rad));
+  return d <= -179.995f ? d + 360.0f : d;
+}
+
 void print_pose(Out& o, const motion::PlanPose& p) {
   kin::Pose t = kin::forward(kin::default_arm(), p.q);
   o.pstr(RA_PSTR("X:")).fixed(t.x_mm, 2).pstr(RA_PSTR(" Y:")).fixed(t.y_mm, 2).pstr(RA_PSTR(" Z:")).fixed(p.z_mm, 2);
-  // phi is the sum of the joints (up to two turns either way): shown within one turn, as G0's
-  // R takes it.
-  o.pstr(RA_PSTR(" R:")).fixed(motion::rad_to_deg(kin::wrap_angle(t.phi_rad)), 2);
+  o.pstr(RA_PSTR(" R:")).fixed(shown_r_deg(t.phi_rad), 2);
   const char kNames[4] = {'A', 'B', 'C', 'D'};
   for (uint8_t j = 0; j < 4; ++j) o.ch(' ').ch(kNames[j]).ch(':').fixed(motion::rad_to_deg(p.q.rad[j]), 2);
   o.pstr(RA_PSTR(" G:")).fixed(p.grip_pct, 0).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(p.q)));
@@ -187,7 +192,7 @@ Err cmd_M2302(Ctx& c) {
   kin::Pose t = kin::forward(kin::default_arm(), q);
   c.ok_begin();
   c.out.pstr(RA_PSTR(" X:")).fixed(t.x_mm, 2).pstr(RA_PSTR(" Y:")).fixed(t.y_mm, 2).pstr(RA_PSTR(" R:"));
-  c.out.fixed(motion::rad_to_deg(t.phi_rad), 2).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(q)));
+  c.out.fixed(shown_r_deg(t.phi_rad), 2).pstr(RA_PSTR(" type:")).str(kin::type_name(kin::classify(q)));
   c.out.pstr(RA_PSTR(" limits:")).u32(kin::within_limits(kin::default_arm(), q) ? 1 : 0);
   return Err::Ok;
 }

@@ -83,7 +83,7 @@ Err cmd_M2510(Ctx& c) {
       if (ids[a] == ids[b]) return Err::bad_value;
     }
   }
-  Err e = per_joint(c, [](uint8_t, float v) { return v >= 1 && v <= 253; },
+  Err e = per_joint(c, [](uint8_t, float v) { return v >= 1 && v <= 253 && v == (float)(uint8_t)v; },
                     [&s](uint8_t j, float v) { s.servo_id[j] = (uint8_t)v; });
   if (e == Err::Ok) reinit_servos();
   return e;
@@ -96,9 +96,14 @@ Err cmd_M2520(Ctx& c) {
   if (p != 0 && p != 1) return Err::bad_value;
   uint16_t* lo = p == 0 ? &s.z_us_at_min : &s.grip_us_closed;
   uint16_t* hi = p == 0 ? &s.z_us_at_max : &s.grip_us_open;
+  if (!c.w.has('L') && !c.w.has('H')) {  // a query: the calibration as it is
+    c.out.pstr(RA_PSTR("P:")).u32((uint32_t)p).pstr(RA_PSTR(" L:")).u32(*lo).pstr(RA_PSTR(" H:")).u32(*hi).end();
+    return Err::Ok;
+  }
   float l = c.w.get_or('L', *lo), h = c.w.get_or('H', *hi);
+  // Whole microseconds, and two distinct ends: equal ones map the whole range to one pulse.
   if (!(l >= settings::kPulseMinUs && l <= settings::kPulseMaxUs && h >= settings::kPulseMinUs &&
-        h <= settings::kPulseMaxUs)) {
+        h <= settings::kPulseMaxUs) || l != (float)(uint16_t)l || h != (float)(uint16_t)h || l == h) {
     return Err::bad_value;
   }
   *lo = (uint16_t)l;

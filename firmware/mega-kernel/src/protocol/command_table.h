@@ -136,12 +136,14 @@
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
     "(up to seconds); real-time bytes and the other port stay live, the ok comes when done.") \
-  X(M, 2510, kSync | kSettings, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""),              \
-    "joint servo IDs", "Distinct IDs; takes effect at once (the bus is re-initialised: motors "  \
-    "off, send M17).")                  \
+  X(M, 2510, kSync | kSettings | kStoppedOk, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""), \
+    "joint servo IDs", "Distinct whole IDs; takes effect at once (the bus is re-initialised: "  \
+    "motors off, send M17). Runs when stopped or faulted too: a wrong ID's no_reply fault "    \
+    "is mended by M2510 with the right one, then M999.")                                      \
   X(M, 2520, kSync | kSettings, "P:int::0 = Z stage, 1 = gripper|"                            \
     "L:int:us:pulse at Z min / gripper closed|H:int:us:pulse at Z max / gripper open",       \
-    "FT90M pulse calibration", "Pulses between 500 and 2500 us.")                            \
+    "FT90M pulse calibration", "Whole pulses between 500 and 2500 us, L and H distinct "      \
+    "(H below L reverses the servo). With neither, one data line P: L: H: (the calibration).") \
   X(M, 2700, kStoppedOk, "S:int::0 = Wi-Fi down, 1 = up, 2 = a client connected|"            \
     "C:int::connected clients",                                                              \
     "Wi-Fi link state (sent by the D1 mini)",                                                \
