@@ -17,31 +17,26 @@ std::string hits(const std::string& bytes) {
   return at;
 }
 
-TEST(EmergencyScan, PlainAndNumberedLinesStopAtTheByteAfterM112) {
-  EXPECT_EQ(hits("M112\n"), "4,");
-  EXPECT_EQ(hits("m112\r\n"), "4,");
-  EXPECT_EQ(hits("  M112 ; now\n"), "6,");
-  EXPECT_EQ(hits("N12 M112*33\n"), "8,");
-  EXPECT_EQ(hits("G4 P3000\nG4 P3000\nM112\n"), "22,");
-  EXPECT_EQ(hits("M112\nM112\n"), "4,9,");
-}
+struct Case {
+  const char* bytes;
+  const char* hits;  // the offsets at which feed() says M112
+};
 
-TEST(EmergencyScan, LookalikesAndOtherCommandsDoNot) {
-  EXPECT_EQ(hits("M1120\n"), "");
-  EXPECT_EQ(hits("M112X\n"), "");
-  EXPECT_EQ(hits("M11 2\n"), "");
-  EXPECT_EQ(hits("G1 M112\n"), "");
-  EXPECT_EQ(hits("G4 P1 ; M112\n"), "");
-  EXPECT_EQ(hits("(M112)\n"), "");
-  EXPECT_EQ(hits("N1x M112\n"), "");
-  EXPECT_EQ(hits("M112\t\n"), "");  // a tab is a bad character: the line is refused
-  EXPECT_EQ(hits("M11\x01" "2\n"), "");  // a damaged byte
-}
+// Plain and numbered lines stop at the byte after "M112"; lookalikes and other commands do
+// not; noise or a line cut short ends at its newline, and the next line is scanned afresh.
+const Case kCases[] = {
+    {"M112\n", "4,"},          {"m112\r\n", "4,"},          {"  M112 ; now\n", "6,"},
+    {"N12 M112*33\n", "8,"},   {"G4 P3000\nG4 P3000\nM112\n", "22,"},
+    {"M112\nM112\n", "4,9,"},  {"M1120\n", ""},             {"M112X\n", ""},
+    {"M11 2\n", ""},           {"G1 M112\n", ""},           {"G4 P1 ; M112\n", ""},
+    {"(M112)\n", ""},          {"N1x M112\n", ""},
+    {"M112\t\n", ""},  // a tab is a bad character: the line is refused
+    {"M11\x01" "2\n", ""},  // a damaged byte
+    {"\xff\xfe garbage\nM112\n", "15,"}, {"M11\nM112\n", "8,"},
+};
 
-TEST(EmergencyScan, ALineCutShortStartsAfresh) {
-  // Noise without a newline, then a newline: the next line is scanned from its start.
-  EXPECT_EQ(hits("\xff\xfe garbage\nM112\n"), "15,");
-  EXPECT_EQ(hits("M11\nM112\n"), "8,");
+TEST(EmergencyScan, StopsAtTheByteAfterM112AndOnlyThere) {
+  for (const Case& c : kCases) EXPECT_EQ(hits(c.bytes), c.hits) << c.bytes;
 }
 
 }  // namespace
