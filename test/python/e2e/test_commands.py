@@ -104,6 +104,13 @@ def case_M110(robot):
     robot.ok(f"{line}*{cs}")
     bad = robot.cmd("N13 M114*0")
     assert bad.code in (5, 6) and "resend:12" in bad.final, bad
+    # A damaged N with a good checksum: resent, not refused as an unknown command (error:1).
+    for damaged in ("N-1 G4 P1", "Nx12 G4 P1", "G4 P1"):
+        cs = 0
+        for ch in damaged.encode():
+            cs ^= ch
+        r = robot.cmd(f"{damaged}*{cs}")
+        assert r.code == 6 and "resend:12" in r.final, (damaged, r)
 
 
 def case_M112(robot):

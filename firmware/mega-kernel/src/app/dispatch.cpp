@@ -215,6 +215,9 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   }
   if (L.has_checksum && !L.checksum_ok) return reply_error(port, p, Err::checksum);
   if (L.numbered && !L.has_checksum) return reply_error(port, p, Err::no_checksum);
+  // A checksum without a line number (as Marlin: "No Line Number with checksum"): its N was
+  // damaged ("N-1", "Nx7"), so the line is resent rather than refused as a bad command.
+  if (L.has_checksum && !L.numbered) return reply_error(port, p, Err::line_number);
   if (L.numbered) {
     bool is_m110 = perr == Err::Ok && L.letter == 'M' && L.number == 110;
     if (!is_m110 && L.line_number != p.stats.last_n + 1) {

@@ -156,7 +156,7 @@
   X(3, line_too_long, "line too long", "more than line_max characters before the newline")  \
   X(4, bad_character, "bad character", "a byte outside printable ASCII (noise, wrong baud)") \
   X(5, checksum, "checksum mismatch", "numbered line with a wrong *checksum: resend")        \
-  X(6, line_number, "line number out of sequence", "N is not the expected one: resend")     \
+  X(6, line_number, "line number out of sequence", "N is not the expected one, or a *checksum came without N: resend") \
   X(7, no_checksum, "numbered line without checksum", "N<n> needs *<xor>: resend")          \
   X(8, missing_word, "missing word", "a word the command needs is not there")               \
   X(9, bad_word, "word not accepted", "the command does not take this letter")              \
