@@ -86,8 +86,9 @@
     "|Z:float:mm/s:maximum speed of the Z stage",                                            \
     "maximum speeds", "Each within the joint's limit from config/arm.json. A joint's mean "  \
     "speed over a move: within each S_JOG the servo's own profile (Acceleration Ratio 25 %, "  \
-    "its default: a quarter of the playtime to speed up, a quarter to slow down) peaks at 4/3 " \
-    "of it, so a hard peak limit wants M203 at 3/4 of that limit.")                           \
+    "its default: a quarter of the playtime to speed up, a quarter to slow down) peaks at up " \
+    "to 4/3 of it (less past 2 s, the ramps capped at 504 ms), so a hard peak limit wants "   \
+    "M203 at 3/4 of that limit.")                                                             \
   X(M, 206, kSync | kSettings, RA_W_JOINTS4("zero offset", "deg"), "joint zero offsets",     \
     "Servo angle at joint angle 0 (calibration). The bus is re-initialised: motors off, "  \
     "send M17.")                                           \
