@@ -185,3 +185,25 @@ def test_a_move_too_slow_for_the_executor_is_refused_on_its_line(robot):
     assert r.ok, r
     robot.ok("M112")  # no need to wait 6 minutes
     robot.ok("M999")
+
+
+def test_after_a_stop_the_reported_pose_is_where_the_servos_hold(robot):
+    """`!` mid-move: the servos hold where they are, which the pose estimate trails by up to
+    a degree or so at speed. M114 and @status showed the estimate (A:13.51 with the servo at
+    13.97) until M999; now the planned pose follows the servos' reads once they are at rest."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 A0 B0 C0 D0")
+    robot.wait_idle()
+    robot.ok("G1 A90 F3000")  # 50 deg/s
+    time.sleep(0.3)
+    robot.usb.write(b"!")
+    assert robot.usb.read_until(lambda l: l.startswith("@stop"), 2.0)
+    time.sleep(0.6)
+    t = m114(robot)
+    planned = [float(t[k]) for k in "ABCD"]
+    measured = [float(t["M" + k]) for k in "ABCD"]
+    assert 5.0 < planned[0] < 85.0, t  # stopped part way
+    assert all(abs(p - m) <= 0.33 for p, m in zip(planned, measured)), t  # a count
+    assert robot.status()["A"] == t["A"]
+    robot.ok("M999")

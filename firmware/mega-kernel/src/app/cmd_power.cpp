@@ -42,24 +42,6 @@ Err begin_step(Ctx& c, Step s, HxError started) {
   return kAgain;
 }
 
-// The planned and executed pose follow what the servos measure (after torque-free moves by
-// hand, after a stop), clamped into the limits.
-void resync_pose() {
-  float deg[4];
-  if (!servo_measured(deg)) return;
-  Kernel& k = kernel();
-  const kin::ArmModel& arm = kin::default_arm();
-  motion::PlanPose p = k.exec.now();
-  for (uint8_t j = 0; j < 4; ++j) {
-    float r = motion::deg_to_rad(deg[j]);
-    if (r < arm.min_rad[j]) r = arm.min_rad[j];
-    if (r > arm.max_rad[j]) r = arm.max_rad[j];
-    p.q.rad[j] = r;
-  }
-  k.exec.reset(p);
-  k.planner.reset(p);
-}
-
 // Torque to `t`: (re)initialise the bus first when it is not ready.
 Err torque_machine(Ctx& c, herkulex::Torque t) {
   uint32_t now = board::micros_now();
@@ -77,6 +59,24 @@ Err torque_machine(Ctx& c, herkulex::Torque t) {
 }
 
 }  // namespace
+
+// The planned and executed pose follow what the servos measure (after torque-free moves by
+// hand, after a stop), clamped into the limits.
+void resync_pose() {
+  float deg[4];
+  if (!servo_measured(deg)) return;
+  Kernel& k = kernel();
+  const kin::ArmModel& arm = kin::default_arm();
+  motion::PlanPose p = k.exec.now();
+  for (uint8_t j = 0; j < 4; ++j) {
+    float r = motion::deg_to_rad(deg[j]);
+    if (r < arm.min_rad[j]) r = arm.min_rad[j];
+    if (r > arm.max_rad[j]) r = arm.max_rad[j];
+    p.q.rad[j] = r;
+  }
+  k.exec.reset(p);
+  k.planner.reset(p);
+}
 
 Err cmd_M17(Ctx& c) {
   if (c.first_call) cancel_brake();

@@ -190,11 +190,36 @@ const motion::SpeedLimits& speed_limits() {
   return l;
 }
 
+namespace {
+
+// Reads made after the stop in which every servo is at rest (or 300 ms, as M400 waits at
+// most): the planned pose then follows them, so that M114 and @status show where the arm
+// holds (0.5 to 1.4 degrees off before, until M999). Nothing moves: the state is stopped.
+constexpr uint32_t kStopRestWaitUs = 300000;
+void resync_after_stop() {
+  Kernel& k = the_kernel;
+  const uint32_t since = k.resync_after_stop_us;
+  if (k.check_mode || k.exec.active() || !k.queue.empty()) {
+    k.resync_after_stop_us = 0;
+    return;
+  }
+  if (servo_settled_since(since) ||
+      (int32_t)(board::micros_now() - since) > (int32_t)kStopRestWaitUs) {
+    if (k.stopped) resync_pose();
+    k.resync_after_stop_us = 0;
+    return;
+  }
+  k.want_fresh = true;
+}
+
+}  // namespace
+
 void stop_motion(const char* reason, bool brake) {
   Kernel& k = the_kernel;
   k.exec.stop(&k.queue);
   k.planner.reset(k.exec.now());
   k.stopped = true;
+  if (!k.check_mode) k.resync_after_stop_us = board::micros_now() | 1u;
   dispatch_abort_waiting();
   if (brake) brake_start();
   proto::Out(proto::kToBoth).pstr(RA_PSTR("@stop reason:")).str(reason).end();
@@ -297,6 +322,7 @@ void step() {
   // Between the stages below, a line that ended for an idle arm is taken at once (one byte
   // test when none did): its jog does not wait for the pass's next read of the port.
   if (dispatch_line_end_seen() && !k.exec.active()) dispatch_line_ends(now_ms);
+  if (k.resync_after_stop_us) resync_after_stop();
   PollNeeds needs = {k.exec.active(), pending, k.want_fresh,
                      k.exec.active() ? k.exec.next_due_us() : 0};
   k.want_fresh = false;

@@ -25,6 +25,9 @@ struct Kernel {
   // Per port: M112 lines already acted on as they came in (emergency_scan.h), whose own
   // line is still to run: it then only answers. Cleared by M999.
   uint8_t m112_early[2];
+  // After a stop the servos hold where they are, not where the pose estimate put them: the
+  // planned pose follows their reads once they are at rest (0: none owed; else since when).
+  uint32_t resync_after_stop_us;
   bool check_mode;       // M2303
   bool relative;         // G91
   bool advanced_ok;      // M2304
@@ -80,6 +83,9 @@ void reports_may_run_jogs(bool on);
 // Actions shared by commands and real-time bytes.
 void stop_motion(const char* reason, bool brake);  // ! / M112 / runtime error: latch stopped
 void latch_fault(uint8_t joint, const char* name);
+// The planned pose from what the servos measure (M17, M999, and once the servos have come to
+// rest after a stop: cmd_power.cpp).
+void resync_pose();
 
 }  // namespace app
 }  // namespace redarm
