@@ -157,3 +157,31 @@ TEST(Sequences, ClearOfOneSequenceIsIncrementalAndKeepsTheOthersInOrder) {
     ++i;
   }
 }
+
+// Counting reads the tag byte (sequence and deleted flag) of each entry: it must agree with
+// decoding every point, and a header that is not ours says whether it was erased or damaged.
+TEST(Sequences, TagCountsMatchDecodingAndTheHeaderSaysBlankOrCrc) {
+  fake::reset_all();
+  EXPECT_EQ(seq::begin(), settings::LoadResult::Blank);  // erased EEPROM
+  EXPECT_EQ(seq::begin(), settings::LoadResult::Ok);     // its header was written then
+  for (uint16_t i = 0; i < 100; ++i) {
+    seq::Point p = {{0.01f * i, 0, 0, 0}, 10, 50, i % 2 == 1};
+    ASSERT_TRUE(seq::append((uint8_t)(i * 7 % 8), p));
+  }
+  // A dropped entry (its deleted flag set, as a clear leaves it mid-way) counts for nobody.
+  fake::eeprom()[seq::kPointsAddr + 5 * seq::kPointBytes + seq::kTagByte] |= seq::kDeletedMask;
+  uint16_t all[seq::kSequences];
+  seq::count_all(all);
+  for (uint8_t s = 0; s < seq::kSequences; ++s) {
+    uint16_t decoded = 0, cursor = 0;
+    seq::Point q;
+    while (seq::next(s, &cursor, &q)) ++decoded;
+    EXPECT_EQ(seq::count(s), decoded) << "sequence " << (int)s;
+    EXPECT_EQ(all[s], decoded) << "sequence " << (int)s;
+  }
+  EXPECT_EQ(all[5 * 7 % 8], 11);  // 12 appended (entries 5, 13 .. 93), one dropped
+  fake::eeprom()[seq::kHeaderAddr] ^= 0xFF;  // a damaged magic is not a blank EEPROM
+  fake::eeprom()[seq::kHeaderAddr + 1] ^= 0xFF;
+  EXPECT_EQ(seq::begin(), settings::LoadResult::Crc);
+  EXPECT_EQ(seq::used(), 0);
+}

@@ -83,6 +83,31 @@ class Robot:
         assert r.ok, f"{line!r} -> {r}"
         return r
 
+    def ok_repeated(self, line, n, port="usb", timeout_s=20.0) -> Reply:
+        """Sends `line` n times, as many at a time as fit the kernel's 256-byte receive ring
+        (a round trip a batch, not a line: 300 x M2410 in 0.7 s rather than 6 s); every reply
+        must be ok. Returns the last."""
+        p = self.port(port)
+        per = max(1, 240 // (len(line) + 1))
+        r = None
+        while n > 0:
+            k = min(per, n)
+            p.write((line + "\n").encode("latin-1") * k)
+            for _ in range(k):
+                r = self.reply(p, timeout_s)
+                assert r.ok, f"{line!r} -> {r}"
+            n -= k
+        return r
+
+    def reply_seconds(self, since, port="usb"):
+        """Simulated time (16 MHz cycles) from the first byte the port received after trace
+        event `since` to the last byte it sent: a command's time on the MCU, reply included."""
+        self.trace.poll()
+        ev = [e for e in self.trace.events[since:] if e["kind"] == "uart" and e["port"] == port]
+        rx = [e["cyc"] for e in ev if e["dir"] == "rx"]
+        tx = [e["cyc"] for e in ev if e["dir"] == "tx"]
+        return (tx[-1] - rx[0]) / 16e6
+
     def status(self, port="usb", timeout_s=5.0) -> dict:
         p = self.port(port)
         p.write(b"?")

@@ -30,8 +30,7 @@ def test_a_long_sequence_lists_whole_without_a_reset(robot):
     ring past the 1 s watchdog: a 250-point list reset the Mega after 217 points, no `ok`."""
     robot.ok("M17")
     robot.ok("M2413 S3")
-    for _ in range(300):
-        robot.ok("M2410 S3", timeout_s=20)
+    robot.ok_repeated("M2410 S3", 300)
     resets = robot.reset_count()
     r = robot.cmd("M2411 S3", timeout_s=30)
     points = [line for line in r.data if line.startswith("pt ")]

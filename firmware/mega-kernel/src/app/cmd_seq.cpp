@@ -38,17 +38,22 @@ void print_point(proto::Out& o, uint16_t i, const seq::Point& p) {
 
 }  // namespace
 
+// Check mode (M2303 S1) is a dry run: the pose is the planned one (where the checked moves
+// would have left the arm), everything is validated and the reply is the one a real append
+// would give, but the EEPROM is not written.
 Err cmd_M2410(Ctx& c) {
   if (seq::clearing()) return kAgain;  // the log is being compacted (M2413 on a port)
   uint8_t s;
   Err e = sequence_word(c.w, &s);
   if (e != Err::Ok) return e;
+  const float linear = c.w.get_or('L', 0);
+  if (linear != 0 && linear != 1) return Err::bad_value;
   Kernel& k = kernel();
   seq::Point p;
-  const motion::PlanPose& now = k.exec.now();
+  const motion::PlanPose& now = k.check_mode ? k.planner.pose() : k.exec.now();
   float deg[4];
   for (uint8_t j = 0; j < 4; ++j) p.joint_rad[j] = now.q.rad[j];
-  if (!k.torque_on) {
+  if (!k.torque_on && !k.check_mode) {
     if (!servo_measured(deg)) return Err::servo_bus;
     for (uint8_t j = 0; j < 4; ++j) p.joint_rad[j] = motion::deg_to_rad(deg[j]);
   }
@@ -57,19 +62,23 @@ Err cmd_M2410(Ctx& c) {
   if (!kin::within_limits(kin::default_arm(), q)) return Err::joint_limits;
   p.z_mm = now.z_mm;
   p.grip_pct = now.grip_pct;
-  p.linear = c.w.get_or('L', 0) == 1;
-  if (!seq::append(s, p)) return Err::storage;
+  p.linear = linear == 1;
+  const uint8_t dry = k.check_mode ? 1 : 0;  // the point a real append would have added
+  if (dry ? seq::used() >= seq::kCapacity : !seq::append(s, p)) return Err::storage;
   c.ok_begin();
-  c.out.pstr(RA_PSTR(" S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s));
-  c.out.pstr(RA_PSTR(" free:")).u32(seq::kCapacity - seq::used());
+  c.out.pstr(RA_PSTR(" S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s) + dry);
+  c.out.pstr(RA_PSTR(" free:")).u32(seq::kCapacity - seq::used() - dry);
   return Err::Ok;
 }
 
 Err cmd_M2411(Ctx& c) {
   if (seq::clearing()) return kAgain;
   if (!c.w.has('S')) {
+    // One pass over the log's tag bytes (~495 one-byte reads), not a count per sequence.
+    uint16_t n[seq::kSequences];
+    seq::count_all(n);
     for (uint8_t s = 0; s < seq::kSequences; ++s) {
-      c.out.pstr(RA_PSTR("seq S:")).u32(s).pstr(RA_PSTR(" points:")).u32(seq::count(s)).end();
+      c.out.pstr(RA_PSTR("seq S:")).u32(s).pstr(RA_PSTR(" points:")).u32(n[s]).end();
     }
     c.out.pstr(RA_PSTR("store used:")).u32(seq::used()).pstr(RA_PSTR(" free:")).u32(seq::kCapacity - seq::used()).end();
     return Err::Ok;
@@ -151,13 +160,15 @@ Err cmd_M2412(Ctx& c) {
 
 // One sequence: the kernel loop compacts the log a step per pass (it can take seconds of
 // EEPROM writes), so real-time bytes, the other port and motion keep running; an aborted
-// M2413 still finishes its clear. scratch[0]: 1 once this port's clear has begun.
+// M2413 still finishes its clear. scratch[0]: 1 once this port's clear has begun. Check mode:
+// the words are checked and the ok comes, but nothing is erased (a dry run writes nothing).
 Err cmd_M2413(Ctx& c) {
   uint8_t s = seq::kSequences;
   if (c.w.has('S')) {
     Err e = sequence_word(c.w, &s);
     if (e != Err::Ok) return e;
   }
+  if (kernel().check_mode && !c.scratch[0]) return Err::Ok;
   if (!c.scratch[0]) {
     if (seq::clearing()) return kAgain;  // the other port's clear first
     if (s >= seq::kSequences) {

@@ -107,6 +107,8 @@ Err cmd_M2520(Ctx& c) {
 }
 
 Err cmd_M500(Ctx&) {
+  // Check mode (M2303 S1) is a dry run, and the EEPROM outlives it: the ok, nothing written.
+  if (kernel().check_mode) return Err::Ok;
   settings::save(&settings::current());
   settings::Settings check;
   return settings::load(&check) == settings::LoadResult::Ok ? Err::Ok : Err::storage;

@@ -230,7 +230,7 @@ void begin() {
   board::serial_begin(board::kPortBus, 115200);
   Kernel& k = the_kernel;
   settings::LoadResult lr = settings::load(&settings::current());
-  seq::begin();
+  const settings::LoadResult sr = seq::begin();
   k.torque_on = k.stopped = k.faulted = k.check_mode = k.relative = k.advanced_ok = false;
   k.type_policy = motion::kPolicyAny;
   k.feed_per_min = 3000.0f;
@@ -261,6 +261,10 @@ void begin() {
   o.pstr(RA_PSTR(" settings:")).str(settings::load_result_name(lr)).end();
   if (lr != settings::LoadResult::Ok) {
     o.pstr(RA_PSTR("@warn settings:defaults reason:")).str(settings::load_result_name(lr)).end();
+  }
+  // An invalid log header starts an empty log: blank on a new board, crc when points are lost.
+  if (sr != settings::LoadResult::Ok) {
+    o.pstr(RA_PSTR("@warn sequences:empty reason:")).str(settings::load_result_name(sr)).end();
   }
   kin::prepare_fast_ik(kin::default_arm());  // not in the first Cartesian G0's latency
   board::watchdog_begin();

@@ -94,7 +94,8 @@
   X(M, 400, kWaits | kStoppedOk, "", "wait for the queue to empty",                          \
     "The ok comes when every queued move has ended and every servo has been read since "     \
     "(so M114's MA..MD are where the motion ended; @busy meanwhile); error:26 if stopped.")  \
-  X(M, 500, kSync | kStoppedOk, "", "save settings to EEPROM", "")                           \
+  X(M, 500, kSync | kStoppedOk, "", "save settings to EEPROM",                               \
+    "Check mode (M2303): ok, nothing is written.")                                           \
   X(M, 501, kSync | kStoppedOk, "", "load settings from EEPROM",                             \
     "A corrupt or old image leaves the defaults and an @warn event.")                        \
   X(M, 502, kSync | kStoppedOk, "", "reset settings to defaults", "RAM only; M500 stores.")   \
@@ -119,13 +120,16 @@
     "ok X: Y: R: type: for the given joints (left out: current).")                           \
   X(M, 2303, kStoppedOk, "S:int::1 = on, 0 = off", "check mode (dry run)",                   \
     "Moves are validated (IK, limits, types) and update the planned position, but nothing "  \
-    "is queued or moves. Leaving check mode restores the real planned position.")            \
+    "is queued or moves. Leaving check mode restores the real planned position. Nothing "   \
+    "is written to the EEPROM either: M500, M2410 and M2413 reply as usual and store nothing.") \
   X(M, 2304, kStoppedOk, "S:int::1 = on, 0 = off", "free slots in each ok",                  \
     "ok Q:<free queue slots> N:<line> on every reply (Marlin ADVANCED_OK).")                 \
   X(M, 2410, kSync, "S:int::sequence 0..7|L:int::1 = replay with a G1 line",                 \
     "record the current pose into a sequence",                                               \
     "Appends the pose (joints, Z, gripper) to sequence S in EEPROM. With the motors off, "   \
-    "the pose is read from the servos (teach-in by hand).")                                  \
+    "the pose is read from the servos (teach-in by hand). L other than 0 or 1 is error:10. " \
+    "Check mode (M2303): the planned pose is checked and the reply is as for a real append, " \
+    "but nothing is written.")                                                               \
   X(M, 2411, kStoppedOk, "S:int::sequence 0..7", "list sequences",                           \
     "Without S: one data line per sequence and the free points; with S: its points.")        \
   X(M, 2412, kWaits | kTorque | kIk, "S:int::sequence 0..7|L:int::repeat count (default 1)", \
@@ -133,7 +137,8 @@
     "While the arm moves, each point is planned between two jogs, as a G1 would be.")        \
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
-    "(up to seconds); real-time bytes and the other port stay live, the ok comes when done.") \
+    "(up to seconds); real-time bytes and the other port stay live, the ok comes when done. " \
+    "Check mode (M2303): S is checked, nothing is erased.")                                  \
   X(M, 2510, kSync | kSettings, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""),              \
     "joint servo IDs", "Distinct IDs; takes effect at once (the bus is re-initialised: motors "  \
     "off, send M17).")                  \
@@ -191,7 +196,7 @@
   X(fault, "a servo fault: motion stopped, state fault until M999")                      \
   X(stop, "motion stopped by ! or M112, or by a runtime error (reason:)")                \
   X(error, "an error during motion, after the line was accepted (code: text:)")          \
-  X(warn, "a warning: settings reset to defaults, EEPROM image old or corrupt, M112's brake retried...")
+  X(warn, "a warning: settings reset to defaults, EEPROM image old or corrupt, sequence log lost, M112's brake retried...")
 
 namespace redarm {
 namespace proto {

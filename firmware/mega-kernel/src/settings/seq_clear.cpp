@@ -12,7 +12,6 @@ namespace seq {
 namespace {
 
 constexpr uint8_t kReadsPerStep = 4;   // ~8 us each on the AVR
-constexpr uint8_t kDeletedMask = 0x80;  // bit 63 of a point: byte 7, top bit
 
 enum Phase : uint8_t { kIdle, kScan, kUnflag, kCopy, kValidate, kMark, kHeader };
 
@@ -73,9 +72,9 @@ bool clear_step() {
           return false;
         }
         board::eeprom_read(addr_of(c.in), c.raw, kPointBytes);
-        uint8_t which;
-        Point p;
-        const bool keep = decode(c.raw, &which, &p) && which != c.target;
+        // By the tag byte, as count() does: no float decode in a step.
+        const uint8_t t = c.raw[kTagByte];
+        const bool keep = !(t & kDeletedMask) && tag_sequence(t) != c.target;
         if (!keep) {
           ++c.in;
         } else if (c.out == c.in) {

@@ -70,24 +70,41 @@ bool decode(const uint8_t in[kPointBytes], uint8_t* s, Point* p) {
   return !((bits >> 63) & 1);
 }
 
-void begin() {
+settings::LoadResult begin() {
   board::eeprom_read(kHeaderAddr, &header, sizeof(header));
   valid_at_boot = header.magic == kMagic && header.count <= kCapacity &&
                   header.crc == settings::crc16((const uint8_t*)&header, 4);
-  if (!valid_at_boot) {
-    header.count = 0;
-    write_header();
-  }
+  if (valid_at_boot) return settings::LoadResult::Ok;
+  // Not the settings' test (magic alone): a flipped magic byte is damage, not a blank EEPROM.
+  const uint8_t* b = (const uint8_t*)&header;
+  bool erased = true;
+  for (uint8_t i = 0; i < sizeof(header); ++i) erased = erased && b[i] == 0xFF;
+  header.count = 0;
+  write_header();
+  return erased ? settings::LoadResult::Blank : settings::LoadResult::Crc;
 }
 
 bool header_was_valid() { return valid_at_boot; }
 uint16_t used() { return header.count; }
 
+uint8_t tag(uint16_t index) {
+  uint8_t t;
+  board::eeprom_read((uint16_t)(kPointsAddr + index * kPointBytes + kTagByte), &t, 1);
+  return t;
+}
+
 uint16_t count(uint8_t s) {
-  uint16_t n = 0, cursor = 0;
-  Point p;
-  while (next(s, &cursor, &p)) ++n;
+  uint16_t n = 0;
+  for (uint16_t i = 0; i < header.count; ++i) n += tag_live(tag(i), s);
   return n;
+}
+
+void count_all(uint16_t out[kSequences]) {
+  memset(out, 0, kSequences * sizeof(out[0]));
+  for (uint16_t i = 0; i < header.count; ++i) {
+    const uint8_t t = tag(i);
+    if (!(t & kDeletedMask)) ++out[tag_sequence(t)];
+  }
 }
 
 bool append(uint8_t s, const Point& p) {
@@ -97,14 +114,18 @@ bool append(uint8_t s, const Point& p) {
   board::eeprom_update(kPointsAddr + header.count * kPointBytes, raw, kPointBytes);
   ++header.count;
   write_header();
+  // Up to 12 changed bytes at ~3.4 ms each on the AVR (the simulator writes at once), and a
+  // batch of M2410 lines can all run in one loop pass: ~25 of them would outlast the watchdog.
+  board::watchdog_kick();
   return true;
 }
 
 bool next(uint8_t s, uint16_t* cursor, Point* p) {
   while (*cursor < header.count) {
+    const uint16_t i = (*cursor)++;
+    if (!tag_live(tag(i), s)) continue;  // another sequence's point: not decoded
     uint8_t raw[kPointBytes];
-    board::eeprom_read(kPointsAddr + *cursor * kPointBytes, raw, kPointBytes);
-    ++*cursor;
+    board::eeprom_read(kPointsAddr + i * kPointBytes, raw, kPointBytes);
     uint8_t which;
     if (decode(raw, &which, p) && which == s) return true;
   }

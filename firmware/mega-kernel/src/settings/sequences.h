@@ -4,6 +4,8 @@
 
 #include <stdint.h>
 
+#include "settings/settings.h"
+
 namespace redarm {
 namespace seq {
 
@@ -25,9 +27,24 @@ struct Point {
 void encode(const Point& p, uint8_t seq, uint8_t out[kPointBytes]);
 bool decode(const uint8_t in[kPointBytes], uint8_t* seq, Point* p);  // false: deleted
 
-void begin();  // reads the header; a damaged one starts an empty log
+// The last byte of a point alone says whose it is: bits 59..61 (its bits 3..5) the sequence,
+// bit 63 (its top bit) deleted. Counting and skipping read that one byte, never the floats:
+// a decode is ~0.5 ms on the AVR, and 8 counts of a full log decoded took past the watchdog.
+constexpr uint8_t kTagByte = kPointBytes - 1;
+constexpr uint8_t kDeletedMask = 0x80;
+inline uint8_t tag_sequence(uint8_t tag) { return (tag >> 3) & 7; }
+inline bool tag_live(uint8_t tag, uint8_t seq) {
+  return !(tag & kDeletedMask) && tag_sequence(tag) == seq;
+}
+uint8_t tag(uint16_t index);  // one EEPROM byte: the tag of log entry `index`
+
+// Reads the header; a missing or damaged one starts an empty log. Blank: the header bytes are
+// erased (never written); Crc: anything else invalid (a torn write, a flipped bit), so the
+// points that were there are lost and the kernel warns. Never Version.
+settings::LoadResult begin();
 uint16_t used();  // log entries
-uint16_t count(uint8_t seq);
+uint16_t count(uint8_t seq);  // one byte read per entry
+void count_all(uint16_t out[kSequences]);  // every sequence's count in one pass
 bool append(uint8_t seq, const Point& p);  // false when the store is full
 // Iterates the points of `seq`: start with *cursor = 0; false at the end.
 bool next(uint8_t seq, uint16_t* cursor, Point* p);
