@@ -106,3 +106,82 @@ def test_an_unreachable_target_leaves_the_stack_its_margin(robot):
     margin = int(tokens(" ".join(robot.ok("M122").data))["stack_margin"])
     # measured: 1,287 bytes (148 before the float selector's searches went out of line)
     assert margin > 1000, margin
+
+
+def test_m112_acts_when_it_arrives_not_when_the_lines_ahead_have_run(robot):
+    """M112 behind a full queue of dwells, held ones and an M400: its bytes stop the arm as
+    they come in (Marlin's emergency parser); it used to wait its turn, 3 s and more here.
+    Its own line then answers ok once, after the lines ahead of it, with one @stop."""
+    robot.ok("M999")
+    robot.ok("M17")
+    n_dwell = int(robot.status()["Q"]) + 3
+    robot.usb.send("\n".join(["G4 P3000"] * n_dwell + ["M400"]))
+    time.sleep(0.5)
+    finals = []
+    while True:
+        r = robot.reply(robot.usb, timeout_s=0.3)
+        if r.final is None:
+            break
+        finals.append(r.final)
+    n_before = len(finals)
+    assert n_before < n_dwell, finals  # the queue is full: the rest are held
+    sent = time.monotonic()
+    robot.usb.send("M112")
+    stop = robot.usb.read_until(lambda l: l.startswith("@stop"), 2.0)
+    assert stop and "reason:M112" in stop[-1], stop
+    assert time.monotonic() - sent < 0.5
+    while len(finals) < n_dwell + 2:
+        r = robot.reply(robot.usb, timeout_s=10)
+        assert r.final is not None, finals
+        finals.append(r.final)
+    assert finals[-1].startswith("ok"), finals  # M112's own line
+    held = finals[n_before:n_dwell]
+    assert held and all(f.startswith("error:16") for f in held), finals  # refused, not run
+    assert robot.status()["state"] == "stopped"
+    assert robot.usb.read_until(lambda l: l.startswith("@stop"), 0.5) is None  # one stop
+    robot.ok("M999")
+
+
+def test_m112_in_a_numbered_line_and_not_in_lookalikes(robot):
+    robot.ok("M999")
+    robot.ok("M17")
+    for line in ("M1120", "G4 P1 ; M112", "M11 2", "(M112)"):
+        robot.cmd(line)
+        assert robot.status()["state"] != "stopped", line
+    robot.ok("M110 N6")
+    line = "N7 M112"
+    cs = 0
+    for ch in line:
+        cs ^= ord(ch)
+    assert robot.cmd("%s*%d" % (line, cs)).ok
+    assert robot.status()["state"] == "stopped"
+    robot.ok("M999")
+
+
+def test_a_move_too_slow_for_the_executor_is_refused_on_its_line(robot):
+    """F far too low for a move's length (over 10 minutes) used to get ok, then stop the arm
+    mid-way (@error code:10, @stop); F0.005 on 6 degrees (1,200 minutes) ran with its times
+    wrapped. Now the line gets error:10, nothing is queued and nothing moves."""
+    robot.ok("M999")
+    robot.ok("M17")
+    robot.ok("G0 X100 Y150")
+    robot.wait_idle()
+    before = robot.joints()
+    a6 = "A%.2f" % (float(robot.status()["A"]) + 6)  # 6 degrees away
+    for line in ("G1 X200 Y0 F0.001", "G1 A20 F0.001", "G1 %s F0.005" % a6, "G0 X150 Y100 F0.001"):
+        r = robot.cmd(line)
+        if line.startswith("G0"):
+            assert r.ok, (line, r)  # G0 runs at the joints' M203 speeds: F is only modal
+            robot.wait_idle()
+            robot.ok("G0 X100 Y150 F3000")
+            robot.wait_idle()
+            continue
+        assert r.code == 10, (line, r)
+        s = robot.status()
+        assert s["state"] == "holding", (line, s)  # not moving, not stopped
+    after = robot.joints()
+    assert all(abs(a - b) < 0.4 for a, b in zip(before, after)), (before, after)
+    r = robot.cmd("G1 %s F1" % a6)  # 6 degrees at 1 deg/min: 6 minutes, accepted
+    assert r.ok, r
+    robot.ok("M112")  # no need to wait 6 minutes
+    robot.ok("M999")

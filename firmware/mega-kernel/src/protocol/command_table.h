@@ -65,7 +65,9 @@
     "set the line number", "Per port. Also accepted as N<n> M110*<cs>.")                     \
   X(M, 112, kStoppedOk, "", "emergency stop",                                                \
     "Motion ends, the queue is cleared, the joint servos brake (repeated until every servo "  \
-    "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999.") \
+    "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999. " \
+    "It acts as its bytes come in, as ! does (a line M112 or N<n> M112*<cs>), not after the "  \
+    "lines queued or held ahead of it; its own ok follows theirs.")                          \
   X(M, 113, kStoppedOk, "S:float:s:interval (0 = off, default 2)",                           \
     "busy keepalive interval", "While a command waits (M400, M2412...) the port receives "   \
     "@busy lines at this interval.")                                                         \
@@ -139,12 +141,14 @@
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
     "(up to seconds); real-time bytes and the other port stay live, the ok comes when done. " \
     "Check mode (M2303): S is checked, nothing is erased.")                                  \
-  X(M, 2510, kSync | kSettings, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""),              \
-    "joint servo IDs", "Distinct IDs; takes effect at once (the bus is re-initialised: motors "  \
-    "off, send M17).")                  \
+  X(M, 2510, kSync | kSettings | kStoppedOk, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""), \
+    "joint servo IDs", "Distinct whole IDs; takes effect at once (the bus is re-initialised: "  \
+    "motors off, send M17). Runs when stopped or faulted too: a wrong ID's no_reply fault "    \
+    "is mended by M2510 with the right one, then M999.")                                      \
   X(M, 2520, kSync | kSettings, "P:int::0 = Z stage, 1 = gripper|"                            \
     "L:int:us:pulse at Z min / gripper closed|H:int:us:pulse at Z max / gripper open",       \
-    "FT90M pulse calibration", "Pulses between 500 and 2500 us.")                            \
+    "FT90M pulse calibration", "Whole pulses between 500 and 2500 us, L and H distinct "      \
+    "(H below L reverses the servo). With neither, one data line P: L: H: (the calibration).") \
   X(M, 2700, kStoppedOk, "S:int::0 = Wi-Fi down, 1 = up, 2 = a client connected|"            \
     "C:int::connected clients",                                                              \
     "Wi-Fi link state (sent by the D1 mini)",                                                \
@@ -157,7 +161,7 @@
   X(3, line_too_long, "line too long", "more than line_max characters before the newline")  \
   X(4, bad_character, "bad character", "a byte outside printable ASCII (noise, wrong baud)") \
   X(5, checksum, "checksum mismatch", "numbered line with a wrong *checksum: resend")        \
-  X(6, line_number, "line number out of sequence", "N is not the expected one: resend")     \
+  X(6, line_number, "line number out of sequence", "N is not the expected one, or a *checksum came without N: resend") \
   X(7, no_checksum, "numbered line without checksum", "N<n> needs *<xor>: resend")          \
   X(8, missing_word, "missing word", "a word the command needs is not there")               \
   X(9, bad_word, "word not accepted", "the command does not take this letter")              \
