@@ -127,7 +127,9 @@
   X(M, 2303, kStoppedOk, "S:int::1 = on, 0 = off", "check mode (dry run)",                   \
     "Moves are validated (IK, limits, types) and update the planned position, but nothing "  \
     "is queued or moves. Leaving check mode restores the real planned position. Nothing "   \
-    "is written to the EEPROM either: M500, M2410 and M2413 reply as usual and store nothing.") \
+    "is written to the EEPROM either: M500, M2410 and M2413 reply as usual and store nothing. " \
+    "Settings in RAM (M203, M206, M502, M569, M2510...) still change, as GRBL's $C leaves "  \
+    "its $ settings live.")                                                                   \
   X(M, 2304, kStoppedOk, "S:int::1 = on, 0 = off", "free slots in each ok",                  \
     "ok Q:<free queue slots> N:<line> on every reply (Marlin ADVANCED_OK).")                 \
   X(M, 2410, kSync, "S:int::sequence 0..7|L:int::1 = replay with a G1 line",                 \
@@ -140,7 +142,8 @@
     "Without S: one data line per sequence and the free points; with S: its points.")        \
   X(M, 2412, kWaits | kTorque | kIk, "S:int::sequence 0..7|L:int::repeat count (default 1)", \
     "play a sequence", "Queues its points as moves; the ok comes once the last is queued. "  \
-    "While the arm moves, each point is planned between two jogs, as a G1 would be.")        \
+    "While the arm moves, each point is planned between two jogs, as a G1 would be. No "    \
+    "speed is stored: G0 points run at the joints' M203 speeds, G1 points at the modal F.")  \
   X(M, 2413, kSync | kStoppedOk, "S:int::sequence 0..7 (left out: all)", "clear sequences",  \
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
     "(up to seconds); real-time bytes and the other port stay live, the ok comes when done. " \
