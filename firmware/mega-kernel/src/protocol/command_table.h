@@ -128,8 +128,7 @@
     "Moves are validated (IK, limits, types) and update the planned position, but nothing "  \
     "is queued or moves. Leaving check mode restores the real planned position. Nothing "   \
     "is written to the EEPROM either: M500, M2410 and M2413 reply as usual and store nothing. " \
-    "Settings in RAM (M203, M206, M502, M569, M2510...) still change, as GRBL's $C leaves "  \
-    "its $ settings live.")                                                                   \
+    "Settings in RAM (M203, M206, M502, M569, M2510...) still change.")                      \
   X(M, 2304, kStoppedOk, "S:int::1 = on, 0 = off", "free slots in each ok",                  \
     "ok Q:<free queue slots> N:<line> on every reply (Marlin ADVANCED_OK).")                 \
   X(M, 2410, kSync, "S:int::sequence 0..7|L:int::1 = replay with a G1 line",                 \
