@@ -1,7 +1,9 @@
 // Line assembly and G-code parsing: framing, checksums, words, and every malformed form.
 #include <gtest/gtest.h>
+
 #include <string.h>
 
+#include <cmath>
 #include <string>
 
 #include "protocol/early_parse.h"
@@ -188,6 +190,21 @@ TEST(Parser, DecimalsRoundOnceAndMagnitudesAreChecked) {
   EXPECT_FALSE(L.words.has('A'));
   EXPECT_EQ(L.words.get('A'), 0.0f);
   EXPECT_EQ(L.words.get('C'), 7.0f);
+}
+
+// Zeros after the point before the first digit that counts, past 9 places: 10^n overflowed
+// 32 bits ("A0.0500000000" read 0.35; 32 zeros then a 1 read inf, which hung the planner).
+TEST(Parser, ManyPlacesAfterThePointStayExactAndFinite) {
+  ParsedLine L;
+  ASSERT_EQ(parse("G0 A0.0500000000 B0.0000099999999 C-0.00000000001", &L), Err::Ok);
+  EXPECT_FLOAT_EQ(L.words.get('A'), 0.05f);
+  EXPECT_FLOAT_EQ(L.words.get('B'), 0.0000099999999f);
+  EXPECT_FLOAT_EQ(L.words.get('C'), -1.0e-11f);
+  const std::string zeros(40, '0');
+  ASSERT_EQ(parse(("G0 A0." + zeros + " B0." + zeros + "1").c_str(), &L), Err::Ok);
+  EXPECT_EQ(L.words.get('A'), 0.0f);
+  EXPECT_TRUE(std::isfinite(L.words.get('B')));
+  EXPECT_LT(L.words.get('B'), 1.0e-30f);
 }
 
 // Parsing while the line arrives (each word at the space after it) gives exactly what

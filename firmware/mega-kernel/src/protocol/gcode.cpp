@@ -79,6 +79,13 @@ inline __attribute__((always_inline)) bool parse_number(const char** pp, float* 
   }
   if (!any) return false;
   float v = (float)mant;
+  // Zeros after the point before the first digit that counts add places without digits:
+  // past 9 places 10^n overflowed 32 bits ("A0.0500000000" read 0.35, 32 zeros a NaN), so
+  // the places beyond 9 go first, by exact 1e9 steps.
+  while (exp10 < -9) {
+    v /= 1.0e9f;
+    exp10 = (int8_t)(exp10 + 9);
+  }
   if (exp10 < 0) v = v / pow10_exact((int8_t)-exp10);
   while (exp10 > 0) { v *= 10.0f; --exp10; }
   if (big) {
