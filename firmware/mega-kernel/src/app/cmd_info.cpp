@@ -1,6 +1,9 @@
 // Reports and queries: position, status line, firmware info, diagnostics, IK/FK queries,
 // line numbering, report intervals, and the Wi-Fi link line from the D1 mini.
 #include "app/commands.h"
+
+#include <math.h>
+
 #include "board/pgm.h"
 #include "app/dispatch.h"
 #include "app/kernel.h"
@@ -154,6 +157,7 @@ Err cmd_M2301(Ctx& c) {
   kin::Pose t = k.planner.tool();
   float x = c.w.get_or('X', t.x_mm), y = c.w.get_or('Y', t.y_mm);
   bool has_phi = c.w.has('R');
+  if (has_phi && !(fabsf(c.w.get('R')) <= motion::kMaxAbsRDeg)) return Err::bad_value;
   float phi = has_phi ? motion::deg_to_rad(c.w.get('R')) : t.phi_rad;
   uint8_t policy = c.w.has('T') ? (uint8_t)c.w.get('T') : k.type_policy;
   kin::TypeMask types = 0;  // the fixed-point pieces: ~5 ms where feasible_psi takes ~15

@@ -34,9 +34,9 @@ float wrap_pi(float a) {
   // (see float_bits.h) instead of two float ones.
   const int32_t k = float_order(a);
   if (k <= float_order(kPi) && k > float_order(-kPi)) return a;
-  while (a > kPi) a -= 2 * kPi;
-  while (a <= -kPi) a += 2 * kPi;
-  return a;
+  // Not a loop of 2 pi steps: R9999999 took 28,000 of them (0.4 s, the jogs held up) and an
+  // infinite R never ended (the watchdog reset the Mega). NaN for inf, which the IK refuses.
+  return kin::wrap_angle(a);
 }
 
 // The default arm's joint limits as order keys, worked out once: computed in the loop below
@@ -228,6 +228,7 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
 Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& lim,
                        bool check_only, Queue* q) {
   if ((m.has & kHasCartesian) && (m.has & kHasJoints)) return Err::mixed_coordinates;
+  if ((m.has & kHasR) && !(fabsf(m.r_deg) <= kMaxAbsRDeg)) return Err::bad_value;
   if (m.type_override != kNoOverride) policy = m.type_override;
   float factor = clamp_factor(m.speed_factor);
   PlanPose target = pose_;

@@ -15,6 +15,9 @@ namespace motion {
 enum TypePolicy : uint8_t { kPolicyRR = 0, kPolicyRL, kPolicyLR, kPolicyLL, kPolicyAny,
                             kPolicyKeep };
 constexpr uint8_t kNoOverride = 0xFF;
+// |R| beyond ten turns is refused (error 10): a float of 1e4 degrees still resolves 0.001
+// degree, and no pose needs more turns.
+constexpr float kMaxAbsRDeg = 3600.0f;
 
 enum MoveHas : uint16_t {
   kHasX = 0x001, kHasY = 0x002, kHasR = 0x004, kHasZ = 0x008, kHasGrip = 0x010,
