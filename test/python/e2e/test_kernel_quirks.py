@@ -207,3 +207,36 @@ def test_after_a_stop_the_reported_pose_is_where_the_servos_hold(robot):
     assert all(abs(p - m) <= 0.33 for p, m in zip(planned, measured)), t  # a count
     assert robot.status()["A"] == t["A"]
     robot.ok("M999")
+
+
+def test_numbers_with_many_places_and_huge_angles_neither_hang_nor_mislead(robot):
+    """"R0." with 32 zeros and a 1 read as inf (10^n overflowed), whose 2 pi wrap never ended:
+    the watchdog reset the Mega. R9999999 took 28,000 wrap steps (0.4 s, the jogs held up).
+    "A0.0500000000" read 0.35. Now: the value as written, |R| over 3600 is error:10."""
+    robot.ok("M999")
+    robot.ok("M17")
+    resets = robot.reset_count()
+    tiny = "0." + "0" * 32 + "1"
+    assert robot.cmd("G0 X200 Y100 R" + tiny, timeout_s=5).ok
+    assert robot.cmd("M2301 X200 Y100 R" + tiny, timeout_s=5).ok
+    for line in ("M2301 X200 Y100 R9999999", "G0 X200 Y100 R3601", "G1 X210 Y100 R-9999999"):
+        assert robot.cmd(line, timeout_s=5).code == 10, line
+    robot.ok("G0 X200 Y100 R720")  # two turns: the same pose as R0
+    robot.ok("G0 A0.0500000000 B0 C0 D0")
+    robot.wait_idle()
+    assert m114(robot)["A"] == "0.05"
+    robot.trace.poll()
+    assert robot.reset_count() == resets
+
+
+def test_what_m503_prints_is_taken_back(robot):
+    """M503's M203 line (300.0 deg/s, the arm's limit) got error:10: the limit is 5.23598776
+    rad/s in degrees, 299.99997 in float. Every line M503 prints now reads back with ok."""
+    robot.ok("M502")
+    lines = [l for l in robot.ok("M503").data if l[:1] in ("G", "M")]
+    assert any(l.startswith("M203") for l in lines), lines
+    for line in lines:
+        assert robot.cmd(line).ok, line
+    assert [l for l in robot.ok("M503").data if l[:1] in ("G", "M")] == lines
+    robot.ok("M502")
+    robot.ok("M17")

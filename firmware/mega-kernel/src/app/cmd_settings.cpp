@@ -48,9 +48,14 @@ Err cmd_M203(Ctx& c) {
     float z = c.w.get('Z');
     if (!(z > 0 && z <= settings::kZSpeedMaxMmS)) return Err::bad_value;
   }
+  // The limit is config/arm.json's rad/s in degrees (300 there is 299.99997 here): what M503
+  // prints (one decimal) is taken back, up to half its last digit over, as the limit itself.
   Err e = per_joint(
-      c, [](uint8_t j, float v) { return v > 0 && v <= settings::joint_speed_limit_deg_s(j); },
-      [&s](uint8_t j, float v) { s.max_speed_deg_s[j] = v; });
+      c, [](uint8_t j, float v) { return v > 0 && v <= settings::joint_speed_limit_deg_s(j) + 0.05f; },
+      [&s](uint8_t j, float v) {
+        const float limit = settings::joint_speed_limit_deg_s(j);
+        s.max_speed_deg_s[j] = v < limit ? v : limit;
+      });
   if (e == Err::missing_word && c.w.has('Z')) e = Err::Ok;
   if (e == Err::Ok && c.w.has('Z')) s.z_speed_mm_s = c.w.get('Z');
   return e;
