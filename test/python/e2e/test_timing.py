@@ -321,3 +321,28 @@ def test_sequence_playback_planned_during_its_lines_does_not_hold_their_segments
     # measured: max 11.14 ms (before: 14.96 to 14.98 ms, a point planned in a segment's time;
     # its FK and line on one pass, ~10 ms, are more than the window leaves)
     assert gaps[-1] < SERVO_PERIOD_MS, gaps[-1]
+
+
+def test_a_flood_of_error_replies_on_one_port_does_not_hold_the_others_line_up(robot):
+    """300 lines of noise on the Wi-Fi port while a USB G1 runs: some 150 error:4 replies
+    (measured: 165 replies, the rest merged by the receive ring's overflow), far more than
+    the transmit ring holds. A segment that falls due while a reply waits for ring space
+    goes out from the wait (the replies change nothing the executor uses): max 89.8 ms
+    between two S_JOGs before."""
+    start = _at_line_start(robot)
+    robot.ok("G1 X260 Y90 F3000")
+    time.sleep(0.05)
+    robot.wifi.write(b"\x00\n" * 300)
+    finals = []
+    while True:  # 2 bytes in, some 22 out a line: the receive ring overflows (error:25)
+        r = robot.reply(robot.wifi, timeout_s=2)
+        if r.final is None:
+            break
+        finals.append(r.final)
+    assert len(finals) > 100 and sum(f.startswith("error:4 ") for f in finals) > 100, finals[:5]
+    robot.wait_idle(timeout_s=60)
+    robot.trace.poll()
+    jogs = bus_trace.sjog_times(robot.trace.events, start)
+    gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(jogs[1:], jogs[2:]))
+    print(f"G1 with 300 error replies on the other port: {len(jogs)} S_JOG, max {gaps[-1]:.2f} ms")
+    assert gaps[-1] < SERVO_PERIOD_MS, gaps[-5:]

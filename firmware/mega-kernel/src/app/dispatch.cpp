@@ -118,7 +118,16 @@ namespace {
 
 bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number || e == Err::no_checksum; }
 
+// A final reply changes nothing the executor uses: a segment that falls due while it waits
+// for transmit space goes out from the wait. 300 error replies to a noise flood on one port
+// used to hold the other port's line up to 90 ms between two segments.
+struct JogsWhileReplying {
+  JogsWhileReplying() { reports_may_run_jogs(true); }
+  ~JogsWhileReplying() { reports_may_run_jogs(false); }
+};
+
 void reply_error(uint8_t port, PortState& p, Err e) {
+  const JogsWhileReplying jogs;
   Out o(port);
   o.pstr(RA_PSTR("error:")).u32((uint8_t)e).ch(' ');
   // Damaged lines of a numbered stream are resent too: they may have been anything.
@@ -133,6 +142,7 @@ void reply_error(uint8_t port, PortState& p, Err e) {
 }
 
 void reply_ok(uint8_t port, PortState& p, bool started) {
+  const JogsWhileReplying jogs;
   Out o(port);
   if (!started) o.pstr(RA_PSTR("ok"));
   if (kernel().advanced_ok) {
