@@ -67,9 +67,9 @@ TEST(D1Hub, FirstClientControlsOthersObserveTakeAndRelease) {
 TEST(D1Hub, MegaLinesGoToEveryClientWithSeqAndOwnRepliesAreSwallowed) {
   Rig r;
   r.hub.set_wifi_up(true, r.now);
-  r.hub.tick(r.now);  // M2700 S1 C0 goes out
-  EXPECT_NE(r.uart.out.find("M2700 S1 C0\n"), std::string::npos);
-  r.mega_answers();   // its ok is swallowed
+  r.hub.tick(r.now);  // a bare line end, then M2700 S1 C0, go out
+  EXPECT_EQ(r.uart.out, "\nM2700 S1 C0\n");
+  r.mega_answers();   // their oks are swallowed
   EXPECT_EQ(r.hub.seq(), 0u);
   r.hub.on_connect(1, r.now);
   r.hub.on_connect(2, r.now);
@@ -79,7 +79,7 @@ TEST(D1Hub, MegaLinesGoToEveryClientWithSeqAndOwnRepliesAreSwallowed) {
   r.mega_answers();  // ok for M2700 (swallowed) then ok for M17 (pushed)
   r.mega("@status state:idle X:350.00\n");
   EXPECT_EQ(r.hub.seq(), 2u);
-  EXPECT_EQ(r.hub.stats().swallowed, 2u);  // M2700 S1 C0 and M2700 S2 C2
+  EXPECT_EQ(r.hub.stats().swallowed, 3u);  // the line end, M2700 S1 C0 and M2700 S2 C2
   for (uint32_t id : {1u, 2u}) {
     EXPECT_EQ(r.ws.count(id, "1 ok"), 1) << id;
     EXPECT_EQ(r.ws.last(id), "2 @status state:idle X:350.00");
@@ -98,8 +98,8 @@ TEST(D1Hub, BootClearsAwaitingSoNoClientReplyIsSwallowed) {
   Rig r;
   r.hub.set_wifi_up(true, r.now);
   r.hub.on_connect(1, r.now);
-  r.hub.tick(r.now);          // M2700 awaiting its reply
-  EXPECT_EQ(r.hub.awaiting(), 1u);
+  r.hub.tick(r.now);          // the line end and M2700 awaiting their replies
+  EXPECT_EQ(r.hub.awaiting(), 2u);
   r.mega("@boot redarm\n");   // the Mega reset: that reply will never come
   EXPECT_EQ(r.hub.awaiting(), 0u);
   r.uart.out.clear();
@@ -343,4 +343,21 @@ TEST(D1Hub, HelloStaysValidJsonWithTheWorstStatusLine) {
   EXPECT_TRUE(r.hub.on_connect(1, r.now));  // a repeated connect event: no second slot
   EXPECT_EQ(r.hub.clients(), 1u);
   EXPECT_EQ(r.ws.closed.count(1), 0u);
+}
+
+
+TEST(D1Hub, TheBootLogsNoiseIsClosedAsALineOfItsOwnBeforeTheFirstLine) {
+  // The Mega saw the ESP8266's 74880-baud boot log as bytes without a line end: the hub's
+  // first byte ends that line, so its error:4 is swallowed and the M2700 after it is whole.
+  Rig r;
+  r.hub.set_wifi_up(true, r.now);
+  r.hub.tick(r.now);
+  ASSERT_EQ(r.uart.out.substr(0, 1), "\n");
+  r.uart.out.clear();
+  r.mega("error:4 bad character\n");  // the noise's line
+  r.mega("ok\n");                     // M2700's
+  EXPECT_EQ(r.hub.seq(), 0u);          // neither reached the clients' stream
+  EXPECT_EQ(r.hub.stats().swallowed, 2u);
+  r.run_ms(100);
+  EXPECT_EQ(r.uart.out.find('\n'), std::string::npos);  // once only: nothing more before 5 s
 }

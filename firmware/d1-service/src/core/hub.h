@@ -134,6 +134,9 @@ class Hub {
   uint32_t ping_id_ = 0;
   bool link_due_ = true;
   uint32_t last_link_ms_ = 0;
+  // The ESP8266's ROM prints its boot log at 74880 baud: the Mega reads some 200 bytes of
+  // noise without a line end, and the first line after them joined that line (error:4).
+  bool line_closed_ = false;
 
   HubStats stats_;
   uint32_t now_ms_ = 0;  // of the current entry point, for timers started deep inside

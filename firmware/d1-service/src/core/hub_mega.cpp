@@ -202,7 +202,13 @@ void Hub::tick(uint32_t now_ms) {
     }
   }
 
-  // Own lines and polls toward the Mega.
+  // Own lines and polls toward the Mega. The first: a bare line end, which closes the boot
+  // log's noise as a line of its own (its error:4, or ok when there was none, is swallowed).
+  if (!line_closed_ && tx_.push_line("", 0)) {
+    awaits(true);
+    note_write(now_ms);
+    line_closed_ = true;
+  }
   if (link_due_ || now_ms - last_link_ms_ >= kLinkLineMs) send_link_line(now_ms);
   if (count_ > 0 && now_ms - last_poll_ms_ >= kStatusMs &&
       (!status_seen_ || now_ms - last_status_ms_ >= kStatusMs)) {
