@@ -27,7 +27,7 @@
   "X:float:mm:tool X, absolute (G91: relative); left out keeps its value|"                 \
   "Y:float:mm:tool Y; left out keeps its value|"                                           \
   "Z:float:mm:Z stage height through the calibrated FT90M mapping; allowed in both modes|" \
-  "R:float:deg:tool orientation phi = A+B+C+D about Z; left out keeps phi when D allows|"  \
+  "R:float:deg:tool orientation phi = A+B+C+D about Z; left out keeps phi when D allows; within +-3600|"  \
   "A:float:deg:joint theta1 (joint-space move); left out keeps its value|"                 \
   "B:float:deg:joint theta2|C:float:deg:joint theta3|D:float:deg:joint theta4|"            \
   "F:float:mm/min:feed rate, modal (G1 Cartesian: tool speed; joint moves: deg/min)|"      \
