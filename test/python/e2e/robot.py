@@ -1,4 +1,5 @@
 """The kernel on the virtual robot, as the e2e tests drive it: send a line, get its reply."""
+import contextlib
 import json
 import math
 import os
@@ -254,3 +255,13 @@ def kernel_or_skip(**kwargs):
         time.sleep(0.05)
     robot.close()
     pytest.skip(f"{KERNEL_ELF.name} is not the redarm kernel yet (no @boot FIRMWARE_NAME:redarm)")
+
+
+@contextlib.contextmanager
+def booted(**kwargs):
+    """kernel_or_skip(**kwargs) for a with block: closed at its end (an EEPROM image survives)."""
+    robot = kernel_or_skip(**kwargs)
+    try:
+        yield robot
+    finally:
+        robot.close()

@@ -1,27 +1,18 @@
 """Settings saved with M500 survive a restart of the virtual robot (harness --eeprom)."""
-from .robot import kernel_or_skip
+from .robot import booted
 
 
 def test_settings_survive_a_restart(tmp_path):
     image = tmp_path / "eeprom.bin"
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         robot.ok("M203 A123 B200 C200 D200")
         robot.ok("M500")
-    finally:
-        robot.close()
     assert image.stat().st_size == 4096
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         settings = robot.ok("M503").data
         assert any(l.startswith("M203") and "A123" in l for l in settings), settings
-    finally:
-        robot.close()
-    robot = kernel_or_skip()  # without the image: defaults again
-    try:
+    with booted() as robot:  # without the image: defaults again
         assert not any("A123" in l for l in robot.ok("M503").data)
-    finally:
-        robot.close()
 
 
 def test_a_long_sequence_lists_whole_without_a_reset(robot):

@@ -2,7 +2,7 @@
 import struct
 import time
 
-from .robot import kernel_or_skip
+from .robot import booted
 
 HEADER, POINTS, CAPACITY = 128, 136, 495
 
@@ -69,8 +69,7 @@ def test_a_full_log_lists_fast_and_one_sequence_skips_the_others(tmp_path):
     trips). Before: M2411 reset the Mega after `seq S:3` (~1.03 s simulated); now ~5 ms."""
     image = tmp_path / "eeprom.bin"
     image.write_bytes(log_image([i % 8 for i in range(CAPACITY)]))
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         assert "@warn sequences" not in boot_text(robot)  # a valid log: no warning
         robot.trace.poll()
         since = len(robot.trace.events)
@@ -86,8 +85,6 @@ def test_a_full_log_lists_fast_and_one_sequence_skips_the_others(tmp_path):
         points = [l for l in r.data if l.startswith("pt ")]
         assert r.ok and len(points) == 61 and points[-1].startswith("pt 60 "), r
         assert robot.cmd("M2410 S0").code == 20  # full: storage error
-    finally:
-        robot.close()
 
 
 def test_check_mode_records_and_clears_nothing(robot):
@@ -121,20 +118,14 @@ def test_check_mode_records_and_clears_nothing(robot):
 def test_m500_in_check_mode_writes_nothing(tmp_path):
     """M500 in a dry run (M2303 S1) used to store the settings; it is ok and writes nothing."""
     image = tmp_path / "eeprom.bin"
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         robot.ok("M203 A123 B200 C200 D200")
         robot.ok("M2303 S1")
         robot.ok("M500")
         robot.ok("M2303 S0")
-    finally:
-        robot.close()
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         assert "settings:blank" in boot_text(robot)
         assert not any("A123" in l for l in robot.ok("M503").data)
-    finally:
-        robot.close()
 
 
 def test_m2410_takes_only_l0_or_l1(robot):
@@ -160,20 +151,11 @@ def test_a_corrupt_log_header_warns_at_boot(tmp_path):
     data[HEADER] ^= 0xFF
     data[HEADER + 1] ^= 0xFF
     image.write_bytes(data)
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         assert "@warn sequences:empty reason:crc" in boot_text(robot)
         assert summary(robot.ok("M2411"))[1] == 0
-    finally:
-        robot.close()
-    robot = kernel_or_skip(eeprom=image)
-    try:
+    with booted(eeprom=image) as robot:
         assert "@warn sequences" not in boot_text(robot)
-    finally:
-        robot.close()
-    robot = kernel_or_skip()  # no image: an erased EEPROM
-    try:
+    with booted() as robot:  # no image: an erased EEPROM
         text = boot_text(robot)
         assert "@warn sequences:empty reason:blank" in text and "reason:crc" not in text, text
-    finally:
-        robot.close()
