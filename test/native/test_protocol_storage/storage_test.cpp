@@ -44,6 +44,25 @@ TEST(Settings, ValidCrcOverOutOfRangeValuesStillGivesDefaults) {
   settings::Settings t;
   EXPECT_EQ(settings::load(&t), settings::LoadResult::Crc);
   EXPECT_EQ(t.servo_id[0], 1);
+  // What M2510 and M2520 refuse: colliding IDs, a pulse mapping of one value.
+  settings::defaults(&s);
+  s.servo_id[0] = s.servo_id[1] = s.servo_id[2] = s.servo_id[3] = 1;
+  settings::save(&s);
+  EXPECT_EQ(settings::load(&t), settings::LoadResult::Crc);
+  EXPECT_EQ(t.servo_id[3], 4);
+  settings::defaults(&s);
+  s.z_us_at_min = s.z_us_at_max = 1500;
+  settings::save(&s);
+  EXPECT_EQ(settings::load(&t), settings::LoadResult::Crc);
+  EXPECT_NE(t.z_us_at_min, t.z_us_at_max);
+}
+
+TEST(Settings, OnlyAnErasedImageIsBlank) {
+  fake::reset_all();
+  settings::Settings t;
+  EXPECT_EQ(settings::load(&t), settings::LoadResult::Blank);  // the chip's 0xFF
+  memset(fake::eeprom(), 0, 64);  // zeros (or another program's bytes): damage
+  EXPECT_EQ(settings::load(&t), settings::LoadResult::Crc);
 }
 
 TEST(Sequences, PackingKeepsAPointWithinItsResolution) {
