@@ -83,12 +83,9 @@ Err cmd_M2510(Ctx& c) {
   // IDs must stay distinct after the change.
   uint8_t ids[4];
   for (uint8_t j = 0; j < 4; ++j) ids[j] = (uint8_t)c.w.get_or(kJoint[j], s.servo_id[j]);
-  for (uint8_t a = 0; a < 4; ++a) {
-    for (uint8_t b = a + 1; b < 4; ++b) {
-      if (ids[a] == ids[b]) return Err::bad_value;
-    }
-  }
-  Err e = per_joint(c, [](uint8_t, float v) { return v >= 1 && v <= 253 && v == (float)(uint8_t)v; },
+  if (!settings::ids_distinct(ids)) return Err::bad_value;
+  // Whole IDs: the words are int, which the dispatcher checks.
+  Err e = per_joint(c, [](uint8_t, float v) { return v >= 1 && v <= 253; },
                     [&s](uint8_t j, float v) { s.servo_id[j] = (uint8_t)v; });
   if (e == Err::Ok) reinit_servos();
   return e;
@@ -106,9 +103,9 @@ Err cmd_M2520(Ctx& c) {
     return Err::Ok;
   }
   float l = c.w.get_or('L', *lo), h = c.w.get_or('H', *hi);
-  // Whole microseconds, and two distinct ends: equal ones map the whole range to one pulse.
+  // Whole microseconds (int words: the dispatcher checks) and two distinct ends.
   if (!(l >= settings::kPulseMinUs && l <= settings::kPulseMaxUs && h >= settings::kPulseMinUs &&
-        h <= settings::kPulseMaxUs) || l != (float)(uint16_t)l || h != (float)(uint16_t)h || l == h) {
+        h <= settings::kPulseMaxUs) || !settings::pulses_distinct((uint16_t)l, (uint16_t)h)) {
     return Err::bad_value;
   }
   *lo = (uint16_t)l;

@@ -32,9 +32,10 @@
   "B:float:deg:joint theta2|C:float:deg:joint theta3|D:float:deg:joint theta4|"            \
   "F:float:mm/min:feed rate, modal (G1 Cartesian: tool speed; joint moves: deg/min)|"      \
   "T:type::solution type for this move only (RR, RL, LR, LL), overrides M2300"
-#define RA_W_JOINTS4(what, unit)                                            \
-  "A:float:" unit ":" what " of theta1|B:float:" unit ":" what " of theta2|" \
-  "C:float:" unit ":" what " of theta3|D:float:" unit ":" what " of theta4"
+#define RA_W_JOINTS4_TYPED(type, what, unit)                                      \
+  "A:" type ":" unit ":" what " of theta1|B:" type ":" unit ":" what " of theta2|" \
+  "C:" type ":" unit ":" what " of theta3|D:" type ":" unit ":" what " of theta4"
+#define RA_W_JOINTS4(what, unit) RA_W_JOINTS4_TYPED("float", what, unit)
 
 #define REDARM_COMMANDS(X)                                                                    \
   X(G, 0, kQueued | kTorque | kIk, RA_W_POSE, "rapid move, joints interpolated",                    \
@@ -147,7 +148,7 @@
     "One sequence: the log is compacted in the background, one EEPROM byte per loop pass "    \
     "(up to seconds); real-time bytes and the other port stay live, the ok comes when done. " \
     "Check mode (M2303): S is checked, nothing is erased.")                                  \
-  X(M, 2510, kSync | kSettings | kStoppedOk, RA_W_JOINTS4("HerkuleX servo ID (1..253)", ""), \
+  X(M, 2510, kSync | kSettings | kStoppedOk, RA_W_JOINTS4_TYPED("int", "HerkuleX servo ID (1..253)", ""), \
     "joint servo IDs", "Distinct whole IDs; takes effect at once (the bus is re-initialised: "  \
     "motors off, send M17). Runs when stopped or faulted too: a wrong ID's no_reply fault "    \
     "is mended by M2510 with the right one, then M999.")                                      \

@@ -75,13 +75,11 @@ settings::LoadResult begin() {
   valid_at_boot = header.magic == kMagic && header.count <= kCapacity &&
                   header.crc == settings::crc16((const uint8_t*)&header, 4);
   if (valid_at_boot) return settings::LoadResult::Ok;
-  // Not the settings' test (magic alone): a flipped magic byte is damage, not a blank EEPROM.
-  const uint8_t* b = (const uint8_t*)&header;
-  bool erased = true;
-  for (uint8_t i = 0; i < sizeof(header); ++i) erased = erased && b[i] == 0xFF;
+  // The whole header erased is a new board; a flipped byte of it is damage.
+  const bool blank = settings::erased(&header, sizeof(header));
   header.count = 0;
   write_header();
-  return erased ? settings::LoadResult::Blank : settings::LoadResult::Crc;
+  return blank ? settings::LoadResult::Blank : settings::LoadResult::Crc;
 }
 
 bool header_was_valid() { return valid_at_boot; }

@@ -63,13 +63,30 @@ void defaults(Settings* s) {
   s->grip_us_open = REDARM_GRIPPER_OPEN_US;
 }
 
+bool ids_distinct(const uint8_t id[4]) {
+  for (uint8_t a = 0; a < 4; ++a) {
+    for (uint8_t b = a + 1; b < 4; ++b) {
+      if (id[a] == id[b]) return false;
+    }
+  }
+  return true;
+}
+
+bool erased(const void* bytes, uint8_t n) {
+  const uint8_t* b = (const uint8_t*)bytes;
+  for (uint8_t i = 0; i < n; ++i) {
+    if (b[i] != 0xFF) return false;
+  }
+  return true;
+}
+
 LoadResult load(Settings* s) {
   Settings image;
   board::eeprom_read(kEepromAddr, &image, sizeof(image));
   LoadResult r = LoadResult::Ok;
   if (image.magic != kMagic) {
-    // Blank only when erased (the chip's 0xFF): zeros or another program's bytes are damage.
-    r = image.magic == 0xFFFFu ? LoadResult::Blank : LoadResult::Crc;
+    // Blank only when erased: zeros or another program's bytes are damage.
+    r = erased(&image.magic, sizeof(image.magic)) ? LoadResult::Blank : LoadResult::Crc;
   } else if (image.version != kVersion || image.size != sizeof(Settings)) {
     r = LoadResult::Version;
   } else if (crc16((const uint8_t*)&image, offsetof(Settings, crc)) != image.crc) {
@@ -85,13 +102,9 @@ LoadResult load(Settings* s) {
                 image.max_speed_deg_s[j] <= joint_speed_limit_deg_s(j);
       if (!ok) r = LoadResult::Crc;
     }
-    // What M2510 and M2520 refuse too: IDs that collide on the bus, a mapping of one pulse.
-    for (uint8_t a = 0; a < 4; ++a) {
-      for (uint8_t b = a + 1; b < 4; ++b) {
-        if (image.servo_id[a] == image.servo_id[b]) r = LoadResult::Crc;
-      }
-    }
-    if (image.z_us_at_min == image.z_us_at_max || image.grip_us_closed == image.grip_us_open)
+    // What M2510 and M2520 refuse too.
+    if (!ids_distinct(image.servo_id) || !pulses_distinct(image.z_us_at_min, image.z_us_at_max) ||
+        !pulses_distinct(image.grip_us_closed, image.grip_us_open))
       r = LoadResult::Crc;
     if (!(image.z_speed_mm_s > 0 && image.z_speed_mm_s <= kZSpeedMaxMmS)) r = LoadResult::Crc;
     const uint16_t pulses[4] = {image.z_us_at_min, image.z_us_at_max, image.grip_us_closed,

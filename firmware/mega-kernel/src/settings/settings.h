@@ -38,6 +38,12 @@ constexpr uint16_t kPulseMaxUs = 2500;
 constexpr float kZSpeedMaxMmS = 200.0f;
 constexpr float kZeroMaxDeg = 60.0f;  // a zero offset beyond this is a mounting error
 
+// Rules M2510/M2520 and load share: IDs that do not collide on the bus, a pulse mapping of
+// two distinct ends; an EEPROM area still erased (the chip's 0xFF, never written).
+bool ids_distinct(const uint8_t id[4]);
+inline bool pulses_distinct(uint16_t lo_us, uint16_t hi_us) { return lo_us != hi_us; }
+bool erased(const void* bytes, uint8_t n);
+
 void defaults(Settings* s);
 float joint_speed_limit_deg_s(uint8_t joint);  // from arm_defaults.h
 // Reads the EEPROM image; anything but Ok leaves *s at the defaults.
