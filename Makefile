@@ -15,7 +15,7 @@ include mk/sim.mk
 include mk/python.mk
 include $(sort $(wildcard mk/extra-*.mk))
 
-.PHONY: help test bench clean
+.PHONY: help test test-steps bench clean
 help:
 	@echo "make sim       the virtual robot (the real kernel ELF on simavr) with the web UI"
 	@echo "make test      every test suite: native C++, firmware build, simulator end-to-end, pytest, browser"
@@ -24,7 +24,12 @@ help:
 	@echo "make bench     benchmarks (host and native)"
 
 # TEST_STEPS grows in each mk file; pytest runs last so its summary closes the output.
-test: deps $(TEST_STEPS) pytest
+# The steps run in a second make, after deps: the mk files take their source lists from
+# the installed packages (the Arduino core's wildcard, pkg-config), which a fresh machine
+# only has once deps has run, and make reads those lists when it parses the files.
+test: deps
+	@$(MAKE) --no-print-directory test-steps
+test-steps: $(TEST_STEPS) pytest
 	@echo "make test: all suites passed"
 
 bench: $(BENCH_STEPS)

@@ -21,11 +21,14 @@ $(SIM_PROBE): test/sim/fixtures/probe_fw.c
 	@mkdir -p $(dir $@)
 	avr-gcc -mmcu=atmega2560 -DF_CPU=16000000UL -Os -g -Wall -Wextra $< -o $@
 
-.PHONY: sim sim-harness sim-e2e bench-firmware
+.PHONY: sim sim-run sim-harness sim-e2e bench-firmware
 sim-harness: $(SIM_BIN) $(SIM_PROBE)
 
-# make sim: firmware, harness, venv, then the virtual robot with the web UI until Ctrl-C.
-sim: firmware sim-harness venv
+# make sim: the packages (a second make then reads the installed core, as `make test`
+# does), firmware, harness, venv, then the virtual robot with the web UI until Ctrl-C.
+sim: deps
+	@$(MAKE) --no-print-directory sim-run
+sim-run: firmware sim-harness venv
 	$(VENV)/bin/redarm sim
 
 # The end-to-end suite alone (it also runs inside `make test`'s pytest step).
