@@ -196,7 +196,9 @@ def test_after_a_stop_the_reported_pose_is_where_the_servos_hold(robot):
     robot.ok("G0 A0 B0 C0 D0")
     robot.wait_idle()
     robot.ok("G1 A90 F3000")  # 50 deg/s
-    time.sleep(0.3)
+    deadline = time.monotonic() + 5.0  # the stop goes out once the move is under way,
+    while float(robot.status()["A"]) < 10.0:  # whatever the host's load does to timing
+        assert time.monotonic() < deadline, "the move did not start"
     robot.usb.write(b"!")
     assert robot.usb.read_until(lambda l: l.startswith("@stop"), 2.0)
     time.sleep(0.6)
