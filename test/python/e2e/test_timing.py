@@ -142,6 +142,36 @@ def test_a_line_in_a_corner_of_two_joint_limits_keeps_the_servo_period(robot):
     assert first_ms < 90, first_ms
 
 
+def test_commands_sent_while_a_line_slides_along_limits_are_answered_while_it_runs(robot):
+    """The same corner line: its segments slide psi along two limits, up to 6.6 ms of IK each,
+    so the 8 ms a runs_ik command waited for between two jogs never came: a G0, an M2301 and
+    a G1 sent 50 ms into the line were answered 1.1 to 1.2 s later, where its slide ended
+    (1.7 to 9.2 s on longer lines). The next segment is solved ahead, so now such a command
+    waits only for 3 ms before a jog; the jog goes out from its IK's polls."""
+    for cmd in ("G0 X200 Y100", "M2301 X200 Y100", "G1 X150 Y50"):
+        robot.ok("M17")
+        robot.ok("G0 A-10.9479 B89.978 C89.5386 D-90")
+        robot.wait_idle()
+        robot.trace.poll()
+        start = robot.trace.events[-1]["cyc"]
+        robot.ok("G1 X-54.3 Y163.8 F3000")
+        time.sleep(0.05)
+        t0 = robot.sim.control("stats")["t_s"]
+        r = robot.cmd(cmd, timeout_s=60)
+        answered_s = robot.sim.control("stats")["t_s"] - t0
+        moving = robot.status()["state"] == "moving"
+        robot.wait_idle(timeout_s=60)
+        robot.trace.poll()
+        line = bus_trace.sjog_times(robot.trace.events, start)[:250]  # not the G0's jogs
+        gaps = sorted((b - a) / CPU_HZ * 1e3 for a, b in zip(line[1:], line[2:]))
+        print(f"{cmd} during a line along limits: answered after {answered_s:.3f} s, "
+              f"max {gaps[-1]:.2f} ms between two S_JOGs")
+        assert r.ok, r
+        # measured: 0.09 to 0.19 s (the simulator's own round trips included)
+        assert moving and answered_s < 0.5, answered_s
+        assert len(line) == 250 and gaps[-1] < SERVO_PERIOD_MS, gaps[-1]  # 11.04 to 11.09
+
+
 def test_a_chain_of_long_lines_across_the_workspace_keeps_the_servo_period(robot):
     """Seven G1 lines, each from where the last ended (a random chain of a stress script):
     near limits, at the edge of reach, sliding along a limit. Every segment within the

@@ -49,6 +49,12 @@ class Executor {
   // Active, and its next jog due within window_us of now_us or overdue (it goes out in this
   // pass's update); overdue by more than a few segments means none is coming: false.
   bool jog_due_within(uint32_t now_us, int32_t window_us) const;
+  // The next jog needs no IK: a line's next segment, worked out ahead. A planner's IK may
+  // start shortly before it is due then; the jog goes out from the IK's polls.
+  bool next_jog_ready() const {
+    return active_ && cur_.kind == BlockKind::Line && !pacing() && seg_ < segs_ &&
+           ahead_seg_ == seg_ + 1 && ahead_st_ == kin::IkStatus::Ok;
+  }
   const PlanPose& now() const { return now_; }
   uint32_t blocks_done() const { return blocks_done_; }
   // A runtime error (IK failure mid-line, a refused jog): reported once, motion stopped.
