@@ -15,12 +15,25 @@ TEST(Kernel, BootBannerOnBothPortsAndWarningForBlankEeprom) {
   EXPECT_NE(usb.find("@warn settings:defaults reason:blank"), std::string::npos) << usb;
 }
 
+// The token after key up to the next space or line end ("" when absent).
+std::string token(const std::string& text, const std::string& key) {
+  size_t at = text.find(" " + key);
+  if (at == std::string::npos) return "";
+  at += key.size() + 1;
+  return text.substr(at, text.find_first_of(" \n", at) - at);
+}
+
 TEST(Kernel, M115FirstLineAndOneOk) {
   KernelSim k;
-  k.take(kPortUsb);
+  std::string boot = k.take(kPortUsb);
   std::string out = k.send("M115");
   EXPECT_EQ(out.compare(0, 21, "FIRMWARE_NAME:redarm "), 0) << out;
   EXPECT_EQ(KernelSim::reply(out), "ok");
+  // @boot names its fields as M115 does (it said PROTOCOL: where M115 says PROTOCOL_VERSION:).
+  for (const char* key : {"FIRMWARE_VERSION:", "PROTOCOL_VERSION:"}) {
+    EXPECT_NE(token(boot, key), "") << key << boot;
+    EXPECT_EQ(token(boot, key), token(out, key)) << key;
+  }
 }
 
 TEST(Kernel, EveryLineGetsExactlyOneReply) {

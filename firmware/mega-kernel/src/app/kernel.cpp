@@ -284,7 +284,7 @@ void begin() {
   kin::set_ik_abort_poll(stop_requested);
   board::serial_set_tx_wait_hook(run_due_jog_from_tx_wait);
   proto::Out o(proto::kToBoth);
-  o.pstr(RA_PSTR("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL:"));
+  o.pstr(RA_PSTR("@boot FIRMWARE_NAME:redarm FIRMWARE_VERSION:" REDARM_FIRMWARE_VERSION " PROTOCOL_VERSION:"));
   o.u32(REDARM_PROTOCOL_VERSION).pstr(RA_PSTR(" reset:")).str(board::reset_cause_name(board::reset_cause()));
   o.pstr(RA_PSTR(" settings:")).str(settings::load_result_name(lr)).end();
   if (lr != settings::LoadResult::Ok) {
