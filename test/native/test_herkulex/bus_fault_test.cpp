@@ -81,8 +81,16 @@ TEST_F(Faults, PersistingOverTemperatureComesBackAfterAClear) {
   EXPECT_GT(bus.servo(0).temperature_raw, 0xDE);
   ASSERT_EQ(bus.clear(us()), HxError::Ok);
   wait_idle();
-  EXPECT_FALSE(bus.faulted());  // cleared for now...
-  ASSERT_TRUE(run_until([&] { return bus.faulted(); }, 1.0));  // ...and back after 504 ms
+  // The servo re-raises it only after 504 ms, but its temperature reads above its limit now:
+  // the clear says so at once (M999 answers an error, torque is not restored meanwhile).
+  EXPECT_EQ(bus.result(), HxError::OverTemperature);
+  EXPECT_TRUE(bus.faulted());
+  EXPECT_EQ(bus.servo(0).fault, HxError::OverTemperature);
+  Fault f;
+  ASSERT_TRUE(bus.take_fault(&f));
+  EXPECT_EQ(f.joint, 0);
+  EXPECT_EQ(f.error, HxError::OverTemperature);
+  run(1.0);
   EXPECT_EQ(bus.servo(0).fault, HxError::OverTemperature);
   inject("clear:1");  // it cools down
   ASSERT_EQ(bus.clear(us()), HxError::Ok);
@@ -91,6 +99,21 @@ TEST_F(Faults, PersistingOverTemperatureComesBackAfterAClear) {
   wait_idle();
   EXPECT_EQ(bus.result(), HxError::Ok);
   run(1.0);
+  EXPECT_FALSE(bus.faulted());
+}
+
+TEST_F(Faults, PersistingInputVoltageFailsTheClear) {
+  inject("voltage:3");
+  ASSERT_TRUE(run_until([&] { return bus.faulted(); }, 0.1));
+  ASSERT_EQ(bus.clear(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::InputVoltage);
+  EXPECT_EQ(bus.servo(2).fault, HxError::InputVoltage);
+  EXPECT_EQ(bus.servo(0).fault, HxError::Ok);
+  inject("clear:3");
+  ASSERT_EQ(bus.clear(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
   EXPECT_FALSE(bus.faulted());
 }
 

@@ -35,7 +35,7 @@ TEST_F(BusFixture, InitReportsAMissingServo) {
   wait_idle();
   EXPECT_EQ(bus.result(), HxError::NoReply);
   EXPECT_FALSE(bus.ready());
-  EXPECT_EQ(count_frames(3, 0x04, 20), 3u);  // first try + 2 retries
+  EXPECT_EQ(count_frames(3, 0x04, ram::kMaxTemperature), 3u);  // limits read: 1 try + 2 retries
   Fault f;
   ASSERT_TRUE(bus.take_fault(&f));
   EXPECT_EQ(f.joint, 2);
@@ -45,6 +45,35 @@ TEST_F(BusFixture, InitReportsAMissingServo) {
   const float q[4] = {0, 0, 0, 0};
   EXPECT_EQ(bus.move(q, 500, us()), HxError::NotReady);
   EXPECT_EQ(bus.servo(0).fault, HxError::Ok);  // the others are fine
+}
+
+TEST_F(BusFixture, InitAgainRecoversAServoThatWasSilentAtTheFirst) {
+  model.servo(2)->set_silent(true);  // e.g. powered after the Mega
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  ASSERT_EQ(bus.result(), HxError::NoReply);
+  ASSERT_EQ(bus.servo(1).fault, HxError::NoReply);
+  model.servo(2)->set_silent(false);
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);  // what M999 does when the bus is not ready
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+  EXPECT_TRUE(bus.ready());
+  EXPECT_FALSE(bus.faulted());  // the first init's no_reply is not latched forever
+  ASSERT_EQ(bus.set_torque(Torque::On, us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.result(), HxError::Ok);
+}
+
+TEST_F(BusFixture, InitReadsTheServosAlarmLimits) {
+  model.servo(3)->set_ram(ram::kMaxTemperature, 0x90);  // this servo's own, lower limit
+  ASSERT_EQ(bus.start_init(us()), HxError::Ok);
+  wait_idle();
+  EXPECT_EQ(bus.servo(2).max_temperature_raw, 0x90);
+  EXPECT_EQ(bus.servo(0).max_temperature_raw, 0xDE);
+  EXPECT_EQ(bus.servo(0).min_voltage_raw, 0x5B);
+  EXPECT_EQ(bus.servo(0).max_voltage_raw, 0x89);
+  EXPECT_EQ(bus.servo(3).min_count, 21);  // the range, from the same read
+  EXPECT_EQ(bus.servo(3).max_count, 1002);
 }
 
 TEST_F(BusFixture, TorqueOffWorksAfterAFailedInitAndPreemptsASequence) {

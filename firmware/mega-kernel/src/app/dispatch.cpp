@@ -173,7 +173,9 @@ void finish(uint8_t port, PortState& p, Err e, bool ok_started) {
 void run(uint8_t port, PortState& p) {
   Kernel& k = kernel();
   const CmdDef& d = p.def;
-  if (p.abort && !p.first_call) return finish(port, p, Err::aborted, false);
+  // Ended by a fault latched meanwhile (M400 during the move, M999 whose clear found the cause
+  // still there): error:17 says which, not the aborted of ! and M112.
+  if (p.abort && !p.first_call) return finish(port, p, k.faulted ? Err::fault : Err::aborted, false);
   p.abort = false;
   if ((k.stopped || k.faulted) && !(d.flags & kStoppedOk)) {
     return finish(port, p, k.faulted ? Err::fault : Err::stopped, false);

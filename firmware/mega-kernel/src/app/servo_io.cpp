@@ -79,6 +79,14 @@ proto::Err hx_to_err(HxError e) {
     case HxError::TorqueOff: return proto::Err::motors_off;
     case HxError::Faulted: return proto::Err::fault;
     case HxError::Busy: return proto::Err::busy;
+    // What the servo's status error says (a persisting over-temperature at M999's clear, an
+    // error holding torque off at M17): a servo fault, not a bus one.
+    case HxError::InputVoltage:
+    case HxError::PotLimit:
+    case HxError::OverTemperature:
+    case HxError::Overload:
+    case HxError::DriverFault:
+    case HxError::EepDistorted: return proto::Err::fault;
     default: return proto::Err::servo_bus;
   }
 }

@@ -117,6 +117,9 @@ HxError Bus::begin(ByteLink* link, const JointCal* joints, uint8_t count, const 
     servo_[i].min_count = joints[i].min_count;
     servo_[i].max_count = joints[i].max_count;
     servo_[i].count = kCenterCount;
+    servo_[i].max_temperature_raw = kFactoryMaxTemperatureRaw;
+    servo_[i].min_voltage_raw = kFactoryMinVoltageRaw;
+    servo_[i].max_voltage_raw = kFactoryMaxVoltageRaw;
     refresh_map(i);
     refresh_bounds(i);
   }
@@ -249,6 +252,17 @@ void Bus::handle_status(uint8_t joint, uint8_t err, uint8_t detail) {
   if (op_ == kOpNone && ready_ && torque_ == (uint8_t)Torque::On && f == HxError::Ok &&
       !(detail & kDetMotorOn))
     latch(joint, HxError::TorqueRefused);
+}
+
+// What the servo measures now against its own limits: after a clear, a cause still present
+// (the servo re-raises it only after ADC Fault Check Period, 504 ms: M999 would say ok and
+// torque would come on for half a second).
+HxError Bus::measured_condition(uint8_t joint) const {
+  const ServoState& s = servo_[joint];
+  if (s.temperature_raw > s.max_temperature_raw) return HxError::OverTemperature;
+  if (s.voltage_raw < s.min_voltage_raw || s.voltage_raw > s.max_voltage_raw)
+    return HxError::InputVoltage;
+  return HxError::Ok;
 }
 
 void Bus::latch(uint8_t joint, HxError e) {

@@ -77,6 +77,11 @@ struct ServoState {
   uint16_t count;           // calibrated position, 10 bits
   uint16_t min_count;       // effective range (kernel's JointCal intersected with the servo's)
   uint16_t max_count;
+  // The servo's own alarm limits (RAM 5..7, read at init; factory values until then): a
+  // cleared error whose cause is still measured is a fault that persists.
+  uint8_t max_temperature_raw;
+  uint8_t min_voltage_raw;
+  uint8_t max_voltage_raw;
   uint32_t updated_us;      // when the last good ACK arrived
   uint32_t asked_us;        // when its request was sent (what it measured is from after this)
   bool seen;                // at least one good ACK since init
@@ -114,12 +119,16 @@ class Bus {
   void update(uint32_t now_us);
 
   // Sequences (start now, finish in update()); Ok = accepted, Busy if one is running.
-  // init: per servo ACK policy 1, clear status, torque = cfg.init_torque, read range + status.
+  // init: per servo ACK policy 1, clear status, torque = cfg.init_torque, read limits, range
+  // and status. It starts afresh as clear() does: latched faults go, a servo failing again
+  // latches again.
   HxError start_init(uint32_t now_us);
   // Every servo, verified by reading RAM 52 back. Free/Brake work before init and pre-empt a
   // running sequence; On needs a completed init and no latched fault.
   HxError set_torque(Torque t, uint32_t now_us);
-  HxError clear(uint32_t now_us);  // clear status on every servo and the latched faults
+  // Clear status on every servo and the latched faults; a cause still measured (temperature,
+  // voltage beyond the servo's limits) is latched again at once, not 504 ms later.
+  HxError clear(uint32_t now_us);
   HxError read_register(uint8_t joint, Memory m, uint8_t addr, uint8_t len, uint32_t now_us);
   HxError write_register(uint8_t joint, Memory m, uint8_t addr, const uint8_t* bytes,
                          uint8_t len, uint32_t now_us);
@@ -176,6 +185,7 @@ class Bus {
   void send(Unit unit, uint8_t joint, uint8_t reply_len, uint32_t now_us);
   void send_jog(uint32_t now_us);
   void latch(uint8_t joint, HxError e);
+  HxError measured_condition(uint8_t joint) const;
   uint32_t wire_us(uint8_t bytes) const;
   // After servo_[joint].min/max_count change, and after refresh_map (the angle bounds
   // depend on both).

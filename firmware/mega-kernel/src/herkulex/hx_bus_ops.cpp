@@ -12,7 +12,10 @@ namespace {
 inline bool reached(uint32_t now_us, uint32_t t_us) { return (int32_t)(now_us - t_us) >= 0; }
 constexpr uint8_t kStatusLen = 8;                     // RAM 52..59: torque .. position
 constexpr uint8_t kStatusAckLen = 11 + kStatusLen;    // 19 bytes
-constexpr uint8_t kRangeLen = 4;                      // RAM 20..23: min, max position
+// RAM 5..23 in one read: max temperature, min / max voltage (5..7) .. min / max position (20..23).
+constexpr uint8_t kLimitsAddr = ram::kMaxTemperature;
+constexpr uint8_t kLimitsLen = ram::kMaxPosition + 2 - kLimitsAddr;  // 19
+constexpr uint8_t kRangeAt = ram::kMinPosition - kLimitsAddr;        // 15
 constexpr float kMaxDurationMs = kMaxPlaytimeTicks * kTickMs + kTickMs / 2;
 }  // namespace
 
@@ -41,8 +44,11 @@ HxError Bus::start_init(uint32_t now_us) {
     servo_[i].min_count = cal_[i].min_count;
     servo_[i].max_count = cal_[i].max_count;
     servo_[i].seen = false;
+    servo_[i].fault = HxError::Ok;  // afresh, as clear(): a boot-time no_reply is not forever
     refresh_bounds(i);
   }
+  fault_reported_ = 0;
+  clear_pending_ = 0;
   return start_op(kOpInit, now_us);
 }
 
@@ -196,9 +202,9 @@ bool Bus::op_request(uint32_t now_us) {
       else if (op_step_ == 1) r = build_clear_status(tx_, sizeof(tx_), id);
       else if (op_step_ == 2) r = build_torque(tx_, sizeof(tx_), id, (Torque)op_torque_);
       else if (op_step_ == 3)
-        r = build_ram_read(tx_, sizeof(tx_), id, ram::kMinPosition, kRangeLen);
+        r = build_ram_read(tx_, sizeof(tx_), id, kLimitsAddr, kLimitsLen);
       else r = build_ram_read(tx_, sizeof(tx_), id, ram::kTorqueControl, kStatusLen);
-      reply = op_step_ == 3 ? (uint8_t)(11 + kRangeLen) : op_step_ == 4 ? kStatusAckLen : 0;
+      reply = op_step_ == 3 ? (uint8_t)(11 + kLimitsLen) : op_step_ == 4 ? kStatusAckLen : 0;
       break;
     case kOpTorque:
       if (op_step_ == 0) r = build_torque(tx_, sizeof(tx_), id, (Torque)op_torque_);
@@ -240,9 +246,12 @@ void Bus::op_reply(const Ack& a) {
   const uint8_t j = op_joint_;
   ServoState& s = servo_[j];
   if (op_ == kOpInit && op_step_ == 3) {
-    if (a.len == kRangeLen) {  // intersect the kernel's range with the servo's own
-      const uint16_t lo = (uint16_t)(get_le16(a.bytes) & 0x3FF);
-      const uint16_t hi = (uint16_t)(get_le16(a.bytes + 2) & 0x3FF);
+    if (a.len == kLimitsLen) {  // intersect the kernel's range with the servo's own
+      s.max_temperature_raw = a.bytes[0];
+      s.min_voltage_raw = a.bytes[ram::kMinVoltage - kLimitsAddr];
+      s.max_voltage_raw = a.bytes[ram::kMaxVoltage - kLimitsAddr];
+      const uint16_t lo = (uint16_t)(get_le16(a.bytes + kRangeAt) & 0x3FF);
+      const uint16_t hi = (uint16_t)(get_le16(a.bytes + kRangeAt + 2) & 0x3FF);
       if (lo > s.min_count) s.min_count = lo;
       if (hi < s.max_count) s.max_count = hi;
       refresh_bounds(j);
@@ -255,7 +264,11 @@ void Bus::op_reply(const Ack& a) {
     op_step_ = 4;
     return;
   }
-  const HxError f = fault_from_status(a.status_error);
+  HxError f = fault_from_status(a.status_error);
+  if (f == HxError::Ok && (op_ == kOpInit || op_ == kOpClear)) {
+    f = measured_condition(j);  // status just cleared, the cause still there
+    if (f != HxError::Ok) latch(j, f);
+  }
   if ((op_ == kOpInit || op_ == kOpTorque) && s.torque != op_torque_) {
     if (f != HxError::Ok) {  // torque policy holds torque off while the error is set
       op_next_joint(f);

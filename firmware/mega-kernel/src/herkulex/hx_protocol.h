@@ -126,6 +126,9 @@ constexpr uint16_t kCenterCount = 512;
 constexpr uint16_t kMaxCount = 1023;
 constexpr uint16_t kDefaultMinCount = 21;    // -159.8 deg, EEP default Min Position
 constexpr uint16_t kDefaultMaxCount = 1002;  // +159.8 deg, EEP default Max Position
+constexpr uint8_t kFactoryMaxTemperatureRaw = 0xDE;  // EEP 11 default (~85 C)
+constexpr uint8_t kFactoryMinVoltageRaw = 0x5B;      // EEP 12 default, 6.714 V
+constexpr uint8_t kFactoryMaxVoltageRaw = 0x89;      // EEP 13 default, 10 V
 constexpr float kTickMs = 11.2f;             // playtime and period unit
 constexpr uint8_t kMaxPlaytimeTicks = 0xFE;  // 2844.8 ms
 constexpr float kMaxSpeedDegPerS = 60.0f / 0.166f;  // DRS-0101: 0.166 s / 60 deg = 361 deg/s

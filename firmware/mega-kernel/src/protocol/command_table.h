@@ -110,8 +110,9 @@
   X(M, 569, kSync | kSettings, RA_W_JOINTS4("direction (+1 or -1)", ""), "joint directions",  \
     "Servo direction per joint (calibration). Motors off afterwards, as for M206.")                                              \
   X(M, 999, kStoppedOk, "", "leave the stopped or fault state",                              \
-    "Clears servo status and latched faults, restores torque as it was; an error if a "      \
-    "fault persists.")                                                                       \
+    "Clears servo status and latched faults (re-initialising the bus when a servo was "      \
+    "missing), restores torque as it was; error:17 with a new @fault if a fault persists "   \
+    "(a servo still silent, a temperature or voltage still beyond the servo's limits).")     \
   X(M, 2232, kQueued, "V:int::1 = close, 0 = open", "gripper open/close (uArm style)",       \
     "Same as M280 P1 S0 / S100.")                                                            \
   X(M, 2300, kStoppedOk, "T:type::RR, RL, LR, LL, ANY or KEEP",                              \
@@ -179,7 +180,8 @@
   X(14, wrong_type, "no solution of the allowed type", "needs a forbidden type change")     \
   X(15, orientation, "orientation unreachable", "the point is, R is not (theta4 limit)")    \
   X(16, stopped, "stopped: send M999", "after ! or M112 motion commands are refused")       \
-  X(17, fault, "servo fault: send M999", "a latched servo fault refuses motion")            \
+  X(17, fault, "servo fault: send M999",                                                     \
+    "a latched servo fault refuses motion, and ends a command waiting when it is latched")   \
   X(18, motors_off, "motors off: send M17", "motion needs torque on")                       \
   X(19, servo_bus, "servo bus error", "a servo did not answer or refused the command")      \
   X(20, storage, "storage error", "EEPROM full or damaged")                                 \
