@@ -180,8 +180,14 @@ Err cmd_M2303(Ctx& c) {
   float s = c.w.get('S');
   if (s != 0 && s != 1) return Err::bad_value;
   bool on = s == 1;
-  if (on && !k.check_mode) k.check_saved = k.planner.pose();
-  if (!on && k.check_mode) k.planner.reset(k.check_saved);
+  if (on && !k.check_mode) {
+    k.check_saved = k.planner.pose();
+    k.check_saved_feed = k.feed_per_min;
+  }
+  if (!on && k.check_mode) {
+    k.planner.reset(k.check_saved);
+    k.feed_per_min = k.check_saved_feed;
+  }
   k.check_mode = on;
   return Err::Ok;
 }

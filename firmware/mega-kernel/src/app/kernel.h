@@ -43,6 +43,7 @@ struct Kernel {
   char fault_name[16];   // the latched fault, "none" when none
   uint8_t fault_joint;
   motion::PlanPose check_saved;  // planned pose when check mode was entered
+  float check_saved_feed;        // and the modal F then: a dry run's F is not kept
   uint32_t loop_max_us;  // longest loop pass since the last M122
   uint32_t loop_count;   // passes since the last M122
   uint32_t loop_since_ms;
