@@ -217,7 +217,10 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   Err path = check_line_path(start, end, has_phi, cur, pose_.q);
   if (path != Err::Ok) return path;
   float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
-  float tool_ms = len / (feed / 60.0f * factor) * 1000.0f;
+  // F is the tool's speed along its path, the Z stage's travel included (as in G-code).
+  const float dz = (m.has & kHasZ) ? m.z_mm - pose_.z_mm : 0.0f;
+  const float path_mm = dz == 0.0f ? len : sqrtf(len * len + dz * dz);
+  float tool_ms = path_mm / (feed / 60.0f * factor) * 1000.0f;
   float joint_ms = worst_ms * n;
   target->q = prev;
   *dur_ms = tool_ms > joint_ms ? tool_ms : joint_ms;
@@ -243,7 +246,11 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   b.port = m.port;
   b.a[3] = 0;  // unused by lines
   float dur = 0;
-  if (m.has & kHasCartesian) {
+  // A type word with no coordinate ("G0 TLL") is a Cartesian move to the present point, the
+  // words left out keeping their value: it answered ok and changed nothing before.
+  const bool cartesian = (m.has & kHasCartesian) ||
+                         (m.type_override != kNoOverride && !(m.has & kHasJoints));
+  if (cartesian) {
     // FK (about 0.9 ms on the AVR) only when a word is left out or for a line's start; phi
     // is the sum of the joints either way.
     kin::Pose cur = {0, 0, 0, pose_phi()};
@@ -290,9 +297,15 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
       float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
       float lead_ms = lead_deg / (feed / 60.0f * factor) * 1000.0f;
       if (lead_ms > dur) dur = lead_ms;
+    } else if (m.linear && (b.flags & kBlkZ)) {
+      // G1 Z alone: the stage at F mm/min (it went at the M203 Z speed whatever F said),
+      // within that speed (below).
+      float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
+      float feed_ms = fabsf(target.z_mm - pose_.z_mm) / (feed / 60.0f * factor) * 1000.0f;
+      if (feed_ms > dur) dur = feed_ms;
     }
     for (uint8_t j = 0; j < 4; ++j) b.a[j] = target.q.rad[j];
-    if (m.has & (kHasCartesian | kHasJoints)) b.flags |= kBlkJoints;
+    if (cartesian || (m.has & kHasJoints)) b.flags |= kBlkJoints;
   }
   if (b.flags & kBlkZ) {
     float t = fabsf(target.z_mm - pose_.z_mm) / (lim.z_mm_s * factor) * 1000.0f;

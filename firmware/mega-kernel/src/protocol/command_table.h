@@ -45,10 +45,12 @@
     "whenever it is feasible (see M2300). All joints start and arrive together at the "      \
     "speed of the slowest, "                                                                  \
     "each within its M203 limit times M220. An unreachable target is an error and nothing "  \
-    "moves.")                                                                                \
+    "moves. A T word with no coordinate (G0 TLL) moves to the present point in that type "  \
+    "(words left out keep their value).")                                                    \
   X(G, 1, kQueued | kTorque | kIk, RA_W_POSE, "linear move: the tool follows the straight line",    \
     "Cartesian: interpolated on board every 11 ms or less with IK at each point, at F mm/min "     \
-    "(capped by the joint speed limits); the solution type never changes along a line: a "   \
+    "(the Z stage's travel counted in the path; G1 Z alone moves the stage at F), capped by " \
+    "the joint and Z speed limits; the solution type never changes along a line: a "         \
     "line that needs a change is refused (error:14) before anything moves. Joint space: "    \
     "like G0 at F deg/min for the joint that moves most.")                                   \
   X(G, 4, kQueued, "P:float:ms:dwell time|S:float:s:dwell time in seconds",                  \
