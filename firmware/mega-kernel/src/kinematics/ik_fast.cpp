@@ -71,38 +71,12 @@ void search(uint8_t elbows, uint8_t grid_points) {
   uint32_t total = 0;
   for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
   if (total == 0) return;
-  uint16_t best_step = 0;
-  Bam best_psi = 0;
-  uint8_t best_elbow = 0;
-  uint32_t best_cost = kNoCost;
-  // The best sample's neighbours on its piece (kNoCost: none, or not feasible), for the
-  // parabola below; kept as the grid goes (an array of the grid's costs was 112 bytes of
-  // static RAM, which the kernel's stack margin has not to spare).
-  uint32_t best_prev = kNoCost, best_next = kNoCost;
+  s.grid.cost = s.grid.prev = s.grid.next = kNoCost;
   for (uint8_t i = 0; i < np; ++i) {
     const uint8_t k = grid_share(pc[i].len, grid_points, total);
-    const uint16_t step = div_by_small(pc[i].len, k);
-    uint32_t prev0 = kNoCost, prev1 = kNoCost;  // the piece's previous sample
-    bool next = false;  // the previous sample was the best: this one is its next neighbour
-    for (uint8_t j = 0; j < k; ++j) {
-      const Bam psi = (Bam)(pc[i].from + step / 2 + (uint16_t)(step * j));
-      s.eval(psi, pe[i], step);
-      const uint32_t c0 = s.last[0], c1 = s.last[1];
-      if (next) best_next = best_elbow ? c1 : c0;
-      next = c0 < best_cost || c1 < best_cost;
-      if (next) {
-        best_elbow = c1 < c0 ? 1 : 0;
-        best_cost = best_elbow ? c1 : c0;
-        best_psi = psi;
-        best_step = step;
-        best_prev = best_elbow ? prev1 : prev0;
-        best_next = kNoCost;
-      }
-      prev0 = c0;
-      prev1 = c1;
-    }
+    s.eval_run(pc[i].from, div_by_small(pc[i].len, k), k, pe[i]);
   }
-  if (best_cost == kNoCost && !s.pref.n) {
+  if (s.grid.cost == kNoCost && !s.pref.n) {
     // Nothing feasible on the grid (a type feasible only near the edge of reach or between
     // limits): the points between its points and a quarter step from the ends, before a
     // type check (130,000 cycles) or the float selector (3 million) is asked. FastSelect's
@@ -120,8 +94,8 @@ void search(uint8_t elbows, uint8_t grid_points) {
     }
     return;
   }
-  if (best_cost == kNoCost) return;
-  refine(s, best_prev, best_next, best_elbow, best_psi, best_step, best_cost);
+  if (s.grid.cost == kNoCost) return;
+  refine(s, s.grid.prev, s.grid.next, s.grid.elbow, s.grid.psi, s.grid.step, s.grid.cost);
 }
 
 // Precise solves of elbow e about psi (within kSliverReachBam), closing in on the violation:

@@ -75,7 +75,41 @@ struct Search {
   uint32_t sliver_viol;
   Bam sliver_psi;
 
+  // The grid's best sample so far, and its neighbours on its piece (kNoCost: none, or not
+  // feasible), for the parabola about it.
+  struct GridBest {
+    uint32_t cost, prev, next;
+    Bam psi;
+    uint16_t step;
+    uint8_t elbow;
+  } grid;
+  // k samples of the grid, from + step / 2 + j step: one call (its register saves were 95
+  // cycles a sample), each kept and compared with the grid's best.
+  __attribute__((noinline)) void eval_run(Bam from, uint16_t step, uint8_t k, uint8_t elbows) {
+    uint32_t prev0 = kNoCost, prev1 = kNoCost;  // the piece's previous sample
+    bool next = false;  // the previous sample was the best: this one is its next neighbour
+    Bam psi = (Bam)(from + step / 2);
+    for (uint8_t j = 0; j < k; ++j, psi = (Bam)(psi + step)) {
+      eval_inline(psi, elbows, step);
+      const uint32_t c0 = last[0], c1 = last[1];
+      if (next) grid.next = grid.elbow ? c1 : c0;
+      next = c0 < grid.cost || c1 < grid.cost;
+      if (next) {
+        grid.elbow = c1 < c0 ? 1 : 0;
+        grid.cost = grid.elbow ? c1 : c0;
+        grid.psi = psi;
+        grid.step = step;
+        grid.prev = grid.elbow ? prev1 : prev0;
+        grid.next = kNoCost;
+      }
+      prev0 = c0;
+      prev1 = c1;
+    }
+  }
   __attribute__((noinline)) void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
+    eval_inline(psi, elbows, step);
+  }
+  __attribute__((always_inline)) void eval_inline(Bam psi, uint8_t elbows, uint16_t step) {
     // A stop request makes every sample from then on "nothing". Polled every 4th sample
     // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
     // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
@@ -120,27 +154,29 @@ struct Search {
     }
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
-  void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
+  // Its samples in one loop with one sample inlined: one call's register saves for all.
+  __attribute__((noinline)) void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
     const uint8_t e = elbow == 1 ? 0 : 1;
     uint16_t lo = 0, hi = len;
     uint16_t x1 = fx::mulhi_u16_u16(len, 25033u), x2 = (uint16_t)(len - x1);
-    eval((Bam)(from + x1), elbow);
-    uint32_t f1 = last[e];
-    eval((Bam)(from + x2), elbow);
-    uint32_t f2 = last[e];
-    for (uint8_t k = 2; k < steps && hi - lo > 2; ++k) {
-      if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
-      if (f1 <= f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = (uint16_t)(lo + fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
-        eval((Bam)(from + x1), elbow);
-        f1 = last[e];
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
-        eval((Bam)(from + x2), elbow);
-        f2 = last[e];
+    uint32_t f1 = 0, f2 = 0;
+    for (uint8_t k = 0; k < steps; ++k) {
+      bool first = k != 1;  // the sample is x1's (else x2's)
+      if (k >= 2) {
+        if (hi - lo <= 2) return;
+        if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
+        first = f1 <= f2;
+        if (first) {
+          hi = x2, x2 = x1, f2 = f1;
+          x1 = (uint16_t)(lo + fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
+        } else {
+          lo = x1, x1 = x2, f1 = f2;
+          x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
+        }
       }
+      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0);
+      if (first) f1 = last[e];
+      else f2 = last[e];
     }
   }
 };
