@@ -116,3 +116,23 @@ TEST(KernelStream, RandomBytesNeverHangTheKernel) {
   std::string out = k.send("M115");
   EXPECT_EQ(KernelSim::reply(out), "ok") << out;
 }
+
+// Bytes lost to a full receive ring damage the line they belonged to, not the line the loop
+// happens to read when it learns of the loss (an intact one, up to 255 bytes earlier).
+TEST(KernelStream, AnOverrunIsChargedToTheLineThatLostBytes) {
+  KernelSim k;
+  k.take(kPortUsb);
+  std::string burst;
+  for (int i = 0; i < 63; ++i) burst += "G90\n";  // 252 bytes: all fit
+  burst += "G4 P1\n";                             // "G4 " fits, "P1\n" is lost
+  EXPECT_EQ(redarm::fake::inject(kPortUsb, burst.c_str(), (uint16_t)burst.size()), 255);
+  k.run_ms(50);
+  std::string got = k.take(kPortUsb);
+  std::string all_ok;
+  for (int i = 0; i < 63; ++i) all_ok += "ok\n";
+  EXPECT_EQ(got, all_ok);
+  redarm::fake::inject(kPortUsb, "\n");  // ends the damaged line
+  k.run_ms(5);
+  EXPECT_EQ(KernelSim::reply(k.take(kPortUsb)), "error:25 input overflow");
+  EXPECT_EQ(KernelSim::reply(k.send("G90")), "ok");  // the next line recovers
+}

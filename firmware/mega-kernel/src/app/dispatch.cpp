@@ -287,7 +287,7 @@ __attribute__((noinline)) bool dispatch_work(uint8_t port, uint32_t now_ms);
 
 bool dispatch_port(uint8_t port, uint32_t now_ms) {
   PortState& p = ports[port];
-  // An overflow always comes with bytes in the ring (the overrun byte itself is kept).
+  // An overflow is a kLostByte in the ring, before the next byte that fitted.
   if (!p.pending && board::serial_rx_used((board::Port)port) == 0) return p.lines.length() > 0;
   return dispatch_work(port, now_ms);
 }
@@ -312,9 +312,13 @@ bool dispatch_work(uint8_t port, uint32_t now_ms) {
   // call that finds nothing).
   board::serial_clear_line_end((board::Port)port);
   for (uint8_t i = 0; i < kBytesPerPass && !p.pending; ++i) {
-    if (board::serial_take_overflow((board::Port)port)) p.lines.mark_overflow();
     int16_t c = board::serial_read((board::Port)port);
     if (c < 0) break;
+    // Bytes were lost here (the ISR marks the place): this line is damaged.
+    if (c == board::kLostByte) {
+      p.lines.mark_overflow();
+      continue;
+    }
     LineAssembler::Event ev = p.lines.feed((uint8_t)c);
     if (ev == LineAssembler::kNone) {
       // A word may be complete: parse it now rather than after the newline.

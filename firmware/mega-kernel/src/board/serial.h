@@ -20,6 +20,10 @@ void serial_begin(Port port, uint32_t baud);
 // loop sees kDamageByte), since a flipped bit turns ' ' into '!'.
 void serial_set_strict_realtime(Port port, bool strict);
 constexpr uint8_t kDamageByte = 0x01;
+// Where received bytes were lost (the ring full, or the UART's own overrun), this byte takes
+// their place in the ring, before the next byte that fits: the loop then damages the line in
+// which they were lost. The same byte from the wire is stored as kDamageByte.
+constexpr uint8_t kLostByte = 0x02;
 
 // Next received byte, or -1 when none. Command ports never return '!' or '?': those
 // become real-time flags instead.
@@ -36,8 +40,6 @@ uint16_t serial_rx_used(Port port);
 uint8_t serial_take_realtime(Port port);
 // The same flags without clearing them (for long computations that should give way).
 uint8_t serial_peek_realtime(Port port);
-// True once after the receive ring overflowed (bytes were dropped).
-bool serial_take_overflow(Port port);
 // True when the port's receive interrupt took a line end ('\n' or '\r') since the last
 // serial_clear_line_end(port) (execution context: set in the ISR, cleared by the loop). One
 // byte load: the loop tests it between its stages, so a line that ends for an idle arm is

@@ -27,7 +27,7 @@ struct PortState {
   volatile uint8_t realtime;
   volatile bool strict;       // numbered-line mode: real-time bytes only between lines
   volatile bool at_boundary;  // the last byte ended a line
-  volatile bool overflow;
+  volatile bool lost;         // bytes were lost since the last one stored: kLostByte owed
   volatile uint32_t overruns;
   proto::EmergencyScan scan;  // ISR only
 };
@@ -39,15 +39,28 @@ PortState state[3];
 volatile uint8_t line_end[kCommandPorts];
 
 template <uint16_t N>
+inline void ring_put(Ring<N>& r, uint8_t c) {
+  r.buf[r.head] = c;
+  r.head = (uint8_t)((r.head + 1) & (N - 1));
+}
+
+// Execution context: ISR. A byte that finds the ring full is lost and counted; the next byte
+// that fits goes in behind a kLostByte, which marks the loss where it happened. A flag read
+// by the loop marked the line it happened to be reading, up to 255 bytes earlier: an intact
+// line got error:25 and the damaged one ran.
+template <uint16_t N>
 inline void rx_push(Ring<N>& r, PortState& s, uint8_t c) {
-  uint8_t next = (uint8_t)((r.head + 1) & (N - 1));
-  if (next == r.tail) {
-    s.overflow = true;
+  if (c == kLostByte) c = kDamageByte;  // from the wire: a bad character, not a loss
+  if (r.free_space() < (s.lost ? 2 : 1)) {
+    s.lost = true;
     s.overruns = s.overruns + 1;
     return;
   }
-  r.buf[r.head] = c;
-  r.head = next;
+  if (s.lost) {
+    ring_put(r, kLostByte);
+    s.lost = false;
+  }
+  ring_put(r, c);
 }
 
 // Execution context: ISR. Real-time bytes never enter the ring, so they act even when it is full.
@@ -182,15 +195,6 @@ uint8_t serial_take_realtime(Port port) {
   return r;
 }
 
-bool serial_take_overflow(Port port) {
-  uint8_t sreg = SREG;
-  cli();
-  bool r = state[port].overflow;
-  state[port].overflow = false;
-  SREG = sreg;
-  return r;
-}
-
 uint32_t serial_rx_overruns(Port port) {
   uint8_t sreg = SREG;
   cli();
@@ -204,19 +208,29 @@ uint32_t serial_rx_overruns(Port port) {
 
 using namespace redarm::board;
 
+// The UART's own overrun (DOR): a byte before this one was lost in the hardware.
 ISR(USART0_RX_vect) {
   uint8_t err = UCSR0A & ((1 << FE0) | (1 << DOR0));
   uint8_t c = UDR0;
-  if (err & (1 << DOR0)) state[kPortUsb].overflow = true;
+  if (err & (1 << DOR0)) state[kPortUsb].lost = true;
   rx_command(rx_usb, state[kPortUsb], line_end[kPortUsb], c);
 }
 ISR(USART2_RX_vect) {
   uint8_t err = UCSR2A & ((1 << FE2) | (1 << DOR2));
   uint8_t c = UDR2;
-  if (err & (1 << DOR2)) state[kPortWifi].overflow = true;
+  if (err & (1 << DOR2)) state[kPortWifi].lost = true;
   rx_command(rx_wifi, state[kPortWifi], line_end[kPortWifi], c);
 }
-ISR(USART1_RX_vect) { rx_push(rx_bus, state[kPortBus], UDR1); }
+// The bus has no lines to mark: a lost byte shows as a bad packet (checksum, length).
+ISR(USART1_RX_vect) {
+  uint8_t next = (uint8_t)((rx_bus.head + 1) & 63);
+  uint8_t c = UDR1;
+  if (next == rx_bus.tail) {
+    state[kPortBus].overruns = state[kPortBus].overruns + 1;
+    return;
+  }
+  ring_put(rx_bus, c);
+}
 ISR(USART0_UDRE_vect) { tx_isr(tx_usb, UDR0, UCSR0B, 1 << UDRIE0); }
 ISR(USART2_UDRE_vect) { tx_isr(tx_wifi, UDR2, UCSR2B, 1 << UDRIE2); }
 ISR(USART1_UDRE_vect) { tx_isr(tx_bus, UDR1, UCSR1B, 1 << UDRIE1); }

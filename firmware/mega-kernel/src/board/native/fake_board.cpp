@@ -20,7 +20,7 @@ struct FakePort {
   uint8_t realtime;
   bool strict;
   bool at_boundary;
-  bool overflow;
+  bool lost;  // bytes lost since the last one stored: kLostByte owed
   bool line_end;
   uint32_t overruns;
   proto::EmergencyScan scan;
@@ -39,15 +39,26 @@ bool led_state[board::kLedCount];
 uint16_t pwm_width[2];
 bool wdt_on;
 
-void push(FakePort& p, uint8_t c) {
-  uint16_t next = (uint16_t)((p.head + 1) % kRing);
-  if (next == p.tail) {
-    p.overflow = true;
+void put(FakePort& p, uint8_t c) {
+  p.rx[p.head] = c;
+  p.head = (uint16_t)((p.head + 1) % kRing);
+}
+
+// As the AVR's ISR: a lost byte is counted, and on a command port marked (kLostByte) before
+// the next byte that fits.
+void push(FakePort& p, uint8_t c, bool command_port) {
+  if (command_port && c == board::kLostByte) c = board::kDamageByte;
+  const uint16_t used = (uint16_t)((p.head + kRing - p.tail) % kRing);
+  if (kRing - 1 - used < (p.lost ? 2 : 1)) {
+    p.lost = true;
     ++p.overruns;
     return;
   }
-  p.rx[p.head] = c;
-  p.head = next;
+  if (p.lost && command_port) {
+    put(p, board::kLostByte);
+    p.lost = false;
+  }
+  put(p, c);
 }
 
 }  // namespace
@@ -75,7 +86,7 @@ uint16_t inject(board::Port port, const char* bytes, uint16_t n) {
     if (port != board::kPortBus && (c == '!' || c == '?')) {
       if (p.strict && !p.at_boundary) {
         p.scan.feed(board::kDamageByte);
-        push(p, board::kDamageByte);
+        push(p, board::kDamageByte, true);
       } else {
         p.realtime |= c == '!' ? board::kRtStop : board::kRtStatus;
       }
@@ -84,7 +95,7 @@ uint16_t inject(board::Port port, const char* bytes, uint16_t n) {
       if (port != board::kPortBus && p.at_boundary) p.line_end = true;
       if (port != board::kPortBus && p.scan.feed(c)) p.realtime |= board::kRtEmergency;
       uint32_t before = p.overruns;
-      push(p, c);
+      push(p, c, port != board::kPortBus);
       if (p.overruns == before) ++fitted;
     }
   }
@@ -158,11 +169,6 @@ void serial_clear_line_end(Port port) { ports[port].line_end = false; }
 uint8_t serial_take_realtime(Port port) {
   uint8_t r = ports[port].realtime;
   ports[port].realtime = 0;
-  return r;
-}
-bool serial_take_overflow(Port port) {
-  bool r = ports[port].overflow;
-  ports[port].overflow = false;
   return r;
 }
 uint32_t serial_rx_overruns(Port port) { return ports[port].overruns; }

@@ -14,7 +14,7 @@ namespace fake {
 void reset_all();  // power-on state: empty rings, time 0, EEPROM erased (0xFF)
 
 // Received bytes, as the ISR would see them (real-time bytes of command ports become flags).
-// Returns how many fitted in the 256-byte ring; the rest set the overflow flag.
+// Returns how many fitted in the 256-byte ring; the rest are lost (a kLostByte marks where).
 uint16_t inject(board::Port port, const char* bytes, uint16_t n);
 uint16_t inject(board::Port port, const char* text);
 // Everything written to a port since the last take (NUL-terminated, at most 64 KB kept).
