@@ -136,3 +136,14 @@ TEST(KernelStream, AnOverrunIsChargedToTheLineThatLostBytes) {
   EXPECT_EQ(KernelSim::reply(k.take(kPortUsb)), "error:25 input overflow");
   EXPECT_EQ(KernelSim::reply(k.send("G90")), "ok");  // the next line recovers
 }
+
+// "M110 N0", unnumbered as hosts send it, starts the numbered stream: a damaged N1 is resent.
+TEST(KernelStream, UnnumberedM110StartsTheNumberedStream) {
+  KernelSim k;
+  ASSERT_EQ(KernelSim::reply(k.send("M110 N0")), "ok");
+  std::string line = KernelSim::numbered(1, "G4 P0");
+  line[4] = (char)0xB7;  // noise on the wire
+  std::string r = KernelSim::reply(k.send(line));
+  EXPECT_EQ(r.substr(0, 17), "error:4 resend:1 ") << r;
+  EXPECT_EQ(KernelSim::reply(k.send(KernelSim::numbered(1, "G4 P0"))), "ok");
+}

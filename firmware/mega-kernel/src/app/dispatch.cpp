@@ -124,6 +124,14 @@ void print_err_text(Out& o, Err e) {
 
 namespace {
 
+// From the first numbered line, or M110: damaged lines carry resend:, and a real-time byte
+// counts only between lines.
+void enter_numbered_mode(uint8_t port, PortState& p) {
+  if (p.stats.numbered) return;
+  p.stats.numbered = true;
+  board::serial_set_strict_realtime((board::Port)port, true);
+}
+
 bool needs_resend(Err e) { return e == Err::checksum || e == Err::line_number || e == Err::no_checksum; }
 
 // A final reply changes nothing the executor uses: a segment that falls due while it waits
@@ -229,10 +237,7 @@ void handle_line(uint8_t port, PortState& p, LineAssembler::Event ev, uint32_t n
   }
   kernel().parse_us = board::micros_now() - kernel().line_end_us;
   // Framing first: a damaged numbered line is resent, whatever else is wrong with it.
-  if (L.numbered && !p.stats.numbered) {
-    p.stats.numbered = true;
-    board::serial_set_strict_realtime((board::Port)port, true);
-  }
+  if (L.numbered) enter_numbered_mode(port, p);
   if (L.has_checksum && !L.checksum_ok) return reply_error(port, p, Err::checksum);
   if (L.numbered && !L.has_checksum) return reply_error(port, p, Err::no_checksum);
   // A checksum without a line number (as Marlin: "No Line Number with checksum"): its N was
@@ -347,7 +352,12 @@ void dispatch_abort_waiting() {
 }
 
 const PortStats& port_stats(uint8_t port) { return ports[port].stats; }
-void set_line_number(uint8_t port, uint32_t n) { ports[port].stats.last_n = n; }
+// M110 starts a numbered stream (the usual "M110 N0" is unnumbered itself): a damaged first
+// line N1 got a bare error:4 or 25, with no resend: for the host to act on.
+void set_line_number(uint8_t port, uint32_t n) {
+  ports[port].stats.last_n = n;
+  enter_numbered_mode(port, ports[port]);
+}
 
 }  // namespace app
 }  // namespace redarm

@@ -65,7 +65,9 @@
   X(M, 18, kSync | kStoppedOk, "", "motors off",                                             \
     "Torque free: the joints can be moved by hand (teach-in with M2410). PWM off.")          \
   X(M, 110, kStoppedOk, "N:int::the number of this line; the next must be N+1",              \
-    "set the line number", "Per port. Also accepted as N<n> M110*<cs>.")                     \
+    "set the line number",                                                                    \
+    "Per port. Also accepted as N<n> M110*<cs>. Starts the port's numbered mode, as a "       \
+    "numbered line does.")                                                                    \
   X(M, 112, kStoppedOk, "", "emergency stop",                                                \
     "Motion ends, the queue is cleared, the joint servos brake (repeated until every servo "  \
     "reads Brake back, @warn brake:retrying if the first try fails); state stopped until M999. " \
