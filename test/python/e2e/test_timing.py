@@ -147,7 +147,7 @@ def test_commands_sent_while_a_line_slides_along_limits_are_answered_while_it_ru
     so the 8 ms a runs_ik command waited for between two jogs never came: a G0, an M2301 and
     a G1 sent 50 ms into the line were answered 1.1 to 1.2 s later, where its slide ended
     (1.7 to 9.2 s on longer lines). The next segment is solved ahead, so now such a command
-    waits only for 3 ms before a jog; the jog goes out from its IK's polls."""
+    waits only for 5 ms before a jog; the jog goes out from its IK's polls."""
     for cmd in ("G0 X200 Y100", "M2301 X200 Y100", "G1 X150 Y50"):
         robot.ok("M17")
         robot.ok("G0 A-10.9479 B89.978 C89.5386 D-90")
