@@ -60,9 +60,10 @@ constexpr int32_t kPlanWindowUs = 8000;
 // A jog due within the plan window, or due already: the executor sends it later in this
 // pass, and a command started first would make it later still.
 // A segment worked out ahead needs only its jog, which the IK's polls send (they look 3 ms
-// ahead, kWithinIkEarlyUs): the IK waits for less, 5 ms, so that its first poll comes in time. With the full window, a line whose
-// segments take over 3.2 ms of IK each (sliding along a limit: up to 6.6) never left one,
-// and a G0, G1 or M2301 sent meanwhile waited for the line's end (1.2 to 9.2 s).
+// ahead, kWithinIkEarlyUs): the IK waits for less, 5 ms, so that its first poll comes in
+// time. With the full window, a line whose segments take over 3.2 ms of IK each (sliding
+// along a limit: up to 6.6) never left one, and a G0, G1 or M2301 sent meanwhile waited
+// for the line's end (1.2 to 9.2 s).
 constexpr int32_t kReadyWindowUs = 5000;
 bool jog_due_soon() {
   const motion::Executor& x = kernel().exec;

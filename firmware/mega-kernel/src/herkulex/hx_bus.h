@@ -185,6 +185,7 @@ class Bus {
   void send(Unit unit, uint8_t joint, uint8_t reply_len, uint32_t now_us);
   void send_jog(uint32_t now_us);
   void latch(uint8_t joint, HxError e);
+  void forget_faults();  // the latched faults and what was reported of them (init, clear)
   HxError measured_condition(uint8_t joint) const;
   uint32_t wire_us(uint8_t bytes) const;
   // After servo_[joint].min/max_count change, and after refresh_map (the angle bounds

@@ -44,11 +44,9 @@ HxError Bus::start_init(uint32_t now_us) {
     servo_[i].min_count = cal_[i].min_count;
     servo_[i].max_count = cal_[i].max_count;
     servo_[i].seen = false;
-    servo_[i].fault = HxError::Ok;  // afresh, as clear(): a boot-time no_reply is not forever
     refresh_bounds(i);
   }
-  fault_reported_ = 0;
-  clear_pending_ = 0;
+  forget_faults();  // afresh, as clear(): a boot-time no_reply is not forever
   return start_op(kOpInit, now_us);
 }
 
@@ -72,10 +70,14 @@ HxError Bus::set_torque(Torque t, uint32_t now_us) {
 
 HxError Bus::clear(uint32_t now_us) {
   if (op_ != kOpNone) return HxError::Busy;
+  forget_faults();
+  return start_op(kOpClear, now_us);
+}
+
+void Bus::forget_faults() {
   for (uint8_t i = 0; i < count_; ++i) servo_[i].fault = HxError::Ok;
   fault_reported_ = 0;
   clear_pending_ = 0;
-  return start_op(kOpClear, now_us);
 }
 
 static bool range_ok(Memory m, uint8_t addr, uint8_t len) {

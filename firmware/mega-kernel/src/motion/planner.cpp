@@ -29,6 +29,13 @@ constexpr float kLineCheckStepMm = 20.0f;
 constexpr uint8_t kLineChecksMax = 4;
 constexpr float kDefaultFeedMmMin = 3000.0f;
 
+// How long `amount` (mm, or deg for a joint-space G1) takes at the move's F (the default
+// when none was ever given), scaled by M220.
+float ms_at_feed(float amount, const MoveRequest& m, float factor) {
+  const float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
+  return amount / (feed / 60.0f * factor) * 1000.0f;
+}
+
 float wrap_pi(float a) {
   // Already in (-pi, pi] (the usual case, NaN never): two integer compares on order keys
   // (see float_bits.h) instead of two float ones.
@@ -216,11 +223,10 @@ Err Planner::plan_line(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
   // mid-way between the points above).
   Err path = check_line_path(start, end, has_phi, cur, pose_.q);
   if (path != Err::Ok) return path;
-  float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
   // F is the tool's speed along its path, the Z stage's travel included (as in G-code).
   const float dz = (m.has & kHasZ) ? m.z_mm - pose_.z_mm : 0.0f;
   const float path_mm = dz == 0.0f ? len : sqrtf(len * len + dz * dz);
-  float tool_ms = path_mm / (feed / 60.0f * factor) * 1000.0f;
+  float tool_ms = ms_at_feed(path_mm, m, factor);
   float joint_ms = worst_ms * n;
   target->q = prev;
   *dur_ms = tool_ms > joint_ms ? tool_ms : joint_ms;
@@ -294,14 +300,12 @@ Err Planner::plan_move(const MoveRequest& m, uint8_t policy, const SpeedLimits& 
         float d = fabsf(rad_to_deg(target.q.rad[j] - pose_.q.rad[j]));
         if (d > lead_deg) lead_deg = d;
       }
-      float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
-      float lead_ms = lead_deg / (feed / 60.0f * factor) * 1000.0f;
+      float lead_ms = ms_at_feed(lead_deg, m, factor);
       if (lead_ms > dur) dur = lead_ms;
     } else if (m.linear && (b.flags & kBlkZ)) {
       // G1 Z alone: the stage at F mm/min (it went at the M203 Z speed whatever F said),
       // within that speed (below).
-      float feed = m.feed_per_min > 0 ? m.feed_per_min : kDefaultFeedMmMin;
-      float feed_ms = fabsf(target.z_mm - pose_.z_mm) / (feed / 60.0f * factor) * 1000.0f;
+      float feed_ms = ms_at_feed(fabsf(target.z_mm - pose_.z_mm), m, factor);
       if (feed_ms > dur) dur = feed_ms;
     }
     for (uint8_t j = 0; j < 4; ++j) b.a[j] = target.q.rad[j];

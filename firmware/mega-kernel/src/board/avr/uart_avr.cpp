@@ -223,9 +223,8 @@ ISR(USART2_RX_vect) {
 }
 // The bus has no lines to mark: a lost byte shows as a bad packet (checksum, length).
 ISR(USART1_RX_vect) {
-  uint8_t next = (uint8_t)((rx_bus.head + 1) & 63);
   uint8_t c = UDR1;
-  if (next == rx_bus.tail) {
+  if (rx_bus.free_space() == 0) {
     state[kPortBus].overruns = state[kPortBus].overruns + 1;
     return;
   }
