@@ -4,6 +4,7 @@
 // Speed over size here: on the AVR -Os turns every constant shift into a loop.
 #pragma GCC optimize("O3")
 #include "kinematics/ik_fast.h"
+#include "kinematics/ik_fast_search.h"
 
 #include "kinematics/ik_select.h"
 
@@ -11,149 +12,40 @@ namespace redarm {
 namespace kin {
 namespace fast {
 
+Search g_search;
+
 namespace {
-
-constexpr uint8_t kGridPoints = 6;  // psi samples spread over the reachable arcs
-static_assert(kGridPoints <= 6, "div_by_small: magic numbers for 1..6");
-constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
-constexpr uint8_t kGoldenSteps = 3;  // refinement evaluations about the best sample
-constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
-constexpr uint8_t kMaxPieces = 8;
-constexpr uint16_t kSliverReachBam = 48;  // the coarse atan2's error (2e-3 rad) and its margin
-constexpr uint8_t kPreciseSliverSteps = 5;  // halvings of 2 kSliverReachBam: to 3 binary angles
-// A sliver search whose least coarse violation (summed over the joints) is at most this,
-// about 0.05 rad, may have stepped over a sliver: close_in. The misses of a type that is not
-// feasible at all (before a type check) are larger; closing in there cost the bench's type
-// checks 15,000 cycles (10 precise solves) for nothing, and no line step needed more.
-constexpr uint32_t kSliverCloseBam = 16 * kCoarseMarginBam;
-
-// A sample worth solving precisely (finish solves it again: its psi and type are all it needs).
-struct Pick {
-  uint32_t cost;
-  Bam psi;
-  uint8_t type;
-};
-
-struct Best {
-  Pick c[kKeep];
-  uint8_t n;
-  // least_slot unrolled for three, fields moved one by one: its struct moves were byte loops
-  // on the AVR, about 45 cycles a sample. The same order: ties after those kept before.
-  void offer(uint32_t cost, Bam psi, uint8_t type) {
-    static_assert(kKeep == 3, "unrolled for three");
-    uint8_t i = n;
-    if (i < kKeep) ++n;
-    else if (cost >= c[2].cost) return;
-    else i = 2;
-    if (i == 2 && c[1].cost > cost) move_up(1), i = 1;
-    if (i == 1 && c[0].cost > cost) move_up(0), i = 0;
-    c[i].cost = cost;
-    c[i].psi = psi;
-    c[i].type = type;
-  }
-  void move_up(uint8_t i) {
-    c[i + 1].cost = c[i].cost;
-    c[i + 1].psi = c[i].psi;
-    c[i + 1].type = c[i].type;
-  }
-  void offer(const Cand& x) { offer(x.cost, x.psi, x.type); }
-};
-
-// Static, as the search below: on the AVR a stack frame past 64 bytes costs four extra
-// instructions per access, a static two cycles.
-Sample g_sample;
-
-struct Search {
-  const FxArm* a;
-  Target t;
-  TypeMask prefer;  // types that win over the others when any is found
-  bool preferred[4];  // prefer's bits by type: a variable shift loops on the AVR
-  Best pref, other;
-  uint16_t evals;
-  uint8_t held_elbows;  // elbows whose held psi is already offered (the local path solved it)
-  uint32_t last[2];  // of the last eval(), per elbow: cost, or violation when by_violation
-  bool by_violation;
-  // The infeasible sample that looks best (least miss_score), for the sliver search.
-  uint32_t miss_score;
-  Bam miss_psi;
-  uint8_t miss_elbow;
-  uint16_t miss_step;
-  // The sliver search's least violation so far and where.
-  uint32_t sliver_viol;
-  Bam sliver_psi;
-
-  void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    // A stop request makes every sample from then on "nothing". Polled every 4th sample
-    // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
-    // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
-    // the IK runs go out from the polls well within their 3 ms lead.
-    if ((++evals & 3) == 1 && detail::aborted()) {
-      last[0] = last[1] = kNoCost;
-      return;
-    }
-    sample(*a, t, psi, elbows, &g_sample);
-    take<0>(elbows, psi, step);
-    take<1>(elbows, psi, step);
-  }
-  // A feasible configuration: among the preferred types' best, or the others'.
-  void keep(uint32_t cost, Bam psi, uint8_t type) {
-    (preferred[type] ? pref : other).offer(cost, psi, type);
-  }
-  void keep(const Cand& x) { keep(x.cost, x.psi, x.type); }
-  // One elbow of the sample just taken, by a constant index: on the AVR the fields are then
-  // direct addresses, not pointers kept in the frame. An elbow left out is unreachable.
-  template <uint8_t e>
-  void take(uint8_t elbows, Bam psi, uint16_t step) {
-    if (!((elbows >> e) & 1)) {
-      last[e] = kNoCost;
-      return;
-    }
-    const Sample& out = g_sample;
-    const uint32_t cost = out.cost[e];
-    last[e] = by_violation ? out.violation[e] : cost;
-    if (by_violation && out.violation[e] < sliver_viol) {
-      sliver_viol = out.violation[e];
-      sliver_psi = psi;
-    }
-    if (cost != kNoCost) {
-      keep(cost, psi, out.type[e]);
-    } else if (step && out.violation[e] != kNoCost && out.miss[e] < miss_score) {
-      miss_score = out.miss[e];
-      miss_psi = psi;
-      miss_elbow = e;
-      miss_step = step;
-    }
-  }
-  // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
-  void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
-    const uint8_t e = elbow == 1 ? 0 : 1;
-    uint16_t lo = 0, hi = len;
-    uint16_t x1 = fx::mulhi_u16_u16(len, 25033u), x2 = (uint16_t)(len - x1);
-    eval((Bam)(from + x1), elbow);
-    uint32_t f1 = last[e];
-    eval((Bam)(from + x2), elbow);
-    uint32_t f2 = last[e];
-    for (uint8_t k = 2; k < steps && hi - lo > 2; ++k) {
-      if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
-      if (f1 <= f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = (uint16_t)(lo + fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
-        eval((Bam)(from + x1), elbow);
-        f1 = last[e];
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
-        eval((Bam)(from + x2), elbow);
-        f2 = last[e];
-      }
-    }
-  }
-};
-
-Search g_search;  // one solve at a time (the kernel's loop); static for the addressing
 
 uint8_t elbows_of(TypeMask m) {
   return (uint8_t)(((m & 0x3) ? 1 : 0) | ((m & 0xC) ? 2 : 0));  // RR, RL: elbow R; LR, LL: L
+}
+
+// A piece's share of the grid: round(len * grid_points / total), at least 1, by subtraction
+// (a 32-bit division is about 600 cycles on the AVR).
+uint8_t grid_share(uint16_t len, uint8_t grid_points, uint32_t total) {
+  uint32_t share = fx::mul_u16_u16(len, grid_points) + total / 2;
+  uint8_t k = 0;
+  while (share >= total) {
+    share -= total;
+    ++k;
+  }
+  return k ? k : 1;
+}
+
+// About the best grid sample (elbow e, its neighbours' costs fp and fn on its piece): the
+// vertex of the parabola through the three when both are feasible, one sample (golden
+// section's three reach about the same sums: FastSelect's p90 excess 0.0048 -> 0.0049 rad),
+// else golden section.
+void refine(Search& s, uint32_t fp, uint32_t fn, uint8_t e, Bam psi, uint16_t step, uint32_t cost) {
+  if (fp != kNoCost && fn != kNoCost) {
+    const int32_t up = (int32_t)(fp - cost), un = (int32_t)(fn - cost);
+    if (up + un > 0) {
+      const int16_t r = fx::ratio_q15(up - un, 2 * (up + un));  // within +-1/2
+      s.eval((Bam)(psi + shr15(fx::mul_s16_s16((int16_t)step, r))), (uint8_t)(1u << e));
+      return;
+    }
+  }
+  s.golden((Bam)(psi - step), (uint16_t)(2u * step), (uint8_t)(1u << e), kGoldenSteps);
 }
 
 void search(uint8_t elbows, uint8_t grid_points) {
@@ -179,42 +71,31 @@ void search(uint8_t elbows, uint8_t grid_points) {
   uint32_t total = 0;
   for (uint8_t i = 0; i < np; ++i) total += pc[i].len;
   if (total == 0) return;
-  uint16_t best_step = 0;
-  Bam best_psi = 0;
-  uint8_t best_elbow = 0;
-  uint32_t best_cost = kNoCost;
+  s.grid.cost = s.grid.prev = s.grid.next = kNoCost;
   for (uint8_t i = 0; i < np; ++i) {
-    // round(len * grid_points / total) (at most grid_points) by subtraction: a 32-bit
-    // division is about 600 cycles on the AVR.
-    uint32_t share = fx::mul_u16_u16(pc[i].len, grid_points) + total / 2;
-    uint8_t k = 0;
-    while (share >= total) {
-      share -= total;
-      ++k;
-    }
-    if (k == 0) k = 1;
-    const uint16_t step = div_by_small(pc[i].len, k);
-    for (uint8_t j = 0; j < k; ++j) {
-      const Bam psi = (Bam)(pc[i].from + step / 2 + (uint16_t)(step * j));
-      s.eval(psi, pe[i], step);
-      if (s.last[0] < best_cost) {
-        best_cost = s.last[0];
-        best_psi = psi;
-        best_elbow = 0;
-        best_step = step;
-      }
-      if (s.last[1] < best_cost) {
-        best_cost = s.last[1];
-        best_psi = psi;
-        best_elbow = 1;
-        best_step = step;
+    const uint8_t k = grid_share(pc[i].len, grid_points, total);
+    s.eval_run(pc[i].from, div_by_small(pc[i].len, k), k, pe[i]);
+  }
+  if (s.grid.cost == kNoCost && !s.pref.n) {
+    // Nothing feasible on the grid (a type feasible only near the edge of reach or between
+    // limits): the points between its points and a quarter step from the ends, before a
+    // type check (130,000 cycles) or the float selector (3 million) is asked. FastSelect's
+    // fallbacks 7, 6, 1 -> 1, 3, 0; FastLines' float answers 277 -> 232.
+    for (uint8_t i = 0; i < np; ++i) {
+      const uint16_t len = pc[i].len;
+      const uint8_t k = grid_share(len, grid_points, total);
+      const uint16_t step = div_by_small(len, k);
+      for (uint8_t j = 0; j <= k; ++j) {
+        const uint16_t off = j == 0   ? (uint16_t)(step / 4)
+                             : j == k ? (uint16_t)(len - step / 4)
+                                      : (uint16_t)(step * j);
+        s.eval((Bam)(pc[i].from + off), pe[i], step);
       }
     }
+    return;
   }
-  if (best_cost != kNoCost) {
-    s.golden((Bam)(best_psi - best_step), (uint16_t)(2u * best_step), (uint8_t)(1u << best_elbow),
-             kGoldenSteps);
-  }
+  if (s.grid.cost == kNoCost) return;
+  refine(s, s.grid.prev, s.grid.next, s.grid.elbow, s.grid.psi, s.grid.step, s.grid.cost);
 }
 
 // Precise solves of elbow e about psi (within kSliverReachBam), closing in on the violation:

@@ -220,8 +220,11 @@ inline ElbowJoints elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Ba
   uint32_t viol = (uint32_t)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) +
                   outside((int16_t)j.q1, lo[1], hi[1]) + outside((int16_t)j.q2, lo[2], hi[2]);
   // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
-  j.type = (uint8_t)((e ? 2 : 0) | ((int16_t)j.q2 < 0 ? 1 : 0));
-  if (!((t.allowed >> j.type) & 1)) {
+  const bool neg3 = (int16_t)j.q2 < 0;
+  j.type = (uint8_t)((e ? 2 : 0) | (neg3 ? 1 : 0));
+  // allowed's bit for the type, by constant masks (a variable shift loops on the AVR)
+  const uint8_t bit = e ? (neg3 ? 8 : 4) : (neg3 ? 2 : 1);
+  if (!(t.allowed & bit)) {
     // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
     viol += (int16_t)j.q2 < 0 ? (uint16_t)(0 - (uint16_t)j.q2) : (uint16_t)(j.q2 + 1);
   }
@@ -259,8 +262,9 @@ void rates_at(const FxArm& a, const Target& t, const Cand& c, int16_t rate[4]);
 // the joints (its rates at the candidate; ik_fast_polish.cpp); true when that is feasible and
 // cheaper (then *best is it).
 bool polish(const FxArm& a, const Target& t, Cand* best);
-// polish, and when it moved, once more from where it landed with the model measured there
-// (reusing the first model saves two solves but measurably worsens the result near limits).
+// polish, and when it moved and did not land on a kink (a joint at its current value) or a
+// limit, once more from there with the model measured there (reusing the first model saves
+// two solves but measurably worsens the result near limits).
 void polish_twice(const FxArm& a, const Target& t, Cand* best);
 // The local path: the current elbow at the held psi, polished; true only with a proof that
 // nothing else is nearer (small moves), else the search runs. *held: the precise solve at the

@@ -15,6 +15,7 @@ constexpr int16_t kProbeBam = 64;    // rates are per 2 kProbeBam of psi (once a
 constexpr int16_t kTrustBam = 1024;  // how far (about 0.1 rad of psi) the model is trusted
 constexpr uint32_t kLocalTrustBam = 2086;     // 0.2 rad: the local path's reach (as solve_nearest's)
 constexpr uint16_t kLocalMinTheta2Bam = 2086;  // |theta2| below 0.2 rad: nearly stretched
+constexpr uint16_t kLandedBam = 8;  // polish_twice: a first round landing this near a kink ends it
 
 // Where the model meets a value: at x = 2 kProbe gap / rate of psi. Events are ordered by
 // cross products (16 x 16 bits, exact), so a walk divides once, for the event it ends at.
@@ -158,7 +159,20 @@ bool polish(const FxArm& a, const Target& t, Cand* best) {
 }
 
 void polish_twice(const FxArm& a, const Target& t, Cand* best) {
-  if (polish(a, t, best)) polish(a, t, best);
+  if (!polish(a, t, best)) return;
+  // Landed on a kink of the sum (a joint at its current value) or at a limit, within
+  // kLandedBam: the model's event was where it said, and a second round rarely moves.
+  // FastSelect p90 excess 0.0048 -> 0.0054 rad without phi, 0.0018 -> 0.0020 with, small
+  // moves' median 0.00018 -> 0.00025, for about 900 cycles a far target and 3,000 a 1 mm
+  // step (median); at 32 binary angles 0.0060 / 0.0033 for 1,500 a far target.
+  const uint8_t joints = t.has_phi ? 4 : 3;
+  for (uint8_t i = 0; i < joints; ++i) {
+    const Bam q = best->q[i];
+    if (bam_distance(q, t.cur[i]) <= kLandedBam || bam_distance(q, (Bam)a.lo[i]) <= kLandedBam ||
+        bam_distance(q, (Bam)a.hi[i]) <= kLandedBam)
+      return;
+  }
+  polish(a, t, best);
 }
 
 bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {

@@ -41,7 +41,7 @@
   X(G, 0, kQueued | kTorque | kIk, RA_W_POSE, "rapid move, joints interpolated",                    \
     "Cartesian (X Y [Z] [R]) or joint space (A B C D), never both (error:11). A Cartesian "  \
     "target takes the IK solution of least joint motion (a bounded fixed-point search, "     \
-    "within 0.005 rad of the exact least sum in 9 moves of 10), keeping the current type "  \
+    "within 0.006 rad of the exact least sum in 9 moves of 10), keeping the current type "  \
     "whenever it is feasible (see M2300). All joints start and arrive together at the "      \
     "speed of the slowest, "                                                                  \
     "each within its M203 limit times M220. An unreachable target is an error and nothing "  \

@@ -1,0 +1,46 @@
+// The search's coarse sample as inline parts: what both elbows share at a psi (reach, the
+// two-link angles, the angle of P2, theta4) and, per elbow, elbow_joints (ik_fast.h). sample()
+// (ik_fast_sample.cpp) and the search's own evaluate (ik_fast.cpp) are both built of them, the
+// latter keeping each elbow's result as it goes rather than through a Sample.
+#pragma once
+
+#include "kinematics/ik_fast.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+// What both elbows of a sample share.
+struct SampleBase {
+  uint8_t reached;  // the elbows of the mask that reach P2
+  Bam ang, t2, beta;
+  uint16_t viol3, cost3;  // theta4's violation and |dtheta4|
+};
+
+// Coarse (the table even at its coarse ends, atan2 within 2e-3 rad); the limits to test
+// against are a.lo_coarse / a.hi_coarse, narrowed by kCoarseMarginBam so that what passes here
+// passes the precise solve that finishes the search. Nothing else is set when none reaches.
+__attribute__((always_inline)) inline void sample_base(const FxArm& a, const Target& t, Bam psi,
+                                                       uint8_t elbow_mask, SampleBase* b) {
+  int16_t px, py;
+  int32_t r2;
+  b->reached = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
+  if (!b->reached) return;
+  if (!a.table) precise_two_link(a, r2, &b->t2, &b->beta);
+  else if (!fx::two_link_table(r2, &b->t2, &b->beta)) fx::two_link_coarse(r2, &b->t2, &b->beta);
+  b->ang = fx::atan2_coarse(py, px);
+  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
+  b->viol3 = t.has_phi ? outside((int16_t)q3, a.lo_coarse[3], a.hi_coarse[3]) : 0;
+  b->cost3 = bam_distance(q3, t.cur[3]);
+}
+
+// Elbow e of a sample.
+template <uint8_t e>
+__attribute__((always_inline)) inline ElbowJoints sample_elbow(const FxArm& a, const Target& t,
+                                                               Bam psi, const SampleBase& b) {
+  return elbow_joints(t, psi, e, b.ang, b.t2, b.beta, a.lo_coarse, a.hi_coarse, b.viol3, b.cost3);
+}
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm

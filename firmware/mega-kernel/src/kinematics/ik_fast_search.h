@@ -1,0 +1,188 @@
+// The fixed-point search's state (ik_fast.cpp): its constants, the best candidates kept, and
+// the search itself with its sample-and-keep step and golden section. One search at a time.
+#pragma once
+
+#include "kinematics/ik_fast.h"
+#include "kinematics/ik_fast_sample.h"
+#include "kinematics/kin_internal.h"
+
+namespace redarm {
+namespace kin {
+namespace fast {
+
+constexpr uint8_t kGridPoints = 6;  // psi samples spread over the reachable arcs
+static_assert(kGridPoints <= 6, "div_by_small: magic numbers for 1..6");
+constexpr uint8_t kSliverSteps = 14;      // golden section on the violation about the nearest miss
+constexpr uint8_t kGoldenSteps = 3;  // refinement evaluations about the best sample
+constexpr uint8_t kKeep = 3;         // best candidates kept for the precise solve
+constexpr uint8_t kMaxPieces = 8;
+constexpr uint16_t kSliverReachBam = 48;  // the coarse atan2's error (2e-3 rad) and its margin
+constexpr uint8_t kPreciseSliverSteps = 5;  // halvings of 2 kSliverReachBam: to 3 binary angles
+// A sliver search whose least coarse violation (summed over the joints) is at most this,
+// about 0.05 rad, may have stepped over a sliver: close_in. The misses of a type that is not
+// feasible at all (before a type check) are larger; closing in there cost the bench's type
+// checks 15,000 cycles (10 precise solves) for nothing, and no line step needed more.
+constexpr uint32_t kSliverCloseBam = 16 * kCoarseMarginBam;
+
+// A sample worth solving precisely (finish solves it again: its psi and type are all it needs).
+struct Pick {
+  uint32_t cost;
+  Bam psi;
+  uint8_t type;
+};
+
+struct Best {
+  Pick c[kKeep];
+  uint8_t n;
+  // least_slot unrolled for three, fields moved one by one: its struct moves were byte loops
+  // on the AVR, about 45 cycles a sample. The same order: ties after those kept before.
+  void offer(uint32_t cost, Bam psi, uint8_t type) {
+    static_assert(kKeep == 3, "unrolled for three");
+    uint8_t i = n;
+    if (i < kKeep) ++n;
+    else if (cost >= c[2].cost) return;
+    else i = 2;
+    if (i == 2 && c[1].cost > cost) move_up(1), i = 1;
+    if (i == 1 && c[0].cost > cost) move_up(0), i = 0;
+    c[i].cost = cost;
+    c[i].psi = psi;
+    c[i].type = type;
+  }
+  void move_up(uint8_t i) {
+    c[i + 1].cost = c[i].cost;
+    c[i + 1].psi = c[i].psi;
+    c[i + 1].type = c[i].type;
+  }
+  void offer(const Cand& x) { offer(x.cost, x.psi, x.type); }
+};
+
+struct Search {
+  const FxArm* a;
+  Target t;
+  TypeMask prefer;  // types that win over the others when any is found
+  bool preferred[4];  // prefer's bits by type: a variable shift loops on the AVR
+  Best pref, other;
+  uint16_t evals;
+  uint8_t held_elbows;  // elbows whose held psi is already offered (the local path solved it)
+  uint32_t last[2];  // of the last eval(), per elbow: cost, or violation when by_violation
+  bool by_violation;
+  // The infeasible sample that looks best (least miss_score), for the sliver search.
+  uint32_t miss_score;
+  Bam miss_psi;
+  uint8_t miss_elbow;
+  uint16_t miss_step;
+  // The sliver search's least violation so far and where.
+  uint32_t sliver_viol;
+  Bam sliver_psi;
+
+  // The grid's best sample so far, and its neighbours on its piece (kNoCost: none, or not
+  // feasible), for the parabola about it.
+  struct GridBest {
+    uint32_t cost, prev, next;
+    Bam psi;
+    uint16_t step;
+    uint8_t elbow;
+  } grid;
+  // k samples of the grid, from + step / 2 + j step: one call (its register saves were 95
+  // cycles a sample), each kept and compared with the grid's best.
+  __attribute__((noinline)) void eval_run(Bam from, uint16_t step, uint8_t k, uint8_t elbows) {
+    uint32_t prev0 = kNoCost, prev1 = kNoCost;  // the piece's previous sample
+    bool next = false;  // the previous sample was the best: this one is its next neighbour
+    Bam psi = (Bam)(from + step / 2);
+    for (uint8_t j = 0; j < k; ++j, psi = (Bam)(psi + step)) {
+      eval_inline(psi, elbows, step);
+      const uint32_t c0 = last[0], c1 = last[1];
+      if (next) grid.next = grid.elbow ? c1 : c0;
+      next = c0 < grid.cost || c1 < grid.cost;
+      if (next) {
+        grid.elbow = c1 < c0 ? 1 : 0;
+        grid.cost = grid.elbow ? c1 : c0;
+        grid.psi = psi;
+        grid.step = step;
+        grid.prev = grid.elbow ? prev1 : prev0;
+        grid.next = kNoCost;
+      }
+      prev0 = c0;
+      prev1 = c1;
+    }
+  }
+  __attribute__((noinline)) void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
+    eval_inline(psi, elbows, step);
+  }
+  __attribute__((always_inline)) void eval_inline(Bam psi, uint8_t elbows, uint16_t step) {
+    // A stop request makes every sample from then on "nothing". Polled every 4th sample
+    // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
+    // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
+    // the IK runs go out from the polls well within their 3 ms lead.
+    if ((++evals & 3) == 1 && detail::aborted()) {
+      last[0] = last[1] = kNoCost;
+      return;
+    }
+    // The sample's parts inlined and each elbow kept as it is solved (through a Sample
+    // struct, written and read back, it was about 100 cycles more a sample).
+    SampleBase b;
+    sample_base(*a, t, psi, elbows, &b);
+    last[0] = last[1] = kNoCost;  // elbows not asked for or out of reach
+    if (b.reached & 1) take<0>(sample_elbow<0>(*a, t, psi, b), psi, step);
+    if (b.reached & 2) take<1>(sample_elbow<1>(*a, t, psi, b), psi, step);
+  }
+  // A feasible configuration: among the preferred types' best, or the others'.
+  void keep(uint32_t cost, Bam psi, uint8_t type) {
+    (preferred[type] ? pref : other).offer(cost, psi, type);
+  }
+  void keep(const Cand& x) { keep(x.cost, x.psi, x.type); }
+  // One reached elbow of the sample just taken, by a constant index: on the AVR the fields
+  // are then direct addresses, not pointers kept in the frame.
+  template <uint8_t e>
+  __attribute__((always_inline)) void take(const ElbowJoints& j, Bam psi, uint16_t step) {
+    const uint32_t viol = j.violation;
+    last[e] = by_violation ? viol : viol ? kNoCost : j.cost;
+    if (by_violation && viol < sliver_viol) {
+      sliver_viol = viol;
+      sliver_psi = psi;
+    }
+    if (!viol) {
+      keep(j.cost, psi, j.type);
+    } else if (step) {
+      const uint32_t miss = j.cost + 2 * viol;  // what a feasible point nearby might cost
+      if (miss < miss_score) {
+        miss_score = miss;
+        miss_psi = psi;
+        miss_elbow = e;
+        miss_step = step;
+      }
+    }
+  }
+  // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
+  // Its samples in one loop with one sample inlined: one call's register saves for all.
+  __attribute__((noinline)) void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
+    const uint8_t e = elbow == 1 ? 0 : 1;
+    uint16_t lo = 0, hi = len;
+    uint16_t x1 = fx::mulhi_u16_u16(len, 25033u), x2 = (uint16_t)(len - x1);
+    uint32_t f1 = 0, f2 = 0;
+    for (uint8_t k = 0; k < steps; ++k) {
+      bool first = k != 1;  // the sample is x1's (else x2's)
+      if (k >= 2) {
+        if (hi - lo <= 2) return;
+        if (by_violation && (f1 == 0 || f2 == 0)) return;  // in the sliver: all it wants
+        first = f1 <= f2;
+        if (first) {
+          hi = x2, x2 = x1, f2 = f1;
+          x1 = (uint16_t)(lo + fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
+        } else {
+          lo = x1, x1 = x2, f1 = f2;
+          x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
+        }
+      }
+      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0);
+      if (first) f1 = last[e];
+      else f2 = last[e];
+    }
+  }
+};
+
+extern Search g_search;  // one solve at a time (the kernel's loop); static for the addressing
+
+}  // namespace fast
+}  // namespace kin
+}  // namespace redarm
