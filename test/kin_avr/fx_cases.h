@@ -4,6 +4,7 @@
 #pragma once
 
 #include <stdint.h>
+#include <string.h>
 
 #include "kinematics/fx_math.h"
 #include "kinematics/kinematics.h"
@@ -31,6 +32,12 @@ inline Hashes run() {
   for (uint32_t a = 0; a < 65536u; a += 97u) {
     const fx::SinCos s = fx::sincos_q15((fx::Bam)a), c = fx::sincos_coarse((fx::Bam)a);
     r.trig = mix(mix(mix(mix(r.trig, (uint16_t)s.c), (uint16_t)s.s), (uint16_t)c.c), (uint16_t)c.s);
+  }
+  for (uint32_t a = 0; a < 65536u; ++a) {  // rad_of_bam's integer-built floats, every angle
+    const float f = fx::rad_of_bam((fx::Bam)a);
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof(bits));
+    r.trig = mix(r.trig, bits);
   }
   for (int i = 0; i < 400; ++i) {
     const int32_t y = (int32_t)next(), x = (int32_t)next() >> (i % 24);

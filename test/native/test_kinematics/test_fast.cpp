@@ -1,6 +1,7 @@
 // The fixed-point selector: its functions against libm, and its choices against the exact one.
 #include <gtest/gtest.h>
 #include <stdio.h>
+#include <string.h>
 
 #include <algorithm>
 #include <limits>
@@ -32,6 +33,16 @@ TEST(FastMath, SinCosOverEveryBinaryAngle) {
     worst = std::max(worst, fabs(sc.s / 32768.0 - sin(r)));
   }
   EXPECT_LT(worst, 5e-5);
+}
+
+// rad_of_bam builds its float from an integer product: the same bits as the float multiply.
+TEST(FastMath, RadOfBamIsTheFloatProductForEveryBinaryAngle) {
+  int differ = 0;
+  for (uint32_t a = 0; a < 65536; ++a) {
+    const float want = (float)(int16_t)a * fx::kRadPerBam, got = fx::rad_of_bam((fx::Bam)a);
+    differ += memcmp(&want, &got, sizeof(got)) != 0;
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(FastMath, Atan2AcrossOctantsAndMagnitudes) {

@@ -86,6 +86,47 @@ constexpr uint32_t kBamPerRadMant = 0xA2F983u;
 
 }  // namespace
 
+// kRadPerBam as a float: 0xC90FDB * 2^-37.
+constexpr uint32_t kRadPerBamMant = 0xC90FDBu;
+
+float rad_of_bam(Bam a) {
+  // |a| K = v 2^s K with v in [2^15, 2^16): P = v M (M = K's mantissa) lies in [2^38, 2^40).
+  // Its nearest 24 bits need no tie rule: P's lowest set bit is v's (M is odd), so a tie
+  // would need v = 2^15, where P is exact in 24 bits.
+  const bool neg = (int16_t)a < 0;
+  uint16_t v = neg ? (uint16_t)(0u - a) : a;
+  if (v == 0) return 0.0f;
+  uint8_t e = 127 + 2;  // the biased exponent for P >= 2^39 and s = 0
+  if (v < 0x100) {
+    v = (uint16_t)(v << 8);
+    e = (uint8_t)(e - 8);
+  }
+  const uint8_t z = lead_zeros8((uint8_t)(v >> 8));
+  v = (uint16_t)(v << z);
+  e = (uint8_t)(e - z);
+  uint32_t q = mulhi_u24_k<kRadPerBamMant>((uint32_t)v << 8);  // P >> 8, in [2^30, 2^32)
+  if (!(q & 0x80000000u)) {
+    q <<= 1;
+    --e;
+  }
+  const uint32_t r = q + 128u;
+  uint8_t b[4];  // little-endian; built by bytes (a shift by 23 is a loop of 23 on the AVR)
+  if (r < q) {  // rounded up to 2^24: the next power of two
+    ++e;
+    b[0] = b[1] = 0;
+    b[2] = 0;
+  } else {
+    b[0] = (uint8_t)(r >> 8);
+    b[1] = (uint8_t)(r >> 16);
+    b[2] = (uint8_t)((uint8_t)(r >> 24) & 0x7F);
+  }
+  b[2] = (uint8_t)(b[2] | (uint8_t)(e << 7));
+  b[3] = (uint8_t)((e >> 1) | (neg ? 0x80 : 0));
+  float f;
+  memcpy(&f, b, sizeof(f));
+  return f;
+}
+
 Bam bam_of_rad(float rad) {
   // The same bits as bam_of_rad_by_float without the soft float: for |rad| in [2^-15, 256)
   // the product's ulp u is at most 1/4, so trunc(2 fl(rad K)) = floor(2 rad K + u) exactly

@@ -21,8 +21,9 @@ Bam bam_of_rad(float rad);
 // v * 2^frac_bits truncated toward 0, by the float's bits (no soft-float multiply or
 // conversion); false when not finite or |v * 2^frac_bits| >= limit (limit > 0).
 bool fixed_of_float(float v, uint8_t frac_bits, int32_t limit, int32_t* out);
-// The binary angle as rad in [-pi, pi).
-inline float rad_of_bam(Bam a) { return (float)(int16_t)a * kRadPerBam; }
+// The binary angle as rad in [-pi, pi): the bits of (float)(int16_t)a * kRadPerBam, built
+// from an integer product (no soft-float conversion and multiply, about 300 cycles on the AVR).
+float rad_of_bam(Bam a);
 
 // cos and sin in Q15 (32767 is 1.0), within 5e-5.
 struct SinCos {
