@@ -48,3 +48,15 @@ test-fx-avr: $(FX_CASES_NATIVE) $(FX_CASES_AVR)
 	echo "native: $$native"; echo "avr:    $$avr"; \
 	test -n "$$avr" && test "$$native" = "$$avr" || { echo "test-fx-avr: the AVR and native differ" >&2; exit 1; }
 TEST_STEPS += test-fx-avr
+
+# Where the far-target IK's cycles go on the AVR (test/bench/avr_profile.*): per function,
+# inclusive, over the bench's far-target calls. PROFILE_ARGS="--flat --symbol model_step".
+AVR_PROFILE := $(BUILD)/bench/avr_profile
+$(AVR_PROFILE): test/bench/avr_profile.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) -std=gnu++14 -O2 -Wall -Wextra $(shell pkg-config --cflags simavr 2>/dev/null) $< -o $@ \
+	  $(shell pkg-config --libs simavr 2>/dev/null || echo -lsimavr) -lelf
+
+.PHONY: profile-kin-avr
+profile-kin-avr: $(AVR_PROFILE) $(KIN_AVR_BENCH)
+	@python3 test/bench/avr_profile.py --tool $(AVR_PROFILE) --elf $(KIN_AVR_BENCH) $(PROFILE_ARGS)
