@@ -93,9 +93,88 @@ float rad_of_bam(Bam a) {
   // |a| K = v 2^s K with v in [2^15, 2^16): P = v M (M = K's mantissa) lies in [2^38, 2^40).
   // Its nearest 24 bits need no tie rule: P's lowest set bit is v's (M is odd), so a tie
   // would need v = 2^15, where P is exact in 24 bits.
+  if (a == 0) return 0.0f;
+#if defined(__AVR__)
+  // Why asm: from the C++ below avr-gcc makes a branch tree and then a shift loop for v, nine
+  // `mul`s of which three are by v's zero low byte, and a 32-bit compare for the rounding's
+  // carry: about 160 cycles a call, this about 75. P's bytes 1..4 are p1 and f's A..C (byte
+  // 0 is one partial product's low byte: no carry out of it), the exponent f's D; the float
+  // is then packed in place.
+  uint32_t f;
+  uint16_t v = a;
+  uint8_t p1, k, z;
+#define RA_NORM_STEP "sbrc %B[v], 7\n\trjmp 3f\n\tlsl %A[v]\n\trol %B[v]\n\tdec %D[f]\n\t"
+  __asm__(
+      "clr  %[z]\n\t"
+      "ldi  %D[f], 129\n\t"  // the biased exponent for P >= 2^39 and s = 0
+      "bst  %B[v], 7\n\t"    // the sign, for the end
+      "sbrs %B[v], 7\n\t"
+      "rjmp 1f\n\t"
+      "neg  %B[v]\n\t"
+      "neg  %A[v]\n\t"
+      "sbc  %B[v], %[z]\n"
+      "1:\n\t"
+      "tst  %B[v]\n\t"
+      "brne 2f\n\t"
+      "mov  %B[v], %A[v]\n\t"
+      "clr  %A[v]\n\t"
+      "subi %D[f], 8\n"
+      "2:\n\t"  // up to 7 bits more (v is not 0: a == 0 returned above), unrolled
+      RA_NORM_STEP RA_NORM_STEP RA_NORM_STEP RA_NORM_STEP RA_NORM_STEP RA_NORM_STEP RA_NORM_STEP
+      "3:\n\t"
+      "ldi  %[k], %[m0]\n\t"
+      "mul  %A[v], %[k]\n\t"  // bytes 0, 1
+      "mov  %[p1], r1\n\t"
+      "mul  %B[v], %[k]\n\t"  // bytes 1, 2
+      "add  %[p1], r0\n\t"
+      "mov  %A[f], r1\n\t"
+      "adc  %A[f], %[z]\n\t"
+      "ldi  %[k], %[m2]\n\t"
+      "mul  %B[v], %[k]\n\t"  // bytes 3, 4
+      "mov  %B[f], r0\n\t"
+      "mov  %C[f], r1\n\t"
+      "mul  %A[v], %[k]\n\t"  // bytes 2, 3
+      "add  %A[f], r0\n\t"
+      "adc  %B[f], r1\n\t"
+      "adc  %C[f], %[z]\n\t"
+      "ldi  %[k], %[m1]\n\t"
+      "mul  %A[v], %[k]\n\t"  // bytes 1, 2
+      "add  %[p1], r0\n\t"
+      "adc  %A[f], r1\n\t"
+      "adc  %B[f], %[z]\n\t"
+      "adc  %C[f], %[z]\n\t"
+      "mul  %B[v], %[k]\n\t"  // bytes 2, 3
+      "add  %A[f], r0\n\t"
+      "adc  %B[f], r1\n\t"
+      "adc  %C[f], %[z]\n\t"
+      "clr  __zero_reg__\n\t"
+      "sbrc %C[f], 7\n\t"  // P < 2^39: one bit up, the exponent one down
+      "rjmp 4f\n\t"
+      "lsl  %[p1]\n\t"
+      "rol  %A[f]\n\t"
+      "rol  %B[f]\n\t"
+      "rol  %C[f]\n\t"
+      "dec  %D[f]\n"
+      "4:\n\t"
+      "lsl  %[p1]\n\t"  // the rounding bit; a carry out of 24 bits is the next binade,
+      "adc  %A[f], %[z]\n\t"  // whose mantissa bits it leaves 0
+      "adc  %B[f], %[z]\n\t"
+      "adc  %C[f], %[z]\n\t"
+      "adc  %D[f], %[z]\n\t"
+      "lsl  %C[f]\n\t"  // the leading 1 out, the exponent's low bit in
+      "lsr  %D[f]\n\t"
+      "ror  %C[f]\n\t"
+      "bld  %D[f], 7\n\t"
+      : [f] "=&d"(f), [v] "+r"(v), [p1] "=&r"(p1), [k] "=&d"(k), [z] "=&r"(z)
+      : [m0] "M"(kRadPerBamMant & 0xFF), [m1] "M"((kRadPerBamMant >> 8) & 0xFF),
+        [m2] "M"(kRadPerBamMant >> 16));
+#undef RA_NORM_STEP
+  float r;
+  memcpy(&r, &f, sizeof(r));
+  return r;
+#else
   const bool neg = (int16_t)a < 0;
   uint16_t v = neg ? (uint16_t)(0u - a) : a;
-  if (v == 0) return 0.0f;
   uint8_t e = 127 + 2;  // the biased exponent for P >= 2^39 and s = 0
   if (v < 0x100) {
     v = (uint16_t)(v << 8);
@@ -125,6 +204,7 @@ float rad_of_bam(Bam a) {
   float f;
   memcpy(&f, b, sizeof(f));
   return f;
+#endif
 }
 
 Bam bam_of_rad(float rad) {

@@ -68,30 +68,33 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
 
 namespace {
 
-// within_limits for a prepared arm, on the limits' order keys worked out with it: the same
-// answer, where eight soft-float compares cost about 500 cycles on the AVR.
-bool within_limits_keys(const FxArm& a, const Joints& q) {
-  for (uint8_t i = 0; i < kJointCount; ++i) {
-    const int32_t v = float_order(q.rad[i]);
-    if (v < a.lo_key[i] || v > a.hi_key[i]) return false;
-  }
-  return true;
+// Joint i of the answer, into the result and the cache as it is made (a copy after is a byte
+// loop on the AVR); false when outside the limits, by their order keys worked out with the
+// arm (the soft-float compares cost about 60 cycles each on the AVR).
+inline bool put(const FxArm& a, uint8_t i, Bam b, float f, IkResult* out) {
+  out->q.rad[i] = f;
+  g_cache.rad[i] = f;
+  g_cache.bam[i] = b;
+  const int32_t v = float_order(f);
+  return v >= a.lo_key[i] && v <= a.hi_key[i];
 }
 
 }  // namespace
 
 bool emit(const FxArm& a, const IkRequest& req, const Joints& current, const Target& t,
           const Cand& c, IkResult* out) {
-  for (int i = 0; i < 3; ++i) out->q.rad[i] = fx::rad_of_bam(c.q[i]);
-  if (req.has_phi) out->q.rad[3] = fx::rad_of_bam(c.q[3]);
-  else if (t.t4_clamped) out->q.rad[3] = fx::rad_of_bam(t.cur[3]);
-  else out->q.rad[3] = current.rad[3];  // kept exactly, as the float selector keeps it
-  if (!within_limits_keys(a, out->q)) return false;
+  g_cache.valid = false;  // until all of it is this answer's (a miss converts: the same angles)
+  if (!put(a, 0, c.q[0], fx::rad_of_bam(c.q[0]), out) ||
+      !put(a, 1, c.q[1], fx::rad_of_bam(c.q[1]), out) ||
+      !put(a, 2, c.q[2], fx::rad_of_bam(c.q[2]), out))
+    return false;
+  // theta4: the answer's with phi, else the current one (clamped); without phi and unclamped
+  // the current float is kept exactly, as the float selector keeps it.
+  const Bam b3 = req.has_phi ? c.q[3] : t.cur[3];
+  const float f3 = (req.has_phi || t.t4_clamped) ? fx::rad_of_bam(b3) : current.rad[3];
+  if (!put(a, 3, b3, f3, out)) return false;
   out->type = (SolutionType)c.type;
   out->status = IkStatus::Ok;
-  memcpy(g_cache.rad, out->q.rad, sizeof(out->q.rad));
-  memcpy(g_cache.bam, c.q, sizeof(c.q));
-  if (!req.has_phi) g_cache.bam[3] = t.cur[3];
   g_cache.valid = true;
   return true;
 }
