@@ -14,6 +14,10 @@ inline uint32_t float_bits(float f) {
   return b;
 }
 
+// False for inf and NaN (exponent all ones), from the high half of the float's bits: a 16-bit
+// test on the AVR where the 32-bit mask and compare take twice the instructions.
+inline bool finite_high(uint32_t b) { return ((uint16_t)(b >> 16) & 0x7F80u) != 0x7F80u; }
+
 // A key whose signed order is the float order (-0 and +0 equal). NaN sorts above +inf (or,
 // with its sign bit, below -inf), so `lo <= v && v <= hi` fails for it as the float test does.
 inline int32_t float_order(float f) {

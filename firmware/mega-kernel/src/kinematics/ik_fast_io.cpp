@@ -23,38 +23,46 @@ struct BamCache {
 };
 BamCache g_cache;
 
-void current_bam(const Joints& q, Bam out[kJointCount]) {
+// False when a joint is not finite. The cache holds only finite floats (rad_of_bam's, and a
+// theta4 kept by emit from a current pose that passed this), so a hit needs no test.
+bool current_bam(const Joints& q, Bam out[kJointCount]) {
   if (g_cache.valid && same_words(g_cache.rad, q.rad, sizeof(q.rad) / 4)) {
     memcpy(out, g_cache.bam, sizeof(g_cache.bam));
-    return;
+    return true;
   }
-  for (int i = 0; i < kJointCount; ++i) out[i] = fx::bam_of_rad(q.rad[i]);
+  for (int i = 0; i < kJointCount; ++i) {
+    if (!finite_high(float_bits(q.rad[i]))) return false;
+    out[i] = fx::bam_of_rad(q.rad[i]);
+  }
+  return true;
 }
 
 }  // namespace
 
 bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
                     const Joints& current, Target* t) {
-  using detail::finite_f;
-  if (!finite_f(req.x_mm) || !finite_f(req.y_mm) || (req.has_phi && !finite_f(req.phi_rad)) ||
-      !(req.allowed & kAllTypes) || (req.allowed & ~kAllTypes))
+  // x and y need no finite test: fixed_of_float refuses inf and NaN, which the wrist keeps.
+  // Nor does current here (current_bam tests it on a cache miss): *t is not read after false.
+  if ((req.has_phi && !finite_high(float_bits(req.phi_rad))) || !(req.allowed & kAllTypes) ||
+      (req.allowed & ~kAllTypes))
     return false;
-  for (int i = 0; i < kJointCount; ++i) {
-    if (!finite_f(current.rad[i])) return false;
-  }
   float wx = req.x_mm, wy = req.y_mm;
   if (req.has_phi && arm.link_mm[3] != 0.0f) {
     detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
   }
   int32_t wx_q6, wy_q6;  // 1/64 mm, truncated
-  if (!fx::fixed_of_float(wx, 6, a.reach_q6 + 64, &wx_q6) ||
-      !fx::fixed_of_float(wy, 6, a.reach_q6 + 64, &wy_q6))
+  const int32_t lim = a.reach_q6 + 64;
+  if (!fx::fixed_of_float(wx, 6, lim, &wx_q6) || !fx::fixed_of_float(wy, 6, lim, &wy_q6))
     return false;
   t->wx = (int16_t)wx_q6;
   t->wy = (int16_t)wy_q6;
   set_wrist_polar(t);
-  if (t->w2_q12 > (a.reach_q6 + 64) * (a.reach_q6 + 64)) return false;
-  current_bam(current, t->cur);
+  // lim^2 by a 16 x 16 multiply where it fits (a usable arm's always does): __mulsi3 is about
+  // 75 cycles on the AVR.
+  const int32_t lim2 =
+      (uint32_t)lim < 0x10000u ? (int32_t)fx::mul_u16_u16((uint16_t)lim, (uint16_t)lim) : lim * lim;
+  if (t->w2_q12 > lim2) return false;
+  if (!current_bam(current, t->cur)) return false;
   // theta4 is kept (clamped into its limits) when no phi is asked for, as solve_nearest does.
   t->t4_clamped = (int16_t)t->cur[3] < a.lo[3] || (int16_t)t->cur[3] > a.hi[3];
   if ((int16_t)t->cur[3] < a.lo[3]) t->cur[3] = (Bam)a.lo[3];
