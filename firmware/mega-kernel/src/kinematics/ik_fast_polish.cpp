@@ -47,81 +47,97 @@ uint16_t x_of(const Event& ev) {
   return q;
 }
 
+// The walk's state over the joints: the nearest stop so far (the trust until a limit is
+// found, which the reach tests already are: no products needed) and the breakpoints. Kept
+// apart (not one struct with the array) so that the scalars stay in registers.
+struct Stop {
+  Event ev;
+  bool limited;
+};
+
+// An event ahead within the trust is the stop when it is the nearest so far.
+inline __attribute__((always_inline)) void offer_stop(Stop& s, Event ev, uint16_t reach) {
+  if (ev.gap <= reach && (!s.limited || before(ev, s.ev))) {
+    s.ev = ev;
+    s.limited = true;
+  }
+}
+
+// One joint's events along the downhill, where it moves at r (not 0) per 2 kProbe: its limit
+// ahead (and, for theta3, the type's edge), then its current value ahead as a breakpoint.
+// Unrolled per joint: a loop over arrays costs the AVR pointer arithmetic and a frame.
+template <bool kTheta3>
+inline __attribute__((always_inline)) void joint_events(Stop& s, Event* bp, uint8_t& nb, int16_t r,
+                                                        uint16_t q, int16_t di, int16_t lo,
+                                                        int16_t hi, bool r3) {
+  const bool up = r > 0;
+  const uint16_t ar = (uint16_t)(up ? r : -r);
+  // Within the trust: gap < 8 ar, i.e. before kTrustEvent.
+  const uint16_t reach = ar < 0x2000 ? (uint16_t)((ar << 3) - 1) : 0xFFFFu;
+  // Unsigned: the gaps wrap, never overflow.
+  offer_stop(s, Event{(uint16_t)(up ? (uint16_t)hi - q : q - (uint16_t)lo), ar}, reach);
+  if (kTheta3 && up != r3)  // toward theta3 = 0 from above, or -1 from below
+    offer_stop(s, Event{(uint16_t)(r3 ? q : 0xFFFFu - q), ar}, reach);
+  // Toward its current value, at least a binary angle of psi away (gap 2 kProbe >= ar):
+  // nearer ones are left out (their slope counts as falling; counting them as reached moves
+  // less and, in the small-move tests, ends slightly worse).
+  if (di != 0 && (di < 0) == up) {
+    const uint16_t gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
+    if (gap <= reach && gap > (uint16_t)((uint16_t)(ar - 1u) >> 7)) bp[nb++] = Event{gap, ar};
+  }
+}
+
+// One joint's share of the model's cost slope toward +x: its rate's sign where it is off its
+// current value (moving away costs), |rate| where it is on it.
+inline int16_t slope_of(int16_t r, int16_t d) { return d > 0 ? r : d < 0 ? (int16_t)-r : (r < 0 ? (int16_t)-r : r); }
+
 // The model's step from a solved candidate: where along psi (signed binary angles from it)
 // the linear model's sum |dtheta| is least within the trust; 0 when nowhere downhill. Out of
 // line so that its frame stays small (the AVR reaches 64 bytes of it directly).
 __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, const Cand& best) {
-  const uint8_t joints = t.has_phi ? 4 : 3;
-  int16_t rate[4], d[4];
-  rates_at(a, t, best, rate);
-  int32_t slope = 0;  // of the model's cost toward +x, per 2 kProbe
-  for (uint8_t i = 0; i < joints; ++i) {
-    d[i] = (int16_t)(Bam)(best.q[i] - t.cur[i]);
-    const int16_t r = rate[i];
-    slope += d[i] > 0 ? r : d[i] < 0 ? -r : (r < 0 ? -r : r);
-  }
+  int16_t rate[4];
+  rates_at(a, t, best, rate);  // rate[3] is 0 without phi: theta4 then takes no part
+  // Each joint's offset from its current value, taken again where needed (kept in an array
+  // it costs more in stores and loads than the subtractions).
+  const auto d = [&](uint8_t i) { return (int16_t)(Bam)(best.q[i] - t.cur[i]); };
   // Downhill: toward -x when the cost rises with x. Walk the model's events in that
   // direction: a joint reaching its current value (the fall slows by twice its rate), or a
   // limit or theta3 leaving the type's sign (stop). Only events within the trust count.
+  int32_t slope = (int32_t)slope_of(rate[0], d(0)) + slope_of(rate[1], d(1)) + slope_of(rate[2], d(2));
+  if (t.has_phi) slope += slope_of(rate[3], d(3));
   const bool forward = slope < 0;
   const int32_t fall = forward ? -slope : slope;  // > 0: how fast the cost falls
-  int32_t down = fall;
-  const bool r3 = !(best.type & 1);         // theta3 >= 0 wanted
-  // The stop: the nearest limit (or theta3's edge) within the trust. Until one is found the
-  // trust itself, which the reach test below already is (no products needed).
-  Event stop = kTrustEvent, bp[4];
-  bool limited = false;
+  const bool r3 = !(best.type & 1);  // theta3 >= 0 wanted
+  Stop s = {kTrustEvent, false};
+  Event bp[4];
   uint8_t nb = 0;
-  for (uint8_t i = 0; i < joints; ++i) {
-    const int16_t r = forward ? rate[i] : (int16_t)-rate[i];
-    if (r == 0) continue;
-    const bool up = r > 0;
-    const uint16_t ar = (uint16_t)(up ? r : -r);
-    // Within the trust: gap < 8 ar, i.e. before kTrustEvent.
-    const uint16_t reach = ar < 0x2000 ? (uint16_t)((ar << 3) - 1) : 0xFFFFu;
-    const uint16_t q = best.q[i];  // unsigned: the gaps wrap, never overflow
-    Event ev = {(uint16_t)(up ? (uint16_t)a.hi[i] - q : q - (uint16_t)a.lo[i]), ar};  // its limit ahead
-    if (ev.gap <= reach && (!limited || before(ev, stop))) {
-      stop = ev;
-      limited = true;
-    }
-    if (i == 2 && up != r3) {  // toward theta3 = 0 from above, or -1 from below
-      ev.gap = (uint16_t)(r3 ? q : 0xFFFFu - q);
-      if (ev.gap <= reach && (!limited || before(ev, stop))) {
-        stop = ev;
-        limited = true;
-      }
-    }
-    const int16_t di = d[i];
-    // Toward its current value, at least a binary angle of psi away: nearer ones are left
-    // out (their slope counts as falling; counting them as reached moves less and, in the
-    // small-move tests, ends slightly worse).
-    if (di != 0 && (di < 0) == up) {
-      ev.gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
-      if (ev.gap <= reach && fx::mul_u16_u16(ev.gap, 2 * kProbeBam) >= ar) bp[nb++] = ev;
-    }
-  }
-  // The breakpoints before the stop; sorted only when they can end the walk there.
+  if (rate[0] != 0)
+    joint_events<false>(s, bp, nb, forward ? rate[0] : (int16_t)-rate[0], best.q[0], d(0), a.lo[0], a.hi[0], r3);
+  if (rate[1] != 0)
+    joint_events<false>(s, bp, nb, forward ? rate[1] : (int16_t)-rate[1], best.q[1], d(1), a.lo[1], a.hi[1], r3);
+  if (rate[2] != 0)
+    joint_events<true>(s, bp, nb, forward ? rate[2] : (int16_t)-rate[2], best.q[2], d(2), a.lo[2], a.hi[2], r3);
+  if (t.has_phi)
+    joint_events<false>(s, bp, nb, forward ? rate[3] : (int16_t)-rate[3], best.q[3], d(3), a.lo[3], a.hi[3], r3);
+  // How much the breakpoints before the stop slow the fall. Those at or past it need not be
+  // dropped: in the sorted walk they all come after the ones before it.
   int32_t slows = 0;
-  uint8_t n = 0;
-  for (uint8_t k = 0; k < nb; ++k) {
-    if (limited && !before(bp[k], stop)) continue;
-    slows += 2 * (int32_t)bp[k].rate;
-    bp[n++] = bp[k];
-  }
+  for (uint8_t k = 0; k < nb; ++k)
+    if (!s.limited || before(bp[k], s.ev)) slows += 2 * (int32_t)bp[k].rate;
   // Where the walk ends: the stop, unless the breakpoints slow the fall to nothing before it
   // (then at one of them); the trust itself needs no division.
-  Event at = stop;
-  bool divide = limited;
-  if (slows >= down) {
+  Event at = s.ev;
+  bool divide = s.limited;
+  if (slows >= fall) {
     divide = true;
-    for (uint8_t k = 1; k < n; ++k) {
+    for (uint8_t k = 1; k < nb; ++k) {
       const Event ev = bp[k];
       uint8_t j = k;
       for (; j > 0 && before(ev, bp[j - 1]); --j) bp[j] = bp[j - 1];
       bp[j] = ev;
     }
-    for (uint8_t k = 0; k < n; ++k) {
+    int32_t down = fall;
+    for (uint8_t k = 0; k < nb; ++k) {
       down -= 2 * (int32_t)bp[k].rate;
       if (down <= 0) {
         at = bp[k];
