@@ -14,8 +14,10 @@ constexpr int16_t kPerPsi = 128;     // rates are per 128 binary angles of psi (
 constexpr int16_t kRateMax = 32767;  // rates saturate (near full stretch)
 
 // |num| 128 / |den| (den as fx::divisor_of's reciprocal), signed, within 1e-3 relative
-// up to 16 per unit of psi, 16 times coarser beyond, saturated to +-kRateMax.
-int16_t rate_of(int32_t num, const fx::Divisor& d) {
+// up to 16 per unit of psi, 16 times coarser beyond, saturated to +-kRateMax. Inlined: a
+// call's pushes and argument moves cost about a third of it (tried: the bits below a byte
+// shifted by a multiply, as fx_ratio does, was 30 cycles slower here).
+inline __attribute__((always_inline)) int16_t rate_of(int32_t num, const fx::Divisor& d) {
   if (num == 0) return 0;
   const bool neg = (num < 0) != d.neg;
   const int16_t sat = neg ? (int16_t)-kRateMax : kRateMax;
