@@ -36,9 +36,10 @@ inline __attribute__((always_inline)) int16_t rate_of(int32_t num, const fx::Div
   if (r & 1) x >>= 1;
   uint16_t q;
   if (x < 0x10000u) {
-    // Rounded by the bit below (q16 + 8 would wrap in 16 bits at the top).
+    // Rounded by the bit below: q16 + 8 would wrap in 16 bits at the top, (q16 >> 3) + 1
+    // cannot, and is the same as adding bit 3 to q16 >> 4 in fewer instructions.
     const uint16_t q16 = fx::mulhi_u16_u16((uint16_t)x, d.recip);
-    q = (uint16_t)((q16 >> 4) + ((q16 >> 3) & 1u));
+    q = (uint16_t)((uint16_t)((q16 >> 3) + 1u) >> 1);
   } else {  // above 2048 (16 per unit of psi): 4 bits coarser
     x >>= 4;
     if (x >= 0x10000u) return sat;
