@@ -22,6 +22,13 @@ constexpr uint16_t kLandedBam = 8;  // polish_twice: a first round landing this 
 struct Event {
   uint16_t gap, rate;  // |gap| in binary angles, |rate| per 2 kProbe
 };
+// The slopes' sums (at most 8 rates of 15 bits): 24 bits on the AVR, a byte less per add.
+#if defined(__AVR__)
+typedef __int24 Sum;
+#else
+typedef int32_t Sum;
+#endif
+
 constexpr Event kTrustEvent = {kTrustBam / (2 * kProbeBam), 1};
 
 inline bool before(const Event& a, const Event& b) {
@@ -103,10 +110,10 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   // Downhill: toward -x when the cost rises with x. Walk the model's events in that
   // direction: a joint reaching its current value (the fall slows by twice its rate), or a
   // limit or theta3 leaving the type's sign (stop). Only events within the trust count.
-  int32_t slope = (int32_t)slope_of(rate[0], d(0)) + slope_of(rate[1], d(1)) + slope_of(rate[2], d(2));
+  Sum slope = (Sum)slope_of(rate[0], d(0)) + slope_of(rate[1], d(1)) + slope_of(rate[2], d(2));
   if (t.has_phi) slope += slope_of(rate[3], d(3));
   const bool forward = slope < 0;
-  const int32_t fall = forward ? -slope : slope;  // > 0: how fast the cost falls
+  const Sum fall = forward ? (Sum)-slope : slope;  // > 0: how fast the cost falls
   const bool r3 = !(best.type & 1);  // theta3 >= 0 wanted
   Stop s = {kTrustEvent, false};
   Event bp[4];
@@ -121,9 +128,9 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
     joint_events<false>(s, bp, nb, forward ? rate[3] : (int16_t)-rate[3], best.q[3], d(3), a.lo[3], a.hi[3], r3);
   // How much the breakpoints before the stop slow the fall. Those at or past it need not be
   // dropped: in the sorted walk they all come after the ones before it.
-  int32_t slows = 0;
+  Sum slows = 0;
   for (uint8_t k = 0; k < nb; ++k)
-    if (!s.limited || before(bp[k], s.ev)) slows += 2 * (int32_t)bp[k].rate;
+    if (!s.limited || before(bp[k], s.ev)) slows += 2 * (Sum)bp[k].rate;
   // Where the walk ends: the stop, unless the breakpoints slow the fall to nothing before it
   // (then at one of them); the trust itself needs no division.
   Event at = s.ev;
@@ -136,9 +143,9 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
       for (; j > 0 && before(ev, bp[j - 1]); --j) bp[j] = bp[j - 1];
       bp[j] = ev;
     }
-    int32_t down = fall;
+    Sum down = fall;
     for (uint8_t k = 0; k < nb; ++k) {
-      down -= 2 * (int32_t)bp[k].rate;
+      down -= 2 * (Sum)bp[k].rate;
       if (down <= 0) {
         at = bp[k];
         break;
