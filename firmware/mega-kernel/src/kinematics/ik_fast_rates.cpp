@@ -13,6 +13,21 @@ namespace {
 constexpr int16_t kPerPsi = 128;     // rates are per 128 binary angles of psi (ik_fast.h)
 constexpr int16_t kRateMax = 32767;  // rates saturate (near full stretch)
 
+// x >> 4: avr-gcc loops a 32-bit shift by 4 a bit per turn (7 cycles each), unrolled 4.
+inline uint32_t shr4_u32(uint32_t x) {
+#if defined(__AVR__)
+  __asm__(
+      "lsr  %D0\n\tror  %C0\n\tror  %B0\n\tror  %A0\n\t"
+      "lsr  %D0\n\tror  %C0\n\tror  %B0\n\tror  %A0\n\t"
+      "lsr  %D0\n\tror  %C0\n\tror  %B0\n\tror  %A0\n\t"
+      "lsr  %D0\n\tror  %C0\n\tror  %B0\n\tror  %A0\n\t"
+      : "+r"(x));
+  return x;
+#else
+  return x >> 4;
+#endif
+}
+
 // |num| 128 / |den| (den as fx::divisor_of's reciprocal), signed, within 1e-3 relative
 // up to 16 per unit of psi, 16 times coarser beyond, saturated to +-kRateMax. Inlined: a
 // call's pushes and argument moves cost about a third of it (tried: the bits below a byte
@@ -31,7 +46,7 @@ inline __attribute__((always_inline)) int16_t rate_of(int32_t num, const fx::Div
     x <<= 1;
   }
   for (; r >= 8; r = (int8_t)(r - 8)) x >>= 8;
-  if (r & 4) x >>= 4;
+  if (r & 4) x = shr4_u32(x);
   if (r & 2) x >>= 2;
   if (r & 1) x >>= 1;
   uint16_t q;
