@@ -32,6 +32,10 @@ typedef int32_t Sum;
 constexpr Event kTrustEvent = {kTrustBam / (2 * kProbeBam), 1};
 
 inline bool before(const Event& a, const Event& b) {
+  // Nearer and at least as fast, or no nearer and no faster, decide without products
+  // (rates are at least 1).
+  if (a.gap < b.gap && a.rate >= b.rate) return true;
+  if (a.gap >= b.gap && a.rate <= b.rate) return false;
   return fx::mul_u16_u16(a.gap, b.rate) < fx::mul_u16_u16(b.gap, a.rate);
 }
 
