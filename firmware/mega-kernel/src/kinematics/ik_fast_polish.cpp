@@ -58,9 +58,9 @@ uint16_t x_of(const Event& ev) {
   return q;
 }
 
-// The walk's state over the joints: the nearest stop so far (the trust until a limit is
-// found, which the reach tests already are: no products needed) and the breakpoints. Kept
-// apart (not one struct with the array) so that the scalars stay in registers.
+// The walk's nearest stop so far: the trust until a limit is found (which the reach tests
+// already are: no products needed). Apart from the breakpoints' array, so that it stays in
+// registers.
 struct Stop {
   Event ev;
   bool limited;
@@ -100,7 +100,9 @@ inline __attribute__((always_inline)) void joint_events(Stop& s, Event* bp, uint
 
 // One joint's share of the model's cost slope toward +x: its rate's sign where it is off its
 // current value (moving away costs), |rate| where it is on it.
-inline int16_t slope_of(int16_t r, int16_t d) { return d > 0 ? r : d < 0 ? (int16_t)-r : (r < 0 ? (int16_t)-r : r); }
+inline int16_t slope_of(int16_t r, int16_t d) {
+  return d > 0 ? r : d < 0 ? (int16_t)-r : (r < 0 ? (int16_t)-r : r);
+}
 
 // The model's step from a solved candidate: where along psi (signed binary angles from it)
 // the linear model's sum |dtheta| is least within the trust; 0 when nowhere downhill. Out of
@@ -123,13 +125,17 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   Event bp[4];
   uint8_t nb = 0;
   if (rate[0] != 0)
-    joint_events<false>(s, bp, nb, forward ? rate[0] : (int16_t)-rate[0], best.q[0], d(0), a.lo[0], a.hi[0], r3);
+    joint_events<false>(s, bp, nb, forward ? rate[0] : (int16_t)-rate[0], best.q[0], d(0), a.lo[0],
+                        a.hi[0], r3);
   if (rate[1] != 0)
-    joint_events<false>(s, bp, nb, forward ? rate[1] : (int16_t)-rate[1], best.q[1], d(1), a.lo[1], a.hi[1], r3);
+    joint_events<false>(s, bp, nb, forward ? rate[1] : (int16_t)-rate[1], best.q[1], d(1), a.lo[1],
+                        a.hi[1], r3);
   if (rate[2] != 0)
-    joint_events<true>(s, bp, nb, forward ? rate[2] : (int16_t)-rate[2], best.q[2], d(2), a.lo[2], a.hi[2], r3);
+    joint_events<true>(s, bp, nb, forward ? rate[2] : (int16_t)-rate[2], best.q[2], d(2), a.lo[2],
+                       a.hi[2], r3);
   if (t.has_phi)
-    joint_events<false>(s, bp, nb, forward ? rate[3] : (int16_t)-rate[3], best.q[3], d(3), a.lo[3], a.hi[3], r3);
+    joint_events<false>(s, bp, nb, forward ? rate[3] : (int16_t)-rate[3], best.q[3], d(3), a.lo[3],
+                        a.hi[3], r3);
   // How much the breakpoints before the stop slow the fall. Those at or past it need not be
   // dropped: in the sorted walk they all come after the ones before it.
   Sum slows = 0;
