@@ -9,6 +9,7 @@
 #include "kinematics/fx_math.h"
 #include "kinematics/kinematics.h"
 #include "fx_dense.h"
+#include "fx_eval.h"
 
 namespace fxcases {
 

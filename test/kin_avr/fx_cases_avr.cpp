@@ -20,6 +20,9 @@ int main() {
   print(" over ");
   print_u32(h.ik_cases);
   print(" fast-path IK cases\n");
+  print("fx hashes, evaluate: ");
+  print_u32(fxcases::eval_hash());
+  print("\n");
   avr_uart::finish();
   return 0;
 }

@@ -1,0 +1,70 @@
+// fast::evaluate over a dense set of targets, psi and elbow masks, hashed: every field of
+// both Cands (each prefilled with a pattern, so a store added or left out shows too).
+#pragma once
+
+#include <stdint.h>
+#include <string.h>
+
+#include "kinematics/fx_math.h"
+#include "kinematics/ik_fast.h"
+
+namespace fxcases {
+
+using namespace redarm::kin;
+
+inline uint32_t eval_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
+
+inline uint32_t eval_cand_hash(uint32_t h, const fast::Cand& c) {
+  for (int k = 0; k < 4; ++k) h = eval_mix(h, c.q[k]);
+  h = eval_mix(eval_mix(eval_mix(h, c.psi), (uint16_t)c.px), (uint16_t)c.py);
+  h = eval_mix(eval_mix(eval_mix(h, c.cost), c.violation), c.miss_score);
+  return eval_mix(h, c.type);
+}
+
+// Targets are built in integers (no float: libm differs between the AVR and natively): the
+// wrist from polar coordinates up to past the reach, random current poses, phi and allowed
+// types; the arm as prepared, without its two-link table (the precise solve every time), and
+// with limits narrowed at random.
+inline uint32_t eval_hash() {
+  uint32_t h = 0, lcg = 13;
+  auto next = [&lcg]() {
+    lcg = lcg * 1664525u + 1013904223u;
+    return (uint16_t)(lcg >> 16);
+  };
+  const fast::FxArm& base = fast::prepared_arm(default_arm());
+  for (uint8_t variant = 0; variant < 4; ++variant) {
+    fast::FxArm a = base;
+    if (variant & 1) a.table = false;
+    if (variant & 2) {
+      for (int k = 0; k < 4; ++k) {
+        a.lo[k] = (int16_t)(a.lo[k] + (int16_t)(next() & 0x1FFF));
+        a.hi[k] = (int16_t)(a.hi[k] - (int16_t)(next() & 0x1FFF));
+      }
+    }
+    for (int i = 0; i < 250; ++i) {
+      fast::Target t;
+      memset(&t, 0, sizeof(t));
+      const fx::SinCos u = fx::sincos_q15(next());
+      const int32_t radius = (int32_t)(next() % 23500u);  // 1/64 mm; the reach is 22400
+      t.wx = (int16_t)((radius * u.c) >> 15);
+      t.wy = (int16_t)((radius * u.s) >> 15);
+      fast::set_wrist_polar(&t);
+      for (int k = 0; k < 4; ++k) t.cur[k] = next();
+      t.psi_cur = next();
+      t.has_phi = next() & 1;
+      t.phi = next();
+      t.allowed = (TypeMask)(1u + next() % 15u);
+      for (int j = 0; j < 40; ++j) {
+        const fx::Bam psi = (j & 7) == 7 ? (fx::Bam)(t.psi_w + (next() & 0x3FF)) : next();
+        const uint8_t mask = (uint8_t)(next() & 3);
+        fast::Cand out[2];
+        memset(out, 0xA5, sizeof(out));
+        const uint8_t n = fast::evaluate(a, t, psi, mask, out);
+        h = eval_cand_hash(eval_cand_hash(eval_mix(h, n), out[0]), out[1]);
+      }
+    }
+  }
+  return h;
+}
+
+}  // namespace fxcases
