@@ -77,18 +77,74 @@ void prepare(const ArmModel& arm, FxArm* a) {
 
 }  // namespace
 
+namespace {
+
+// x (not 0) shifted left by pairs of bits into [2^30, 2^32), the pairs added to *pairs: as
+// sqrt_product's loop, by whole bytes first (one pair a turn of 32-bit shifts there).
+inline uint32_t norm_pairs(uint32_t x, uint8_t* pairs) {
+  if (x < 0x10000u) {
+    x <<= 16;
+    *pairs = (uint8_t)(*pairs + 8);
+  }
+  if (x < 0x1000000u) {
+    x <<= 8;
+    *pairs = (uint8_t)(*pairs + 4);
+  }
+  const uint8_t tb = (uint8_t)(x >> 24);
+  if (tb < 0x40u) {
+    if (tb >= 0x10u) {
+      x <<= 2;
+      *pairs = (uint8_t)(*pairs + 1);
+    } else if (tb >= 0x04u) {
+      x <<= 4;
+      *pairs = (uint8_t)(*pairs + 2);
+    } else {
+      x <<= 6;
+      *pairs = (uint8_t)(*pairs + 3);
+    }
+  }
+  return x;
+}
+
+// fx::sqrt_product(x, y) for x, y below 2^31 (the same bits): both normalized without loops,
+// the shift back by whole bytes.
+inline uint32_t sqrt_of_product(uint32_t x, uint32_t y) {
+  if (x == 0 || y == 0) return 0;
+  uint8_t pairs = 0;  // at most 30
+  x = norm_pairs(x, &pairs);
+  y = norm_pairs(y, &pairs);
+  uint32_t p = fx::mul_u16_u16((uint16_t)sqrt_u32(x), (uint16_t)sqrt_u32(y));
+  if (pairs >= 16) {
+    p >>= 16;
+    pairs = (uint8_t)(pairs - 16);
+  }
+  if (pairs >= 8) {
+    p >>= 8;
+    pairs = (uint8_t)(pairs - 8);
+  }
+  return p >> pairs;
+}
+
+// a * x for |x| < 2^23 and |a x| < 2^31, by two 16-bit multiplies (x's high 16 bits, its low
+// byte) in place of libgcc's 32-bit one.
+inline int32_t mul_s16_s24(int16_t a, int32_t x) {
+  const int32_t hi = fx::mul_s16_s16(a, (int16_t)(x >> 8));
+  return (int32_t)((uint32_t)hi << 8) + fx::mul_s16_u16(a, (uint8_t)x);
+}
+
+}  // namespace
+
 void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta) {
-  const int32_t d = a.two_l1l2;
+  const int32_t d = a.two_l1l2;  // below 2^27 (prepare's bounds)
   int32_t n = r2 - a.l1l2_sq;
   if (n > d) n = d;
   if (n < -d) n = -d;
-  const int32_t s = (int32_t)fx::sqrt_product((uint32_t)(d - n), (uint32_t)(d + n));  // d sin theta2
+  const int32_t s = (int32_t)sqrt_of_product((uint32_t)(d - n), (uint32_t)(d + n));  // d sin theta2
   *t2_abs = atan2_bam(s, n);
-  const int32_t k1 = (int32_t)a.l1_q4 * (d >> 8) + (int32_t)a.l2_q4 * (n >> 8);  // d (l1 + l2 c2)
-  const int32_t k2 = (int32_t)a.l2_q4 * (s >> 8);                                // d l2 s2
+  const int32_t k1 = mul_s16_s24(a.l1_q4, d >> 8) + mul_s16_s24(a.l2_q4, n >> 8);  // d (l1 + l2 c2)
+  const int32_t k2 = mul_s16_s24(a.l2_q4, s >> 8);                                 // d l2 s2
   *beta = atan2_bam(k2, k1);
 }
-
 
 const FxArm& prepared_arm(const ArmModel& arm) {
   static ArmModel cached;
@@ -117,43 +173,78 @@ Bam held_psi(const FxArm& a, const Target& t) {
   return held;
 }
 
+namespace {
+
+// evaluate's sums: at most five 16-bit terms (the violation), or that doubled plus the cost,
+// below 2^22. On the AVR in 24 bits: a byte fewer to add and to keep than in 32.
+#if defined(__AVR__)
+typedef __uint24 Sum;
+#else
+typedef uint32_t Sum;
+#endif
+
+// elbow_joints' steps for elbow E into *c, with 24-bit sums (inlined per elbow: e constant).
+// Its cost is written here, kNoCost when violated; q[3], psi, px, py are already in *c.
+template <uint8_t E>
+inline __attribute__((always_inline)) bool fill_elbow(const FxArm& a, const Target& t, Bam psi,
+                                                      Bam ang, Bam t2, Bam beta, uint16_t viol3,
+                                                      uint16_t cost3, Cand* c) {
+  const Bam q0 = E == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
+  const Bam q1 = E == 0 ? t2 : (Bam)(0u - t2);
+  const Bam q2 = (Bam)(psi - q0 - q1);
+  c->q[0] = q0;
+  c->q[1] = q1;
+  c->q[2] = q2;
+  Sum viol = (Sum)viol3 + outside((int16_t)q0, a.lo[0], a.hi[0]) +
+             outside((int16_t)q1, a.lo[1], a.hi[1]) + outside((int16_t)q2, a.lo[2], a.hi[2]);
+  const bool neg3 = (int16_t)q2 < 0;
+  c->type = (uint8_t)((E ? 2 : 0) | (neg3 ? 1 : 0));
+  const uint8_t bit = E ? (neg3 ? 8 : 4) : (neg3 ? 2 : 1);
+  if (!(t.allowed & bit)) viol += neg3 ? (uint16_t)(0u - q2) : (uint16_t)(q2 + 1u);
+  const Sum cost = (Sum)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
+                   bam_distance(q2, t.cur[2]) + cost3;
+  c->violation = viol;
+  if (viol) {
+    c->cost = kNoCost;
+    c->miss_score = cost + 2 * viol;  // what a feasible point nearby might cost
+    return false;
+  }
+  c->cost = cost;
+  return true;
+}
+
+inline void unreached(Cand* c) {
+  c->cost = c->violation = kNoCost;
+  c->type = 0;  // read only where reached; set for the compiler's sake
+}
+
+}  // namespace
+
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Cand out[2]) {
-  out[0].cost = out[1].cost = out[0].violation = out[1].violation = kNoCost;
-  out[0].type = out[1].type = 0;  // read only where reached; set for the compiler's sake
   int16_t px, py;
   int32_t r2;
   const uint8_t m = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
+  if (!(m & 1)) unreached(&out[0]);
+  if (!(m & 2)) unreached(&out[1]);
   if (!m) return 0;
+  // What both elbows share goes into the Cands now: fewer values kept across the calls.
+  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
+  for (uint8_t e = 0; e < 2; ++e) {
+    if (!((m >> e) & 1)) continue;
+    out[e].q[3] = q3;
+    out[e].psi = psi;
+    out[e].px = px;
+    out[e].py = py;
+  }
   Bam t2, beta;
   if (!a.table || !fx::two_link_table(r2, &t2, &beta)) precise_two_link(a, r2, &t2, &beta);
   const Bam ang = atan2_bam(py, px);
-  const int16_t* lo = a.lo;
-  const int16_t* hi = a.hi;
-  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
   uint16_t viol3 = 0;  // theta4 depends on psi only: the same for both elbows
-  if (t.has_phi) viol3 = outside((int16_t)q3, lo[3], hi[3]);
+  if (t.has_phi) viol3 = outside((int16_t)q3, a.lo[3], a.hi[3]);
   const uint16_t cost3 = bam_distance(q3, t.cur[3]);
   uint8_t found = 0;
-  for (uint8_t e = 0; e < 2; ++e) {
-    if (!((m >> e) & 1)) continue;
-    Cand& c = out[e];
-    const ElbowJoints j = elbow_joints(t, psi, e, ang, t2, beta, lo, hi, viol3, cost3);
-    c.q[0] = j.q0;
-    c.q[1] = j.q1;
-    c.q[2] = j.q2;
-    c.q[3] = q3;
-    c.type = j.type;
-    c.psi = psi;
-    c.px = px;
-    c.py = py;
-    c.violation = j.violation;
-    if (j.violation) {
-      c.miss_score = j.cost + 2 * j.violation;  // what a feasible point nearby might cost
-      continue;
-    }
-    c.cost = j.cost;
-    ++found;
-  }
+  if ((m & 1) && fill_elbow<0>(a, t, psi, ang, t2, beta, viol3, cost3, &out[0])) ++found;
+  if ((m & 2) && fill_elbow<1>(a, t, psi, ang, t2, beta, viol3, cost3, &out[1])) ++found;
   return found;
 }
 
