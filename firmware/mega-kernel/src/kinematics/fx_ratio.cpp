@@ -212,12 +212,16 @@ int16_t ratio_q15(int32_t num, int32_t den) {
   int32_t n = num;
   uint16_t d16, n16;
   if (d >= 0x10000u) {
-    if (d >= 0x1000000u) {
+    uint8_t db[4];  // d's bytes (little-endian): its top byte without a 32-bit shift
+    memcpy(db, &d, sizeof(db));
+    uint8_t top = db[2];
+    if (db[3]) {
       d >>= 8;
       n >>= 8;
+      top = db[3];
     }
     // >> (8 - z) as * 2^z >> 8: n's bits 8 - z .. 23 - z are in its low 24, sign or not
-    const uint8_t m = lead_pow2((uint8_t)(d >> 16));
+    const uint8_t m = lead_pow2(top);
     d16 = mid16_u24_u8(d, m);
     n16 = mid16_u24_u8((uint32_t)n, m);
   } else {
