@@ -10,6 +10,7 @@
 #include "kinematics/kinematics.h"
 #include "fx_dense.h"
 #include "fx_eval.h"
+#include "fx_samples.h"
 
 namespace fxcases {
 
@@ -18,13 +19,14 @@ using namespace redarm::kin;
 struct Hashes {
   uint32_t trig, atan_sqrt, two_link, ik;
   uint32_t dense;     // fx_dense.h: each primitive and multiply over a dense input set
+  uint32_t samples;   // fx_samples.h: the search's coarse samples and their bookkeeping
   uint16_t ik_cases;  // answered by the fast path (the rest went to solve_nearest: libm differs)
 };
 
 inline uint32_t mix(uint32_t h, uint32_t v) { return h * 31u + v; }
 
 inline Hashes run() {
-  Hashes r = {0, 0, 0, 0, 0, 0};
+  Hashes r = {0, 0, 0, 0, 0, 0, 0};
   uint32_t lcg = 7;
   auto next = [&lcg]() {
     lcg = lcg * 1664525u + 1013904223u;
@@ -81,6 +83,7 @@ inline Hashes run() {
     for (int k = 0; k < 4; ++k) r.ik = mix(r.ik, fx::bam_of_rad(res.q.rad[k]));
   }
   r.dense = dense_hash();
+  r.samples = samples_hash();
   return r;
 }
 

@@ -17,6 +17,8 @@ int main() {
   print_u32(h.ik);
   avr_uart::put(' ');
   print_u32(h.dense);
+  avr_uart::put(' ');
+  print_u32(h.samples);
   print(" over ");
   print_u32(h.ik_cases);
   print(" fast-path IK cases\n");
