@@ -64,7 +64,6 @@ struct Search {
   Best pref, other;
   uint16_t evals;
   uint8_t held_elbows;  // elbows whose held psi is already offered (the local path solved it)
-  uint32_t last[2];  // of the last eval(), per elbow: cost, or violation when by_violation
   bool by_violation;
   // The infeasible sample that looks best (least miss_score), for the sliver search.
   uint32_t miss_score;
@@ -90,8 +89,8 @@ struct Search {
     bool next = false;  // the previous sample was the best: this one is its next neighbour
     Bam psi = (Bam)(from + step / 2);
     for (uint8_t j = 0; j < k; ++j, psi = (Bam)(psi + step)) {
-      eval_inline(psi, elbows, step);
-      const uint32_t c0 = last[0], c1 = last[1];
+      uint32_t c0, c1;
+      eval_inline(psi, elbows, step, &c0, &c1);
       if (next) grid.next = grid.elbow ? c1 : c0;
       next = c0 < grid.cost || c1 < grid.cost;
       if (next) {
@@ -107,24 +106,26 @@ struct Search {
     }
   }
   __attribute__((noinline)) void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
-    eval_inline(psi, elbows, step);
+    uint32_t c0, c1;
+    eval_inline(psi, elbows, step, &c0, &c1);
   }
-  __attribute__((always_inline)) void eval_inline(Bam psi, uint8_t elbows, uint16_t step) {
+  // The sample's value per elbow (*c0, *c1): cost, or violation when by_violation; kNoCost
+  // for an elbow not asked for, out of reach, or (by cost) not feasible. In registers: through
+  // the search's memory they were stored and loaded back every sample.
+  __attribute__((always_inline)) void eval_inline(Bam psi, uint8_t elbows, uint16_t step,
+                                                  uint32_t* c0, uint32_t* c1) {
+    *c0 = *c1 = kNoCost;
     // A stop request makes every sample from then on "nothing". Polled every 4th sample
     // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
     // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
     // the IK runs go out from the polls well within their 3 ms lead.
-    if ((++evals & 3) == 1 && detail::aborted()) {
-      last[0] = last[1] = kNoCost;
-      return;
-    }
+    if ((++evals & 3) == 1 && detail::aborted()) return;
     // The sample's parts inlined and each elbow kept as it is solved (through a Sample
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
     sample_base(*a, t, psi, elbows, &b);
-    last[0] = last[1] = kNoCost;  // elbows not asked for or out of reach
-    if (b.reached & 1) take<0>(sample_elbow<0>(*a, t, psi, b), psi, step);
-    if (b.reached & 2) take<1>(sample_elbow<1>(*a, t, psi, b), psi, step);
+    if (b.reached & 1) *c0 = take<0>(sample_elbow<0>(*a, t, psi, b), psi, step);
+    if (b.reached & 2) *c1 = take<1>(sample_elbow<1>(*a, t, psi, b), psi, step);
   }
   // A feasible configuration: among the preferred types' best, or the others'.
   void keep(uint32_t cost, Bam psi, uint8_t type) {
@@ -134,9 +135,8 @@ struct Search {
   // One reached elbow of the sample just taken, by a constant index: on the AVR the fields
   // are then direct addresses, not pointers kept in the frame.
   template <uint8_t e>
-  __attribute__((always_inline)) void take(const ElbowJoints& j, Bam psi, uint16_t step) {
+  __attribute__((always_inline)) uint32_t take(const ElbowJoints& j, Bam psi, uint16_t step) {
     const uint32_t viol = j.violation;
-    last[e] = by_violation ? viol : viol ? kNoCost : j.cost;
     if (by_violation && viol < sliver_viol) {
       sliver_viol = viol;
       sliver_psi = psi;
@@ -152,6 +152,7 @@ struct Search {
         miss_step = step;
       }
     }
+    return by_violation ? viol : viol ? kNoCost : j.cost;
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
   // Its samples in one loop with one sample inlined: one call's register saves for all.
@@ -174,9 +175,11 @@ struct Search {
           x2 = (uint16_t)(hi - fx::mulhi_u16_u16((uint16_t)(hi - lo), 25033u));
         }
       }
-      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0);
-      if (first) f1 = last[e];
-      else f2 = last[e];
+      uint32_t c0, c1;
+      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0, &c0, &c1);
+      const uint32_t f = e ? c1 : c0;
+      if (first) f1 = f;
+      else f2 = f;
     }
   }
 };
