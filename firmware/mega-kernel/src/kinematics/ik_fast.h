@@ -202,23 +202,36 @@ bool emit(const FxArm& a, const IkRequest& req, const Joints& current, const Tar
 // The current psi, brought into the theta4 window when phi is asked for.
 Bam held_psi(const FxArm& a, const Target& t);
 
+// A sum below 2^24 (one sample's cost, violation, miss): three bytes on the AVR, where each
+// 32-bit add and compare takes a byte more; natively uint32_t, the same values.
+#if defined(__AVR__)
+typedef __uint24 Sum24;
+#else
+typedef uint32_t Sum24;
+#endif
+
 // One elbow (e: 0 R, 1 L) at psi from |theta2| (t2), beta and the angle of P2 (ang): its
 // joints, how far outside lo/hi they are (with theta4's viol3) and off the allowed sign of
-// theta3, its type and sum |dtheta| (with theta4's cost3). evaluate's and sample's core.
-struct ElbowJoints {
+// theta3, its type and sum |dtheta| (with theta4's cost3). evaluate's and sample's core; the
+// sums in S: uint32_t for evaluate's Cand, Sum24 for the search's samples (the violation is
+// below 2^19, four terms of at most 2^16, the cost below 2^18).
+template <typename S>
+struct ElbowJointsOf {
   Bam q0, q1, q2;
   uint8_t type;
-  uint32_t violation, cost;
+  S violation, cost;
 };
-inline ElbowJoints elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Bam t2, Bam beta,
-                                const int16_t* lo, const int16_t* hi, uint16_t viol3,
-                                uint16_t cost3) {
-  ElbowJoints j;
+typedef ElbowJointsOf<uint32_t> ElbowJoints;
+template <typename S = uint32_t>
+inline ElbowJointsOf<S> elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Bam t2,
+                                     Bam beta, const int16_t* lo, const int16_t* hi,
+                                     uint16_t viol3, uint16_t cost3) {
+  ElbowJointsOf<S> j;
   j.q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
   j.q1 = e == 0 ? t2 : (Bam)(0u - t2);
   j.q2 = (Bam)(psi - j.q0 - j.q1);
-  uint32_t viol = (uint32_t)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) +
-                  outside((int16_t)j.q1, lo[1], hi[1]) + outside((int16_t)j.q2, lo[2], hi[2]);
+  S viol = (S)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) + outside((int16_t)j.q1, lo[1], hi[1]) +
+           outside((int16_t)j.q2, lo[2], hi[2]);
   // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
   const bool neg3 = (int16_t)j.q2 < 0;
   j.type = (uint8_t)((e ? 2 : 0) | (neg3 ? 1 : 0));
@@ -229,7 +242,7 @@ inline ElbowJoints elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Ba
     viol += (int16_t)j.q2 < 0 ? (uint16_t)(0 - (uint16_t)j.q2) : (uint16_t)(j.q2 + 1);
   }
   j.violation = viol;
-  j.cost = (uint32_t)bam_distance(j.q0, t.cur[0]) + bam_distance(j.q1, t.cur[1]) +
+  j.cost = (S)bam_distance(j.q0, t.cur[0]) + bam_distance(j.q1, t.cur[1]) +
            bam_distance(j.q2, t.cur[2]) + cost3;
   return j;
 }

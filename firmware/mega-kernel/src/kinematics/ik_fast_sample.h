@@ -36,9 +36,10 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& a, const Tar
 
 // Elbow e of a sample.
 template <uint8_t e>
-__attribute__((always_inline)) inline ElbowJoints sample_elbow(const FxArm& a, const Target& t,
-                                                               Bam psi, const SampleBase& b) {
-  return elbow_joints(t, psi, e, b.ang, b.t2, b.beta, a.lo_coarse, a.hi_coarse, b.viol3, b.cost3);
+__attribute__((always_inline)) inline ElbowJointsOf<Sum24> sample_elbow(const FxArm& a,
+                                                                       const Target& t, Bam psi,
+                                                                       const SampleBase& b) {
+  return elbow_joints<Sum24>(t, psi, e, b.ang, b.t2, b.beta, a.lo_coarse, a.hi_coarse, b.viol3, b.cost3);
 }
 
 }  // namespace fast

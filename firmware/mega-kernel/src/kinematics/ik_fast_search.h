@@ -135,8 +135,8 @@ struct Search {
   // One reached elbow of the sample just taken, by a constant index: on the AVR the fields
   // are then direct addresses, not pointers kept in the frame.
   template <uint8_t e>
-  __attribute__((always_inline)) uint32_t take(const ElbowJoints& j, Bam psi, uint16_t step) {
-    const uint32_t viol = j.violation;
+  __attribute__((always_inline)) uint32_t take(const ElbowJointsOf<Sum24>& j, Bam psi, uint16_t step) {
+    const Sum24 viol = j.violation;
     if (by_violation && viol < sliver_viol) {
       sliver_viol = viol;
       sliver_psi = psi;
@@ -144,7 +144,7 @@ struct Search {
     if (!viol) {
       keep(j.cost, psi, j.type);
     } else if (step) {
-      const uint32_t miss = j.cost + 2 * viol;  // what a feasible point nearby might cost
+      const Sum24 miss = j.cost + 2 * viol;  // what a feasible point nearby might cost (< 2^21)
       if (miss < miss_score) {
         miss_score = miss;
         miss_psi = psi;
