@@ -8,6 +8,7 @@
 #include "kinematics/ik_fast.h"
 #include "kinematics/ik_fast_search.h"
 #include "kinematics/kinematics.h"
+#include "fx_dense.h"
 
 namespace fxcases {
 
@@ -69,6 +70,14 @@ inline uint32_t samples_hash() {
     lcg = lcg * 1664525u + 1013904223u;
     return lcg >> 8;
   };
+  // The sample's inline helpers against the multiplies they replace (fx_dense.h checks those
+  // against the native bits): the hash moves only on a difference.
+  for (uint32_t x = 0; x < 65536u; ++x)
+    if (fx::sq_s16((int16_t)x) != fx::mul_s16_s16((int16_t)x, (int16_t)x)) h ^= 0x5A5A0000u ^ x;
+  for (uint32_t i = 0; i < 65536u; ++i) {  // every high-byte pair, a few low bytes each
+    const int16_t x = (int16_t)(dense_u16((uint16_t)i)), y = (int16_t)dense_u16((uint16_t)(i * 40503u));
+    if (fx::mulhi_s16_s16(x, y) != (int16_t)(fx::mul_s16_s16(x, y) >> 16)) h ^= 0xA5A50000u ^ i;
+  }
   const ArmModel* arms[2] = {&default_arm(), &odd_arm()};
   for (uint8_t ai = 0; ai < 2; ++ai) {
     const fast::FxArm& a = fast::prepared_arm(*arms[ai]);

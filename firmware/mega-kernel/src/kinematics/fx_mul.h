@@ -70,6 +70,64 @@ static inline int32_t mul_s16_s16(int16_t a, int16_t b) {
 #endif
 }
 
+// a * a, signed 16 bits -> 32 (mul_s16_s16(a, a)'s bits): three `mul`s, the cross product
+// added twice.
+static inline int32_t sq_s16(int16_t a) {
+#if defined(__AVR__)
+  int32_t p;
+  uint8_t ext;
+  __asm__(
+      "muls %B2, %B2\n\t"
+      "movw %C0, r0\n\t"
+      "mul  %A2, %A2\n\t"
+      "movw %A0, r0\n\t"
+      "mulsu %B2, %A2\n\t"  // C = the sign of the cross product: ext its sign extension
+      "sbc  %1, %1\n\t"
+      "add  %B0, r0\n\t"
+      "adc  %C0, r1\n\t"
+      "adc  %D0, %1\n\t"
+      "add  %B0, r0\n\t"
+      "adc  %C0, r1\n\t"
+      "adc  %D0, %1\n\t"
+      "clr  __zero_reg__\n\t"
+      : "=&r"(p), "=&r"(ext)
+      : "a"(a));
+  return p;
+#else
+  return (int32_t)a * a;
+#endif
+}
+
+// (a * b) >> 16, signed 16 x 16 (rounded down, as C's >> of a negative): the low byte's
+// product gives only its carry, and the result is one register pair, not four registers.
+static inline int16_t mulhi_s16_s16(int16_t a, int16_t b) {
+#if defined(__AVR__)
+  int16_t q;
+  uint8_t t, ext;
+  __asm__(
+      "mul  %A3, %A4\n\t"  // [t q] = bits 8..31
+      "mov  %1, r1\n\t"
+      "muls %B3, %B4\n\t"
+      "movw %A0, r0\n\t"
+      "mulsu %B3, %A4\n\t"  // C = the sign of the cross product: ext its sign extension
+      "sbc  %2, %2\n\t"
+      "add  %1, r0\n\t"
+      "adc  %A0, r1\n\t"
+      "adc  %B0, %2\n\t"
+      "mulsu %B4, %A3\n\t"
+      "sbc  %2, %2\n\t"
+      "add  %1, r0\n\t"
+      "adc  %A0, r1\n\t"
+      "adc  %B0, %2\n\t"
+      "clr  __zero_reg__\n\t"
+      : "=&r"(q), "=&r"(t), "=&r"(ext)
+      : "a"(a), "a"(b));
+  return q;
+#else
+  return (int16_t)(((int32_t)a * b) >> 16);
+#endif
+}
+
 // a * b, signed 16 x unsigned 16 -> 32 bits (|a * b| < 2^31 always holds).
 static inline int32_t mul_s16_u16(int16_t a, uint16_t b) {
 #if defined(__AVR__)

@@ -59,7 +59,7 @@ struct Target {
 
 // |W|^2, |W| and W's direction, from the wrist (t->wx, t->wy).
 inline void set_wrist_polar(Target* t) {
-  t->w2_q12 = fx::mul_s16_s16(t->wx, t->wx) + fx::mul_s16_s16(t->wy, t->wy);
+  t->w2_q12 = (int32_t)((uint32_t)fx::sq_s16(t->wx) + (uint32_t)fx::sq_s16(t->wy));
   t->w_q6 = (int32_t)fx::sqrt_u32((uint32_t)t->w2_q12);
   t->psi_w = fx::atan2_coarse(t->wy, t->wx);
 }
@@ -86,15 +86,20 @@ inline void p2_at(const FxArm& a, const Target& t, Bam psi, int16_t* px, int16_t
   *py = (int16_t)(t.wy - shr15(fx::mul_s16_s16(a.l3, u.s)));
 }
 
+// The elbows of elbow_mask whose |P2|^2 bounds hold r2.
+inline uint8_t elbows_within(const FxArm& a, int32_t r2, uint8_t elbow_mask) {
+  uint8_t m = 0;
+  if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
+  if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
+  return m;
+}
+
 // P2 at psi, |P2|^2 (Q12), and which elbows of elbow_mask reach it: within their |P2|^2 bounds.
 inline uint8_t reaching_elbows(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask,
                                int16_t* px, int16_t* py, int32_t* r2) {
   p2_at(a, t, psi, px, py);
   *r2 = fx::mul_s16_s16(*px, *px) + fx::mul_s16_s16(*py, *py);
-  uint8_t m = 0;
-  if ((elbow_mask & 1) && *r2 >= a.r2_lo[0] && *r2 <= a.r2_hi[0]) m |= 1;
-  if ((elbow_mask & 2) && *r2 >= a.r2_lo[1] && *r2 <= a.r2_hi[1]) m |= 2;
-  return m;
+  return elbows_within(a, *r2, elbow_mask);
 }
 
 // x / k for k in 1..6 (the search's grid shares), exactly, by multiplying (libgcc's 16-bit

@@ -22,9 +22,15 @@ struct SampleBase {
 // passes the precise solve that finishes the search. Nothing else is set when none reaches.
 __attribute__((always_inline)) inline void sample_base(const FxArm& a, const Target& t, Bam psi,
                                                        uint8_t elbow_mask, SampleBase* b) {
-  int16_t px, py;
-  int32_t r2;
-  b->reached = reaching_elbows(a, t, psi, elbow_mask, &px, &py, &r2);
+  // p2_at and reaching_elbows with narrower multiplies (evaluate keeps them: so changed, LTO
+  // inlined it into polish differently, 100 cycles more a far target). shr15(l3 c) is the
+  // high word of (2 l3) c, 2 l3 < 2^15 (prepare: (l1 + l2 + 2 l3) in 1/64 mm <= 32000).
+  const fx::SinCos u = fx::sincos_q15(psi);
+  const int16_t l3x2 = (int16_t)(a.l3 * 2);
+  const int16_t px = (int16_t)(t.wx - fx::mulhi_s16_s16(l3x2, u.c));
+  const int16_t py = (int16_t)(t.wy - fx::mulhi_s16_s16(l3x2, u.s));
+  const int32_t r2 = (int32_t)((uint32_t)fx::sq_s16(px) + (uint32_t)fx::sq_s16(py));
+  b->reached = elbows_within(a, r2, elbow_mask);
   if (!b->reached) return;
   if (!a.table) precise_two_link(a, r2, &b->t2, &b->beta);
   else if (!fx::two_link_table(r2, &b->t2, &b->beta)) fx::two_link_coarse(r2, &b->t2, &b->beta);

@@ -92,10 +92,13 @@ struct Search {
       uint32_t c0, c1;
       eval_inline(psi, elbows, step, &c0, &c1);
       if (next) grid.next = grid.elbow ? c1 : c0;
-      next = c0 < grid.cost || c1 < grid.cost;
+      // The better elbow (R on a tie) against the best: two compares, not three.
+      const bool e1 = c1 < c0;
+      const uint32_t c = e1 ? c1 : c0;
+      next = c < grid.cost;
       if (next) {
-        grid.elbow = c1 < c0 ? 1 : 0;
-        grid.cost = grid.elbow ? c1 : c0;
+        grid.elbow = e1 ? 1 : 0;
+        grid.cost = c;
         grid.psi = psi;
         grid.step = step;
         grid.prev = grid.elbow ? prev1 : prev0;
@@ -119,7 +122,9 @@ struct Search {
     // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
     // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
     // the IK runs go out from the polls well within their 3 ms lead.
-    if ((++evals & 3) == 1 && detail::aborted()) return;
+    const uint16_t n = (uint16_t)(evals + 1);
+    evals = n;
+    if (((uint8_t)n & 3) == 1 && detail::aborted()) return;  // the low byte alone tested
     // The sample's parts inlined and each elbow kept as it is solved (through a Sample
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
