@@ -101,6 +101,7 @@ inline uint32_t samples_hash() {
       // The search's grid runs and golden sections, state carried from run to run.
       fast::Search& s = fast::g_search;
       s.a = &a;
+      s.load_arm();
       s.t = t;
       s.prefer = (TypeMask)(1u + next() % 15u);
       for (uint8_t k = 0; k < 4; ++k) s.preferred[k] = (s.prefer >> k) & 1;

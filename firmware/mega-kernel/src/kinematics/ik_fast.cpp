@@ -49,8 +49,9 @@ void refine(Search& s, uint32_t fp, uint32_t fn, uint8_t e, Bam psi, uint16_t st
 }
 
 void search(uint8_t elbows, uint8_t grid_points) {
-  if (detail::aborted()) return;  // its setup is float-free but not short: out at once
   Search& s = g_search;
+  s.load_arm();  // first: solve's golden section after an abort samples too
+  if (detail::aborted()) return;  // its setup is float-free but not short: out at once
   const FxArm& a = *s.a;
   Target& t = s.t;
   // Held psi (into the theta4 window when phi is asked for), and the breakpoints where one

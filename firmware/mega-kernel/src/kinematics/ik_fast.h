@@ -86,8 +86,9 @@ inline void p2_at(const FxArm& a, const Target& t, Bam psi, int16_t* px, int16_t
   *py = (int16_t)(t.wy - shr15(fx::mul_s16_s16(a.l3, u.s)));
 }
 
-// The elbows of elbow_mask whose |P2|^2 bounds hold r2.
-inline uint8_t elbows_within(const FxArm& a, int32_t r2, uint8_t elbow_mask) {
+// The elbows of elbow_mask whose |P2|^2 bounds (a's r2_lo, r2_hi) hold r2.
+template <typename A>
+inline uint8_t elbows_within(const A& a, int32_t r2, uint8_t elbow_mask) {
   uint8_t m = 0;
   if ((elbow_mask & 1) && r2 >= a.r2_lo[0] && r2 <= a.r2_hi[0]) m |= 1;
   if ((elbow_mask & 2) && r2 >= a.r2_lo[1] && r2 <= a.r2_hi[1]) m |= 2;
@@ -140,6 +141,24 @@ inline bool same_words(const void* x, const void* y, uint8_t words) {
     if (u != v) return false;
   }
   return true;
+}
+
+// n bytes from src to dst (n a constant): on the AVR unrolled, four cycles a byte (avr-gcc
+// makes a memcpy a loop, and field by field it kept pointers in the frame).
+template <uint8_t n>
+inline void copy_bytes(void* dst, const void* src) {
+#if defined(__AVR__)
+  __asm__ volatile(
+      ".rept %[n]\n\t"
+      "ld   __tmp_reg__, Z+\n\t"
+      "st   X+, __tmp_reg__\n\t"
+      ".endr\n\t"
+      : "+x"(dst), "+z"(src)
+      : [n] "i"(n)
+      : "memory");
+#else
+  memcpy(dst, src, n);
+#endif
 }
 
 // How far v lies outside [lo, hi] (0 inside).

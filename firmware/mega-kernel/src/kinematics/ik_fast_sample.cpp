@@ -26,14 +26,16 @@ void put(const ElbowJointsOf<Sum24>& j, Sample* out) {
 
 __attribute__((noinline)) void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask,
                                       Sample* out) {
+  SampleArm sa;
+  sample_arm_of(a, &sa);
   SampleBase b;
-  sample_base(a, t, psi, elbow_mask, &b);
+  sample_base(a, sa, t, psi, elbow_mask, &b);
   // What an elbow asked for but out of reach reads (the search reads only the elbows asked
   // for); the reached ones are written below.
   if (!(b.reached & 1)) out->cost[0] = out->violation[0] = kNoCost;
   if (!(b.reached & 2)) out->cost[1] = out->violation[1] = kNoCost;
-  if (b.reached & 1) put<0>(sample_elbow<0>(a, t, psi, b), out);
-  if (b.reached & 2) put<1>(sample_elbow<1>(a, t, psi, b), out);
+  if (b.reached & 1) put<0>(sample_elbow<0>(sa, t, psi, b), out);
+  if (b.reached & 2) put<1>(sample_elbow<1>(sa, t, psi, b), out);
 }
 
 }  // namespace fast

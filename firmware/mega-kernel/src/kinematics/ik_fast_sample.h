@@ -4,11 +4,35 @@
 // latter keeping each elbow's result as it goes rather than through a Sample.
 #pragma once
 
+#include <stddef.h>
+
 #include "kinematics/ik_fast.h"
 
 namespace redarm {
 namespace kin {
 namespace fast {
+
+// What a coarse sample reads of the arm, held by the search at fixed addresses: through the
+// FxArm's pointer every sample kept a register pair for it and computed its fields' addresses
+// (the coarse limits lie beyond ldd's reach of 63 bytes).
+struct SampleArm {
+  // FxArm's bytes from lo_coarse to r2_hi, in its order: one copy (free_mask unread).
+  int16_t lo_coarse[4], hi_coarse[4];
+  uint8_t free_mask;
+  int32_t r2_lo[2], r2_hi[2];
+  bool table;
+  int16_t l3x2;  // 2 l3 < 2^15 (prepare: (l1 + l2 + 2 l3) in 1/64 mm is at most 32000)
+};
+constexpr uint8_t kSampleArmRun = offsetof(SampleArm, table);
+static_assert(offsetof(FxArm, r2_hi) + sizeof(FxArm::r2_hi) - offsetof(FxArm, lo_coarse) ==
+                      kSampleArmRun &&
+                  offsetof(FxArm, r2_lo) - offsetof(FxArm, lo_coarse) == offsetof(SampleArm, r2_lo),
+              "SampleArm mirrors FxArm from lo_coarse to r2_hi");
+inline void sample_arm_of(const FxArm& a, SampleArm* s) {
+  copy_bytes<kSampleArmRun>(s->lo_coarse, a.lo_coarse);
+  s->table = a.table;
+  s->l3x2 = (int16_t)(a.l3 * 2);
+}
 
 // What both elbows of a sample share.
 struct SampleBase {
@@ -20,19 +44,20 @@ struct SampleBase {
 // Coarse (the table even at its coarse ends, atan2 within 2e-3 rad); the limits to test
 // against are a.lo_coarse / a.hi_coarse, narrowed by kCoarseMarginBam so that what passes here
 // passes the precise solve that finishes the search. Nothing else is set when none reaches.
-__attribute__((always_inline)) inline void sample_base(const FxArm& a, const Target& t, Bam psi,
+// `full` is a's arm, for the precise two-link solve of an arm off the table.
+__attribute__((always_inline)) inline void sample_base(const FxArm& full, const SampleArm& a,
+                                                       const Target& t, Bam psi,
                                                        uint8_t elbow_mask, SampleBase* b) {
   // p2_at and reaching_elbows with narrower multiplies (evaluate keeps them: so changed, LTO
-  // inlined it into polish differently, 100 cycles more a far target). shr15(l3 c) is the
-  // high word of (2 l3) c, 2 l3 < 2^15 (prepare: (l1 + l2 + 2 l3) in 1/64 mm <= 32000).
+  // inlined it into polish differently, 100 cycles more a far target): shr15(l3 c) is the
+  // high word of (2 l3) c.
   const fx::SinCos u = fx::sincos_q15(psi);
-  const int16_t l3x2 = (int16_t)(a.l3 * 2);
-  const int16_t px = (int16_t)(t.wx - fx::mulhi_s16_s16(l3x2, u.c));
-  const int16_t py = (int16_t)(t.wy - fx::mulhi_s16_s16(l3x2, u.s));
+  const int16_t px = (int16_t)(t.wx - fx::mulhi_s16_s16(a.l3x2, u.c));
+  const int16_t py = (int16_t)(t.wy - fx::mulhi_s16_s16(a.l3x2, u.s));
   const int32_t r2 = (int32_t)((uint32_t)fx::sq_s16(px) + (uint32_t)fx::sq_s16(py));
   b->reached = elbows_within(a, r2, elbow_mask);
   if (!b->reached) return;
-  if (!a.table) precise_two_link(a, r2, &b->t2, &b->beta);
+  if (!a.table) precise_two_link(full, r2, &b->t2, &b->beta);
   else if (!fx::two_link_table(r2, &b->t2, &b->beta)) fx::two_link_coarse(r2, &b->t2, &b->beta);
   b->ang = fx::atan2_coarse(py, px);
   const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
@@ -42,7 +67,7 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& a, const Tar
 
 // Elbow e of a sample.
 template <uint8_t e>
-__attribute__((always_inline)) inline ElbowJointsOf<Sum24> sample_elbow(const FxArm& a,
+__attribute__((always_inline)) inline ElbowJointsOf<Sum24> sample_elbow(const SampleArm& a,
                                                                        const Target& t, Bam psi,
                                                                        const SampleBase& b) {
   return elbow_joints<Sum24>(t, psi, e, b.ang, b.t2, b.beta, a.lo_coarse, a.hi_coarse, b.viol3, b.cost3);

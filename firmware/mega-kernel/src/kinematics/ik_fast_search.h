@@ -58,6 +58,7 @@ struct Best {
 
 struct Search {
   const FxArm* a;
+  SampleArm arm;  // *a's fields the samples read (load_arm)
   Target t;
   TypeMask prefer;  // types that win over the others when any is found
   bool preferred[4];  // prefer's bits by type: a variable shift loops on the AVR
@@ -128,10 +129,12 @@ struct Search {
     // The sample's parts inlined and each elbow kept as it is solved (through a Sample
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
-    sample_base(*a, t, psi, elbows, &b);
-    if (b.reached & 1) *c0 = take<0>(sample_elbow<0>(*a, t, psi, b), psi, step);
-    if (b.reached & 2) *c1 = take<1>(sample_elbow<1>(*a, t, psi, b), psi, step);
+    sample_base(*a, arm, t, psi, elbows, &b);
+    if (b.reached & 1) *c0 = take<0>(sample_elbow<0>(arm, t, psi, b), psi, step);
+    if (b.reached & 2) *c1 = take<1>(sample_elbow<1>(arm, t, psi, b), psi, step);
   }
+  // Before the samples of a solve (search() does it): arm from *a.
+  void load_arm() { sample_arm_of(*a, &arm); }
   // A feasible configuration: among the preferred types' best, or the others'.
   void keep(uint32_t cost, Bam psi, uint8_t type) {
     (preferred[type] ? pref : other).offer(cost, psi, type);
