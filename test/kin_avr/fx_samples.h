@@ -78,6 +78,9 @@ inline uint32_t samples_hash() {
     const int16_t x = (int16_t)(dense_u16((uint16_t)i)), y = (int16_t)dense_u16((uint16_t)(i * 40503u));
     if (fx::mulhi_s16_s16(x, y) != (int16_t)(fx::mul_s16_s16(x, y) >> 16)) h ^= 0xA5A50000u ^ i;
   }
+  for (uint32_t x = 0; x < 65536u; ++x)
+    for (uint8_t k = 1; k <= 6; ++k)
+      if (fast::div_by_small((uint16_t)x, k) != x / k) h ^= 0x3C3C0000u ^ x ^ (uint32_t)k << 24;
   const ArmModel* arms[2] = {&default_arm(), &odd_arm()};
   for (uint8_t ai = 0; ai < 2; ++ai) {
     const fast::FxArm& a = fast::prepared_arm(*arms[ai]);

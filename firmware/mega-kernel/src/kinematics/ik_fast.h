@@ -105,14 +105,15 @@ inline uint8_t reaching_elbows(const FxArm& a, const Target& t, Bam psi, uint8_t
 
 // x / k for k in 1..6 (the search's grid shares), exactly, by multiplying (libgcc's 16-bit
 // division is about 200 cycles on the AVR): the magic numbers are exact for every 16-bit x.
+// The product's high word, shifted (a 32-bit shift by 17 or 18 was a loop of 120 cycles).
 inline uint16_t div_by_small(uint16_t x, uint8_t k) {
   switch (k) {
     case 1: return x;
     case 2: return (uint16_t)(x >> 1);
-    case 3: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 17);
+    case 3: return (uint16_t)(fx::mulhi_u16_u16(x, 0xAAABu) >> 1);
     case 4: return (uint16_t)(x >> 2);
-    case 5: return (uint16_t)(fx::mul_u16_u16(x, 0xCCCDu) >> 18);
-    default: return (uint16_t)(fx::mul_u16_u16(x, 0xAAABu) >> 18);
+    case 5: return (uint16_t)(fx::mulhi_u16_u16(x, 0xCCCDu) >> 2);
+    default: return (uint16_t)(fx::mulhi_u16_u16(x, 0xAAABu) >> 2);
   }
 }
 
