@@ -64,6 +64,18 @@ inline uint32_t search_state(uint32_t h, const fast::Search& s) {
   return samples_mix(h, s.evals);
 }
 
+// The abort poll for the samples after a stop request: true after polls_before_stop polls.
+inline uint8_t& polls_before_stop() {
+  static uint8_t n;
+  return n;
+}
+inline bool stop_after_polls() {
+  uint8_t& n = polls_before_stop();
+  if (!n) return true;
+  --n;
+  return false;
+}
+
 inline uint32_t samples_hash() {
   uint32_t h = 0, lcg = 23;
   auto next = [&lcg]() {
@@ -117,6 +129,11 @@ inline uint32_t samples_hash() {
       s.grid.cost = s.grid.prev = s.grid.next = fast::kNoCost;
       s.grid.psi = s.grid.step = 0;
       s.grid.elbow = 0;
+      const bool stop = (i & 7) == 3;  // a stop request after a few polls: nothing after it
+      if (stop) {
+        polls_before_stop() = (uint8_t)(next() % 6);
+        set_ik_abort_poll(stop_after_polls);
+      }
       for (int j = 0; j < 6; ++j) {
         s.by_violation = (next() & 7) == 0;
         const uint8_t k = (uint8_t)(1 + next() % 6), elbows = (uint8_t)(1 + next() % 3);
@@ -129,6 +146,7 @@ inline uint32_t samples_hash() {
         s.eval(sample_psi(t, next), elbows, (uint16_t)(next() & 0xFF));
         h = search_state(h, s);
       }
+      if (stop) set_ik_abort_poll(nullptr);
     }
   }
   return h;

@@ -122,10 +122,11 @@ struct Search {
     // A stop request makes every sample from then on "nothing". Polled every 4th sample
     // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
     // IK): a stop that comes meanwhile costs at most three samples, and the jogs due while
-    // the IK runs go out from the polls well within their 3 ms lead.
+    // the IK runs go out from the polls well within their 3 ms lead. "Nothing" as a sample
+    // of no elbow, not a return: the way out cost the loops' registers some 250 cycles.
     const uint16_t n = (uint16_t)(evals + 1);
     evals = n;
-    if (((uint8_t)n & 3) == 1 && detail::aborted()) return;  // the low byte alone tested
+    if (((uint8_t)n & 3) == 1 && detail::aborted()) elbows = 0;  // the low byte alone tested
     // The sample's parts inlined and each elbow kept as it is solved (through a Sample
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
