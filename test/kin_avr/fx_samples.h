@@ -86,8 +86,9 @@ inline uint32_t samples_hash() {
   // against the native bits): the hash moves only on a difference.
   for (uint32_t x = 0; x < 65536u; ++x)
     if (fx::sq_s16((int16_t)x) != fx::mul_s16_s16((int16_t)x, (int16_t)x)) h ^= 0x5A5A0000u ^ x;
-  for (uint32_t i = 0; i < 65536u; ++i) {  // every high-byte pair, a few low bytes each
-    const int16_t x = (int16_t)(dense_u16((uint16_t)i)), y = (int16_t)dense_u16((uint16_t)(i * 40503u));
+  for (uint32_t i = 0; i < 65536u; ++i) {  // every pair of high bytes, with varied low bytes
+    const int16_t x = (int16_t)dense_u16((uint16_t)i);
+    const int16_t y = (int16_t)dense_u16((uint16_t)(i >> 8 | (i * 97u) << 8));
     if (fx::mulhi_s16_s16(x, y) != (int16_t)(fx::mul_s16_s16(x, y) >> 16)) h ^= 0xA5A50000u ^ i;
   }
   for (uint32_t x = 0; x < 65536u; ++x)

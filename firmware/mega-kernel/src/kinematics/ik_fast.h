@@ -237,26 +237,22 @@ typedef uint32_t Sum24;
 
 // One elbow (e: 0 R, 1 L) at psi from |theta2| (t2), beta and the angle of P2 (ang): its
 // joints, how far outside lo/hi they are (with theta4's viol3) and off the allowed sign of
-// theta3, its type and sum |dtheta| (with theta4's cost3). evaluate's and sample's core; the
-// sums in S: uint32_t for evaluate's Cand, Sum24 for the search's samples (the violation is
-// below 2^19, four terms of at most 2^16, the cost below 2^18).
-template <typename S>
-struct ElbowJointsOf {
+// theta3, its type and sum |dtheta| (with theta4's cost3). evaluate's core (the samples'
+// own, without the angles: sample_elbow, ik_fast_sample.h).
+struct ElbowJoints {
   Bam q0, q1, q2;
   uint8_t type;
-  S violation, cost;
+  uint32_t violation, cost;
 };
-typedef ElbowJointsOf<uint32_t> ElbowJoints;
-template <typename S = uint32_t>
-inline ElbowJointsOf<S> elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Bam t2,
-                                     Bam beta, const int16_t* lo, const int16_t* hi,
-                                     uint16_t viol3, uint16_t cost3) {
-  ElbowJointsOf<S> j;
+inline ElbowJoints elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Bam t2, Bam beta,
+                                const int16_t* lo, const int16_t* hi, uint16_t viol3,
+                                uint16_t cost3) {
+  ElbowJoints j;
   j.q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
   j.q1 = e == 0 ? t2 : (Bam)(0u - t2);
   j.q2 = (Bam)(psi - j.q0 - j.q1);
-  S viol = (S)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) + outside((int16_t)j.q1, lo[1], hi[1]) +
-           outside((int16_t)j.q2, lo[2], hi[2]);
+  uint32_t viol = (uint32_t)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) +
+                  outside((int16_t)j.q1, lo[1], hi[1]) + outside((int16_t)j.q2, lo[2], hi[2]);
   // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
   const bool neg3 = (int16_t)j.q2 < 0;
   j.type = (uint8_t)((e ? 2 : 0) | (neg3 ? 1 : 0));
@@ -267,7 +263,7 @@ inline ElbowJointsOf<S> elbow_joints(const Target& t, Bam psi, uint8_t e, Bam an
     viol += (int16_t)j.q2 < 0 ? (uint16_t)(0 - (uint16_t)j.q2) : (uint16_t)(j.q2 + 1);
   }
   j.violation = viol;
-  j.cost = (S)bam_distance(j.q0, t.cur[0]) + bam_distance(j.q1, t.cur[1]) +
+  j.cost = (uint32_t)bam_distance(j.q0, t.cur[0]) + bam_distance(j.q1, t.cur[1]) +
            bam_distance(j.q2, t.cur[2]) + cost3;
   return j;
 }

@@ -11,7 +11,7 @@ namespace fast {
 namespace {
 
 template <uint8_t e>
-void put(const ElbowJointsOf<Sum24>& j, Sample* out) {
+void put(const SampleElbow& j, Sample* out) {
   out->type[e] = j.type;
   out->violation[e] = j.violation;
   if (j.violation) {

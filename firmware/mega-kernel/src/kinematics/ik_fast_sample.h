@@ -1,7 +1,7 @@
 // The search's coarse sample as inline parts: what both elbows share at a psi (reach, the
-// two-link angles, the angle of P2, theta4) and, per elbow, elbow_joints (ik_fast.h). sample()
-// (ik_fast_sample.cpp) and the search's own evaluate (ik_fast.cpp) are both built of them, the
-// latter keeping each elbow's result as it goes rather than through a Sample.
+// two-link angles, the angle of P2, theta4) and, per elbow, elbow_joints' sums (ik_fast.h).
+// sample() (ik_fast_sample.cpp) and the search's own evaluate (ik_fast_search.h) are both
+// built of them, the latter keeping each elbow's result as it goes rather than through a Sample.
 #pragma once
 
 #include <stddef.h>
@@ -65,12 +65,40 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& full, const 
   b->cost3 = bam_distance(q3, t.cur[3]);
 }
 
-// Elbow e of a sample.
+// Elbow e of a sample: elbow_joints' violation, cost and type (the search needs no angle),
+// its sums taken joint by joint, each angle dead after its terms (all in registers; with the
+// three angles first, the sums went to the frame). Sums of integers below 2^24: any order
+// gives the same.
+struct SampleElbow {
+  uint8_t type;
+  Sum24 violation, cost;
+};
 template <uint8_t e>
-__attribute__((always_inline)) inline ElbowJointsOf<Sum24> sample_elbow(const SampleArm& a,
-                                                                       const Target& t, Bam psi,
-                                                                       const SampleBase& b) {
-  return elbow_joints<Sum24>(t, psi, e, b.ang, b.t2, b.beta, a.lo_coarse, a.hi_coarse, b.viol3, b.cost3);
+__attribute__((always_inline)) inline SampleElbow sample_elbow(const SampleArm& a, const Target& t,
+                                                               Bam psi, const SampleBase& b) {
+  SampleElbow j;
+  const Bam q0 = e == 0 ? (Bam)(b.ang - b.beta) : (Bam)(b.ang + b.beta);
+  Sum24 viol = (Sum24)b.viol3 + outside((int16_t)q0, a.lo_coarse[0], a.hi_coarse[0]);
+  Sum24 cost = (Sum24)b.cost3 + bam_distance(q0, t.cur[0]);
+  const Bam r = (Bam)(psi - q0);
+  const Bam q1 = e == 0 ? b.t2 : (Bam)(0u - b.t2);
+  viol += outside((int16_t)q1, a.lo_coarse[1], a.hi_coarse[1]);
+  cost += bam_distance(q1, t.cur[1]);
+  const Bam q2 = (Bam)(r - q1);
+  viol += outside((int16_t)q2, a.lo_coarse[2], a.hi_coarse[2]);
+  cost += bam_distance(q2, t.cur[2]);
+  // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
+  const bool neg3 = (int16_t)q2 < 0;
+  j.type = (uint8_t)((e ? 2 : 0) | (neg3 ? 1 : 0));
+  // allowed's bit for the type, by constant masks (a variable shift loops on the AVR)
+  const uint8_t bit = e ? (neg3 ? 8 : 4) : (neg3 ? 2 : 1);
+  if (!(t.allowed & bit)) {
+    // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
+    viol += neg3 ? (uint16_t)(0 - (uint16_t)q2) : (uint16_t)(q2 + 1);
+  }
+  j.violation = viol;
+  j.cost = cost;
+  return j;
 }
 
 }  // namespace fast

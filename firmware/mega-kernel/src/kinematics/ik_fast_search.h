@@ -144,7 +144,7 @@ struct Search {
   // One reached elbow of the sample just taken, by a constant index: on the AVR the fields
   // are then direct addresses, not pointers kept in the frame.
   template <uint8_t e>
-  __attribute__((always_inline)) uint32_t take(const ElbowJointsOf<Sum24>& j, Bam psi, uint16_t step) {
+  __attribute__((always_inline)) uint32_t take(const SampleElbow& j, Bam psi, uint16_t step) {
     const Sum24 viol = j.violation;
     if (by_violation && viol < sliver_viol) {
       sliver_viol = viol;
