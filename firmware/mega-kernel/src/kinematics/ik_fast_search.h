@@ -151,7 +151,10 @@ struct Search {
       sliver_psi = psi;
     }
     if (!viol) {
-      keep(j.cost, psi, j.type);
+      // keep, a copy of offer for each list: their fields at direct addresses, not through
+      // the chosen list's pointer.
+      if (preferred[j.type]) pref.offer(j.cost, psi, j.type);
+      else other.offer(j.cost, psi, j.type);
     } else if (step) {
       const Sum24 miss = j.cost + 2 * viol;  // what a feasible point nearby might cost (< 2^21)
       if (miss < miss_score) {
