@@ -74,7 +74,8 @@ void search(uint8_t elbows, uint8_t grid_points) {
   if (total == 0) return;
   s.grid.cost = s.grid.prev = s.grid.next = kNoCost;
   for (uint8_t i = 0; i < np; ++i) {
-    const uint8_t k = grid_share(pc[i].len, grid_points, total);
+    // One piece (the common case) has all the grid: grid_share's answer without its loop.
+    const uint8_t k = np == 1 ? grid_points : grid_share(pc[i].len, grid_points, total);
     s.eval_run(pc[i].from, div_by_small(pc[i].len, k), k, pe[i]);
   }
   if (s.grid.cost == kNoCost && !s.pref.n) {
