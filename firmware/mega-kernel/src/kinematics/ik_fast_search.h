@@ -168,7 +168,14 @@ struct Search {
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
   // Its samples in one loop with one sample inlined: one call's register saves for all.
+  // A copy per elbow (elbow is 1 or 2, as its callers pass), the mask a constant: no test of
+  // the other elbow in its samples.
   __attribute__((noinline)) void golden(Bam from, uint16_t len, uint8_t elbow, uint8_t steps) {
+    if (elbow == 1) golden_of<1>(from, len, steps);
+    else golden_of<2>(from, len, steps);
+  }
+  template <uint8_t elbow>
+  __attribute__((always_inline)) void golden_of(Bam from, uint16_t len, uint8_t steps) {
     const uint8_t e = elbow == 1 ? 0 : 1;
     uint16_t lo = 0, hi = len;
     uint16_t x1 = fx::mulhi_u16_u16(len, 25033u), x2 = (uint16_t)(len - x1);
