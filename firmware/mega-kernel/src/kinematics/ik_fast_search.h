@@ -126,7 +126,8 @@ struct Search {
     // of no elbow, not a return: the way out cost the loops' registers some 250 cycles.
     const uint16_t n = (uint16_t)(evals + 1);
     evals = n;
-    if (((uint8_t)n & 3) == 1 && detail::aborted()) elbows = 0;  // the low byte alone tested
+    const uint8_t phase = (uint8_t)((uint8_t)n & 3u);  // of the low byte alone
+    if (phase == 1 && detail::aborted()) elbows = 0;
     // The sample's parts inlined and each elbow kept as it is solved (through a Sample
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
