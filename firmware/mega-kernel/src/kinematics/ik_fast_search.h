@@ -85,13 +85,19 @@ struct Search {
   } grid;
   // k samples of the grid, from + step / 2 + j step: one call (its register saves were 95
   // cycles a sample), each kept and compared with the grid's best.
+  // A copy by by_violation (false as the search runs it): its tests then constants.
   __attribute__((noinline)) void eval_run(Bam from, uint16_t step, uint8_t k, uint8_t elbows) {
+    if (by_violation) run(from, step, k, elbows, true);
+    else run(from, step, k, elbows, false);
+  }
+  __attribute__((always_inline)) void run(Bam from, uint16_t step, uint8_t k, uint8_t elbows,
+                                          bool by_viol) {
     uint32_t prev0 = kNoCost, prev1 = kNoCost;  // the piece's previous sample
     bool next = false;  // the previous sample was the best: this one is its next neighbour
     Bam psi = (Bam)(from + step / 2);
     for (uint8_t j = 0; j < k; ++j, psi = (Bam)(psi + step)) {
       uint32_t c0, c1;
-      eval_inline(psi, elbows, step, &c0, &c1);
+      eval_inline(psi, elbows, step, &c0, &c1, by_viol);
       if (next) grid.next = grid.elbow ? c1 : c0;
       // The better elbow (R on a tie) against the best: two compares, not three.
       const bool e1 = c1 < c0;
@@ -111,13 +117,13 @@ struct Search {
   }
   __attribute__((noinline)) void eval(Bam psi, uint8_t elbows, uint16_t step = 0) {
     uint32_t c0, c1;
-    eval_inline(psi, elbows, step, &c0, &c1);
+    eval_inline(psi, elbows, step, &c0, &c1, by_violation);
   }
   // The sample's value per elbow (*c0, *c1): cost, or violation when by_violation; kNoCost
   // for an elbow not asked for, out of reach, or (by cost) not feasible. In registers: through
   // the search's memory they were stored and loaded back every sample.
   __attribute__((always_inline)) void eval_inline(Bam psi, uint8_t elbows, uint16_t step,
-                                                  uint32_t* c0, uint32_t* c1) {
+                                                  uint32_t* c0, uint32_t* c1, bool by_viol) {
     *c0 = *c1 = kNoCost;
     // A stop request makes every sample from then on "nothing". Polled every 4th sample
     // (about 0.15 ms apart; a poll with its call was some 45 cycles, 0.7 k of a far target's
@@ -132,8 +138,8 @@ struct Search {
     // struct, written and read back, it was about 100 cycles more a sample).
     SampleBase b;
     sample_base(*a, arm, t, psi, elbows, &b);
-    if (b.reached & 1) *c0 = take<0>(sample_elbow<0>(arm, t, psi, b), psi, step);
-    if (b.reached & 2) *c1 = take<1>(sample_elbow<1>(arm, t, psi, b), psi, step);
+    if (b.reached & 1) *c0 = take<0>(sample_elbow<0>(arm, t, psi, b), psi, step, by_viol);
+    if (b.reached & 2) *c1 = take<1>(sample_elbow<1>(arm, t, psi, b), psi, step, by_viol);
   }
   // Before the samples of a solve (search() does it): arm from *a.
   void load_arm() { sample_arm_of(*a, &arm); }
@@ -145,9 +151,10 @@ struct Search {
   // One reached elbow of the sample just taken, by a constant index: on the AVR the fields
   // are then direct addresses, not pointers kept in the frame.
   template <uint8_t e>
-  __attribute__((always_inline)) uint32_t take(const SampleElbow& j, Bam psi, uint16_t step) {
+  __attribute__((always_inline)) uint32_t take(const SampleElbow& j, Bam psi, uint16_t step,
+                                                bool by_viol) {
     const Sum24 viol = j.violation;
-    if (by_violation && viol < sliver_viol) {
+    if (by_viol && viol < sliver_viol) {
       sliver_viol = viol;
       sliver_psi = psi;
     }
@@ -165,7 +172,7 @@ struct Search {
         miss_step = step;
       }
     }
-    return by_violation ? viol : viol ? kNoCost : j.cost;
+    return by_viol ? viol : viol ? kNoCost : j.cost;
   }
   // Golden section on one elbow (a mask) over [from, from + len], of the cost or violation.
   // Its samples in one loop with one sample inlined: one call's register saves for all.
@@ -196,7 +203,7 @@ struct Search {
         }
       }
       uint32_t c0, c1;
-      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0, &c0, &c1);
+      eval_inline((Bam)(from + (first ? x1 : x2)), elbow, 0, &c0, &c1, by_violation);
       const uint32_t f = e ? c1 : c0;
       if (first) f1 = f;
       else f2 = f;
