@@ -57,8 +57,16 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& full, const 
   const int32_t r2 = (int32_t)((uint32_t)fx::sq_s16(px) + (uint32_t)fx::sq_s16(py));
   b->reached = elbows_within(a, r2, elbow_mask);
   if (!b->reached) return;
-  if (!a.table) precise_two_link(full, r2, &b->t2, &b->beta);
-  else if (!fx::two_link_table(r2, &b->t2, &b->beta)) fx::two_link_coarse(r2, &b->t2, &b->beta);
+  if (!a.table) {
+    // Through temporaries: the out-of-line solve takes their addresses, which kept all of b
+    // in the frame (stored and loaded back every sample) rather than in registers.
+    Bam t2, beta;
+    precise_two_link(full, r2, &t2, &beta);
+    b->t2 = t2;
+    b->beta = beta;
+  } else if (!fx::two_link_table(r2, &b->t2, &b->beta)) {
+    fx::two_link_coarse(r2, &b->t2, &b->beta);
+  }
   b->ang = fx::atan2_coarse(py, px);
   const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
   b->viol3 = t.has_phi ? outside((int16_t)q3, a.lo_coarse[3], a.hi_coarse[3]) : 0;
