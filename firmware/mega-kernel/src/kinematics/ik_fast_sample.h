@@ -68,9 +68,14 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& full, const 
     fx::two_link_coarse(r2, &b->t2, &b->beta);
   }
   b->ang = fx::atan2_coarse(py, px);
-  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
-  b->viol3 = t.has_phi ? outside((int16_t)q3, a.lo_coarse[3], a.hi_coarse[3]) : 0;
-  b->cost3 = bam_distance(q3, t.cur[3]);
+  // theta4 = phi - psi with phi, else the current one: no violation, no move.
+  if (t.has_phi) {
+    const Bam q3 = (Bam)(t.phi - psi);
+    b->viol3 = outside((int16_t)q3, a.lo_coarse[3], a.hi_coarse[3]);
+    b->cost3 = bam_distance(q3, t.cur[3]);
+  } else {
+    b->viol3 = b->cost3 = 0;
+  }
 }
 
 // Elbow e of a sample: elbow_joints' violation, cost and type (the search needs no angle),
