@@ -300,15 +300,19 @@ bool two_link_table_matches(float l1_mm, float l2_mm) {
   return l1_mm == kTwoLinkL1Mm && l2_mm == kTwoLinkL2Mm;
 }
 
+// The cell test alone bounds r2: cells 8 .. kTwoLinkCells - 9 lie within [R2Lo, R2Hi], and an r2
+// below R2Lo wraps v to at least 2^31 - R2Lo, far beyond the last cell.
+static_assert((int64_t)(kTwoLinkCells - 8) << 18 <= (int64_t)kTwoLinkR2Hi - kTwoLinkR2Lo &&
+                  ((1uL << 31) - (uint32_t)kTwoLinkR2Lo) >> 18 >= (uint32_t)kTwoLinkCells,
+              "two_link_table's cell test implies its r2 bounds");
+
 bool two_link_table(int32_t r2_q12, Bam* theta2_abs, Bam* beta) {
-  if (r2_q12 < kTwoLinkR2Lo || r2_q12 > kTwoLinkR2Hi) return false;
-  const uint32_t v = (uint32_t)(r2_q12 - kTwoLinkR2Lo);
-  const uint16_t cell = (uint16_t)((uint16_t)(v >> 16) >> 2);  // v >> 18, by bytes
+  const uint32_t v = (uint32_t)r2_q12 - (uint32_t)kTwoLinkR2Lo;
+  const CellFrac cf = cell_frac_shr10(v);
   // The first and last 8 cells: the square-root ends, where interpolation is coarse.
-  if (cell < 8 || cell >= kTwoLinkCells - 8) return false;
-  const uint8_t frac = (uint8_t)((uint16_t)(v >> 8) >> 2);  // bits 10..17
-  *theta2_abs = lerp8_signed(kTwoLinkTheta2, cell, frac);
-  *beta = lerp8_signed(kTwoLinkBeta, cell, frac);
+  if ((uint16_t)(cf.cell - 8) >= (uint16_t)(kTwoLinkCells - 16)) return false;
+  *theta2_abs = lerp8_signed(kTwoLinkTheta2, cf.cell, cf.frac);
+  *beta = lerp8_signed(kTwoLinkBeta, cf.cell, cf.frac);
   return true;
 }
 

@@ -351,6 +351,25 @@ static inline int16_t mul_q15(int16_t a, int16_t b) {
 // x >> 15 of a product that fits 31 bits, by a shift left and whole bytes.
 static inline uint16_t shr15_u32(uint32_t x) { return (uint16_t)((x << 1) >> 16); }
 
+// v >> 18 and v's bits 10..17 (a table's cell and fraction): on the AVR v's top three bytes
+// shifted twice; from a 32-bit v avr-gcc shifts all four bytes and moves them about.
+struct CellFrac {
+  uint16_t cell;
+  uint8_t frac;
+};
+static inline CellFrac cell_frac_shr10(uint32_t v) {
+  CellFrac r;
+#if defined(__AVR__)
+  const __uint24 w = (__uint24)(v >> 8) >> 2;
+  r.cell = (uint16_t)(w >> 8);
+  r.frac = (uint8_t)w;
+#else
+  r.cell = (uint16_t)(v >> 18);
+  r.frac = (uint8_t)(v >> 10);
+#endif
+  return r;
+}
+
 }  // namespace fx
 }  // namespace kin
 }  // namespace redarm
