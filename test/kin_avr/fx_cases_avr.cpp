@@ -24,6 +24,8 @@ int main() {
   print(" fast-path IK cases\n");
   print("fx hashes, evaluate: ");
   print_u32(fxcases::eval_hash());
+  print("\nfx hashes, dense atan2: ");
+  print_u32(fxcases::dense_atan_hash());
   print("\n");
   avr_uart::finish();
   return 0;

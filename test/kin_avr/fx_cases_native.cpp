@@ -8,5 +8,6 @@ int main() {
   printf("fx hashes %lu %lu %lu %lu %lu %lu over %u fast-path IK cases\n", (unsigned long)h.trig,
          (unsigned long)h.atan_sqrt, (unsigned long)h.two_link, (unsigned long)h.ik, (unsigned long)h.dense, (unsigned long)h.samples, h.ik_cases);
   printf("fx hashes, evaluate: %lu\n", (unsigned long)fxcases::eval_hash());
+  printf("fx hashes, dense atan2: %lu\n", (unsigned long)fxcases::dense_atan_hash());
   return 0;
 }

@@ -87,4 +87,22 @@ inline uint32_t dense_hash() {
   return h;
 }
 
+// atan2 on 16 bits (its AVR asm) over every x and every y, each against eight partners: the
+// int16_t extremes, its neighbours and halves (ratios near 1 and 1/2, signs, swaps) and a
+// pseudo-random one.
+inline uint32_t dense_atan_hash() {
+  uint32_t h = 0, lcg = 7;
+  for (uint32_t i = 0; i < 65536u; ++i) {
+    lcg = lcg * 1664525u + 1013904223u;
+    const int16_t v = (int16_t)i;
+    const int16_t w[8] = {0, 1, -32768, 32767, (int16_t)(v + 1), (int16_t)(0 - v),
+                          (int16_t)(v >> 1), (int16_t)(lcg >> 16)};
+    for (int k = 0; k < 8; ++k) {
+      h = dense_mix(dense_mix(h, fx::atan2_coarse(v, w[k])), fx::atan2_coarse(w[k], v));
+      h = dense_mix(dense_mix(h, fx::atan2_bam(v, w[k])), fx::atan2_bam(w[k], v));
+    }
+  }
+  return h;
+}
+
 }  // namespace fxcases

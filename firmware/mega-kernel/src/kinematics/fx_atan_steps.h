@@ -78,6 +78,15 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
 #endif
 }
 #if defined(__AVR__)
+// One bit of the normalization, unrolled (up to 7 with ax's high byte not 0): a loop's turn
+// costs two cycles more.
+#define FX_ATAN_NORM_STEP \
+      "sbrc %B[ax], 7\n\t" \
+      "rjmp 6f\n\t" \
+      "lsl  %A[ax]\n\t" \
+      "rol  %B[ax]\n\t" \
+      "lsl  %A[ay]\n\t" \
+      "rol  %B[ay]\n\t"
 // The asm of atan2 on 16 bits, in three parts: the fold into the first octant and the
 // normalization of ax into [2^15, 2^16) (q = 0 for (0, 0), which jumps to the end), the
 // reciprocal of ax (the table's entry, or interpolated as recip31 does), and the atan table's
@@ -107,27 +116,21 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
       "movw %A[ay], r30\n\t" \
       "ori  %[fl], %[swap]\n" \
       "3:\n\t" \
-      "ldi  %A[q], 0\n\t"  /* (0, 0) is 0 */ \
-      "ldi  %B[q], 0\n\t" \
-      "mov  r0, %A[ax]\n\t" \
-      "or   r0, %B[ax]\n\t" \
+      "tst  %B[ax]\n\t"  /* ax into [2^15, 2^16), ay along; (0, 0) is 0 */ \
+      "brne 5f\n\t" \
+      "tst  %A[ax]\n\t" \
       "brne 4f\n\t" \
+      "ldi  %A[q], 0\n\t" \
+      "ldi  %B[q], 0\n\t" \
       "rjmp 9f\n" \
       "4:\n\t" \
-      "tst  %B[ax]\n\t"  /* ax into [2^15, 2^16), ay along */ \
-      "brne 5f\n\t" \
       "mov  %B[ax], %A[ax]\n\t" \
       "clr  %A[ax]\n\t" \
       "mov  %B[ay], %A[ay]\n\t" \
       "clr  %A[ay]\n" \
       "5:\n\t" \
-      "sbrc %B[ax], 7\n\t" \
-      "rjmp 6f\n\t" \
-      "lsl  %A[ax]\n\t" \
-      "rol  %B[ax]\n\t" \
-      "lsl  %A[ay]\n\t" \
-      "rol  %B[ay]\n\t" \
-      "rjmp 5b\n" \
+      FX_ATAN_NORM_STEP FX_ATAN_NORM_STEP FX_ATAN_NORM_STEP FX_ATAN_NORM_STEP \
+      FX_ATAN_NORM_STEP FX_ATAN_NORM_STEP FX_ATAN_NORM_STEP \
       "6:\n\t"
 // Z = kRecip31 + bits 7..14 of ax, in words: its first half leaves ax's low byte << 1 in r30
 // (the interpolation's t1), the second finishes the address.
@@ -198,7 +201,8 @@ inline uint16_t atan_quarter_of(uint16_t ay, uint16_t r) {
       "adc  %B[q], __zero_reg__\n\t" \
       "rjmp 8f\n" \
       "7:\n\t" \
-      "ldi  %B[q], 0x80\n"  /* ratio 1: q = 32768 (its low byte is 0 already) */ \
+      "ldi  %A[q], 0\n\t"  /* ratio 1: q = 32768 */ \
+      "ldi  %B[q], 0x80\n" \
       "8:\n\t" \
       "subi %A[q], 0xFE\n\t"  /* (q + 2) >> 2 */ \
       "sbci %B[q], 0xFF\n\t" \
