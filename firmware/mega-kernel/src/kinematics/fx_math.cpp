@@ -233,9 +233,52 @@ Bam bam_of_rad(float rad) {
 
 SinCos sincos_q15(Bam a) {
   const uint16_t x4 = (uint16_t)(a << 2);  // the angle in the quadrant, times 4
+#if defined(__AVR__)
+  // Why asm: cos as the C's bits from the entries below quarter - x, i = x4 >> 8 and f its low
+  // byte: sin(quarter - x) = e[255 - i] + (d (256 - f)) >> 8 (d = e[256 - i] - e[255 - i]) is
+  // e[256 - i] - ceil(d f / 256), for f = 0 and x = 0 too (e[256] = 32767): no branch, and
+  // the address is (tab + 510) - 2 i. The ceiling's + 1 is the carry of `neg` on d f's low byte.
+  int16_t s, c;
+  uint16_t o;
+  __asm__(
+      "mov  r30, %B[x]\n\t"
+      "clr  r31\n\t"
+      "lsl  r30\n\t"
+      "rol  r31\n\t"
+      "movw %A[o], r30\n\t"
+      "subi r30, lo8(-(%[tab]))\n\t"
+      "sbci r31, hi8(-(%[tab]))\n\t"
+      "lpm  %A[s], Z+\n\t"
+      "lpm  %B[s], Z+\n\t"
+      "lpm  r0, Z\n\t"
+      "sub  r0, %A[s]\n\t"
+      "mul  r0, %A[x]\n\t"
+      "add  %A[s], r1\n\t"
+      "clr  __zero_reg__\n\t"
+      "adc  %B[s], __zero_reg__\n\t"
+      "ldi  r30, lo8(%[tab] + 510)\n\t"
+      "ldi  r31, hi8(%[tab] + 510)\n\t"
+      "sub  r30, %A[o]\n\t"
+      "sbc  r31, %B[o]\n\t"
+      "lpm  r0, Z+\n\t"  // e[255 - i]'s low byte
+      "adiw r30, 1\n\t"
+      "lpm  %A[c], Z+\n\t"
+      "lpm  %B[c], Z\n\t"
+      "neg  r0\n\t"
+      "add  r0, %A[c]\n\t"  // d, below 256
+      "mul  r0, %A[x]\n\t"
+      "neg  r0\n\t"  // C: d f's low byte not 0
+      "sbc  %A[c], r1\n\t"
+      "clr  __zero_reg__\n\t"  // eor: C stays
+      "sbc  %B[c], __zero_reg__\n\t"
+      : [s] "=&r"(s), [c] "=&r"(c), [o] "=&r"(o)
+      : [x] "r"(x4), [tab] "i"(kSinQ15)
+      : "r30", "r31");
+#else
   const int16_t s = quarter_sin4(x4);
   // cos is sin of quarter - x: times 4, 2^16 - x4 (the table ends at 256: x = 0 apart)
   const int16_t c = x4 ? quarter_sin4((uint16_t)(0u - x4)) : 32767;
+#endif
   return by_quadrant(a, c, s);
 }
 
