@@ -156,15 +156,12 @@ __attribute__((noinline, cold)) bool close_by_a_hair(Search& s, const Best& b, u
 // sliding along theta3 = 0 got the far branch of its type (1.6 rad away, error 27) where
 // the nearest is 0.004 rad away.
 bool finish(Search& s, const Best& b, Cand* out) {
+  // Solved into *out itself (no copy of it): when none is taken, the caller drops *out.
   for (uint8_t i = 0; i < b.n; ++i) {
-    Cand r[2];
     const uint8_t e = (b.c[i].type & 2) ? 1 : 0;
-    evaluate(*s.a, s.t, b.c[i].psi, (uint8_t)(1u << e), r);
-    if (takes(s, b, i, r[e])) {
-      *out = r[e];
-      return true;
-    }
-    if (r[e].violation <= kSliverCloseBam && i + 1 < b.n && close_by_a_hair(s, b, i, e, out))
+    evaluate_elbow(*s.a, s.t, b.c[i].psi, e, out);
+    if (takes(s, b, i, *out)) return true;
+    if (out->violation <= kSliverCloseBam && i + 1 < b.n && close_by_a_hair(s, b, i, e, out))
       return true;
   }
   return false;

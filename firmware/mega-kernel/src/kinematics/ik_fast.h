@@ -288,6 +288,9 @@ void sample(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Sample
 // unreachable, out of limits or of a type not allowed), precisely (the table where it is
 // fine, else the two-link solve; atan2 within 1e-4 rad). Returns how many are feasible.
 uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, Cand out[2]);
+// evaluate's out[e] alone, for elbow e (0 R, 1 L), into *c (which is feasible: the return):
+// the callers that solve one elbow keep one Cand, not two (a smaller frame on the AVR).
+bool evaluate_elbow(const FxArm& a, const Target& t, Bam psi, uint8_t e, Cand* c);
 
 // The joints' rates along the self-motion at a solved candidate, per 2 kProbeBam (128) of psi,
 // from the two-link Jacobian (saturated near full stretch).

@@ -248,6 +248,28 @@ uint8_t evaluate(const FxArm& a, const Target& t, Bam psi, uint8_t elbow_mask, C
   return found;
 }
 
+bool evaluate_elbow(const FxArm& a, const Target& t, Bam psi, uint8_t e, Cand* c) {
+  int16_t px, py;
+  p2_at(a, t, psi, &px, &py);
+  const int32_t r2 = fx::mul_s16_s16(px, px) + fx::mul_s16_s16(py, py);
+  if (r2 < a.r2_lo[e] || r2 > a.r2_hi[e]) {
+    unreached(c);
+    return false;
+  }
+  const Bam q3 = t.has_phi ? (Bam)(t.phi - psi) : t.cur[3];
+  c->q[3] = q3;
+  c->psi = psi;
+  c->px = px;
+  c->py = py;
+  Bam t2, beta;
+  if (!a.table || !fx::two_link_table(r2, &t2, &beta)) precise_two_link(a, r2, &t2, &beta);
+  const Bam ang = atan2_bam(py, px);
+  const uint16_t viol3 = t.has_phi ? outside((int16_t)q3, a.lo[3], a.hi[3]) : 0;
+  const uint16_t cost3 = bam_distance(q3, t.cur[3]);
+  return e ? fill_elbow<1>(a, t, psi, ang, t2, beta, viol3, cost3, c)
+           : fill_elbow<0>(a, t, psi, ang, t2, beta, viol3, cost3, c);
+}
+
 Bam acos_ratio(int32_t num, int32_t den) {
   if (num >= den) return 0;
   if (num <= -den) return fx::kBamHalf;

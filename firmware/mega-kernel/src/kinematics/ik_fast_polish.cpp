@@ -172,18 +172,18 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
 }  // namespace
 
 bool polish(const FxArm& a, const Target& t, Cand* best) {
-  const uint8_t e = (best->type & 2) ? 1 : 0, m = (uint8_t)(1u << e);
+  const uint8_t e = (best->type & 2) ? 1 : 0;
   const int16_t step = model_step(a, t, *best);
   const bool forward = step > 0;
   int16_t x = forward ? step : (int16_t)-step;
   // The model is linear and a limit is a hard edge: when its step lands just outside, back
   // off a little (the joints curve); near the edge of reach, where they curve hard, by half.
   for (uint8_t attempt = 0; attempt < 3 && x > 1; ++attempt) {
-    Cand r[2];
-    evaluate(a, t, (Bam)(best->psi + (forward ? x : -x)), m, r);
-    if (r[e].cost != kNoCost && r[e].type == best->type) {
-      if (r[e].cost >= best->cost) return false;
-      *best = r[e];
+    Cand r;
+    if (evaluate_elbow(a, t, (Bam)(best->psi + (forward ? x : -x)), e, &r) &&
+        r.type == best->type) {
+      if (r.cost >= best->cost) return false;
+      copy_bytes<sizeof(Cand)>(best, &r);
       return true;
     }
     x = attempt == 0 ? (int16_t)(x - 2 - (x >> 4)) : (int16_t)(x >> 1);
