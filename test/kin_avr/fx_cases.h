@@ -10,6 +10,7 @@
 #include "kinematics/kinematics.h"
 #include "fx_dense.h"
 #include "fx_eval.h"
+#include "fx_polish.h"
 #include "fx_samples.h"
 
 namespace fxcases {

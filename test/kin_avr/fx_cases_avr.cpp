@@ -27,6 +27,9 @@ int main() {
   print("\nfx hashes, dense atan2: ");
   print_u32(fxcases::dense_atan_hash());
   print("\n");
+  print("fx hashes, polish: ");
+  print_u32(fxcases::polish_hash());
+  print("\n");
   avr_uart::finish();
   return 0;
 }

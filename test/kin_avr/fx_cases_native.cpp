@@ -9,5 +9,6 @@ int main() {
          (unsigned long)h.atan_sqrt, (unsigned long)h.two_link, (unsigned long)h.ik, (unsigned long)h.dense, (unsigned long)h.samples, h.ik_cases);
   printf("fx hashes, evaluate: %lu\n", (unsigned long)fxcases::eval_hash());
   printf("fx hashes, dense atan2: %lu\n", (unsigned long)fxcases::dense_atan_hash());
+  printf("fx hashes, polish: %lu\n", (unsigned long)fxcases::polish_hash());
   return 0;
 }

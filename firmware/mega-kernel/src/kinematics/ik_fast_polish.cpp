@@ -42,20 +42,13 @@ inline bool before(const Event& a, const Event& b) {
 // An event's x (below 2^10, as gap < 8 rate), by long division in 16 bits: the integer
 // part by subtraction (at most 8), then 7 bits (the remainder stays below rate < 2^15).
 uint16_t x_of(const Event& ev) {
-  uint16_t rem = ev.gap, q = 0;
+  uint16_t rem = ev.gap;
+  uint8_t whole = 0;
   while (rem >= ev.rate) {
     rem = (uint16_t)(rem - ev.rate);
-    ++q;
+    ++whole;
   }
-  for (uint8_t bit = 0; bit < 7; ++bit) {
-    rem = (uint16_t)(rem << 1);
-    q = (uint16_t)(q << 1);
-    if (rem >= ev.rate) {
-      rem = (uint16_t)(rem - ev.rate);
-      q |= 1;
-    }
-  }
-  return q;
+  return (uint16_t)((uint16_t)whole << 7 | fx::frac7_u16(rem, ev.rate));
 }
 
 // The walk's nearest stop so far: the trust until a limit is found (which the reach tests

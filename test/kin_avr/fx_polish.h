@@ -1,0 +1,73 @@
+// The polish's steps over a dense set, hashed: frac7_u16 (x_of's division, asm on the AVR)
+// over divisors and remainders, and rates_at, polish and polish_twice on precise solves of
+// random targets, poses and limits (the 85 IK cases reach the polish only about 100 times).
+#pragma once
+
+#include <stdint.h>
+#include <string.h>
+
+#include "kinematics/fx_math.h"
+#include "kinematics/ik_fast.h"
+
+namespace fxcases {
+
+using namespace redarm::kin;
+
+inline uint32_t polish_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
+
+// Every field the polish writes (miss_score is not: a feasible Cand's is left as it was).
+inline uint32_t polish_cand_hash(uint32_t h, const fast::Cand& c) {
+  for (int k = 0; k < 4; ++k) h = polish_mix(h, c.q[k]);
+  h = polish_mix(polish_mix(polish_mix(h, c.psi), (uint16_t)c.px), (uint16_t)c.py);
+  return polish_mix(polish_mix(polish_mix(h, c.cost), c.violation), c.type);
+}
+
+inline uint32_t polish_hash() {
+  uint32_t h = 0, lcg = 29;
+  auto next = [&lcg]() {
+    lcg = lcg * 1664525u + 1013904223u;
+    return (uint16_t)(lcg >> 16);
+  };
+  for (uint16_t d = 1; d < 0x8000u; d = (uint16_t)(d + 1u + (d >> 5))) {
+    const uint16_t rems[4] = {0, (uint16_t)(d - 1u), (uint16_t)(d >> 1), (uint16_t)(next() % d)};
+    for (int k = 0; k < 4; ++k) h = polish_mix(h, fx::frac7_u16(rems[k], d));
+  }
+  const fast::FxArm& base = fast::prepared_arm(default_arm());
+  for (int i = 0; i < 1200; ++i) {
+    fast::FxArm a = base;
+    if (i & 1) a.table = false;
+    if ((i & 6) == 2) {
+      for (int k = 0; k < 4; ++k) {
+        a.lo[k] = (int16_t)(a.lo[k] + (int16_t)(next() & 0x1FFF));
+        a.hi[k] = (int16_t)(a.hi[k] - (int16_t)(next() & 0x1FFF));
+      }
+    }
+    fast::Target t;
+    memset(&t, 0, sizeof(t));
+    const fx::SinCos u = fx::sincos_q15(next());
+    const int32_t radius = (int32_t)(next() % 23000u);  // 1/64 mm; the reach is 22400
+    t.wx = (int16_t)((radius * u.c) >> 15);
+    t.wy = (int16_t)((radius * u.s) >> 15);
+    fast::set_wrist_polar(&t);
+    for (int k = 0; k < 4; ++k) t.cur[k] = next();
+    t.psi_cur = next();
+    t.has_phi = next() & 1;
+    t.phi = next();
+    t.allowed = (next() & 1) ? kAllTypes : (TypeMask)(1u + next() % 15u);
+    const fx::Bam psi = (fx::Bam)(t.psi_cur + (int16_t)(next() & 0x3FFF) - 0x2000);
+    for (uint8_t e = 0; e < 2; ++e) {
+      fast::Cand c;
+      if (!fast::evaluate_elbow(a, t, psi, e, &c)) continue;
+      int16_t rate[4];
+      fast::rates_at(a, t, c, rate);
+      for (int k = 0; k < 4; ++k) h = polish_mix(h, (uint16_t)rate[k]);
+      fast::Cand once = c;
+      h = polish_mix(h, fast::polish(a, t, &once));
+      fast::polish_twice(a, t, &c);
+      h = polish_cand_hash(polish_cand_hash(h, once), c);
+    }
+  }
+  return h;
+}
+
+}  // namespace fxcases
