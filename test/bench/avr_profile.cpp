@@ -31,6 +31,16 @@ struct Skip {
 
 uint16_t sp_of(const avr_t* avr) { return avr->data[0x5d] | (avr->data[0x5e] << 8); }
 
+// Whether the instruction at pc is an `out` to SPL, SPH or SREG: avr-gcc moves SP by its high
+// byte first, then SREG, then the low byte, so between them SP is neither the old nor the new
+// one (and may seem above a caller's entry: its call would end there).
+bool sp_in_flux(const avr_t* avr, uint32_t pc) {
+  const uint16_t op = avr->flash[pc] | (avr->flash[pc + 1] << 8);
+  if ((op & 0xF800) != 0xB800) return false;  // out A, Rr: 1011 1AAr rrrr AAAA
+  const uint8_t a = (uint8_t)(((op >> 5) & 0x30) | (op & 0x0F));
+  return a == 0x3D || a == 0x3E || a == 0x3F;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,7 +101,7 @@ int main(int argc, char** argv) {
       for (const Skip& s : skips) before.insert(before.end(), avr->data + s.addr, avr->data + s.addr + s.bytes);
     }
     if (in) {
-      while (depth > 0 && sp > stk_sp[depth - 1]) {
+      while (depth > 0 && sp > stk_sp[depth - 1] && !sp_in_flux(avr, pc)) {
         --depth;
         incl_call[stk_fn[depth]] += avr->cycle - stk_cyc[depth];
       }
