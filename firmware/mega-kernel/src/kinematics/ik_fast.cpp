@@ -190,6 +190,38 @@ __attribute__((noinline, cold)) bool held_closing_in(Search& s, Cand* out) {
   return true;
 }
 
+// A type change on a sampled search's word alone could be one the exact selector would not
+// make (a feasible sliver between samples): every piece between the boundaries is solved at
+// its middle, for the preferred types (a few ms on the AVR; out of line, so that its
+// arrays are not in solve's frame). 1: solve returns true (*out the float selector's answer),
+// -1: solve returns false (a stop request), 0: solve goes on.
+__attribute__((noinline)) int8_t check_types(Search& s, const ArmModel& arm,
+                                                   const IkRequest& req, const Joints& current,
+                                                   IkResult* out) {
+  ++fast_ik_stats().type_checks;
+  Cand mids[kKeep];
+  uint32_t near_miss;
+  const uint8_t nm = feasible_midpoints(*s.a, s.t, elbows_of(s.prefer), mids, kKeep, &near_miss);
+  if (detail::aborted()) return -1;  // solve_nearest_fast says Aborted
+  for (uint8_t i = 0; i < nm; ++i) s.pref.offer(mids[i]);
+  if (!s.pref.n && near_miss <= kSliverBam) {
+    // A piece missed by a hair: it may be a sliver (joints on their limits to within 1e-4
+    // rad) that binary angles cannot resolve. The float selector decides (slow, rare).
+    IkRequest r = req;
+    r.allowed = s.prefer;
+    ++fast_ik_stats().exact_type_checks;
+    *out = solve_nearest(arm, r, current);
+    // Ok: the type is kept after all; Aborted: a stop request, nothing more.
+    if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return 1;
+  }
+  if (!s.pref.n) {  // the type must change
+    s.t.allowed = req.allowed;
+    s.held_elbows = 0;  // solved for the preferred types only
+    search(elbows_of(req.allowed), kGridPoints);
+  }
+  return 0;
+}
+
 }  // namespace
 
 // Out of line: its locals are then off the stack when the float selector takes over.
@@ -238,30 +270,8 @@ __attribute__((noinline)) bool solve(const ArmModel& arm, const IkRequest& req,
   }
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
   if (!s.pref.n && s.prefer != req.allowed) {
-    // A type change on a sampled search's word alone could be one the exact selector would
-    // not make (a feasible sliver between samples): every piece between the boundaries is
-    // solved at its middle, for the preferred types (a few ms on the AVR).
-    ++fast_ik_stats().type_checks;
-    Cand mids[kKeep];
-    uint32_t near_miss;
-    const uint8_t nm = feasible_midpoints(a, s.t, elbows_of(s.prefer), mids, kKeep, &near_miss);
-    if (detail::aborted()) return false;  // solve_nearest_fast says Aborted
-    for (uint8_t i = 0; i < nm; ++i) s.pref.offer(mids[i]);
-    if (!s.pref.n && near_miss <= kSliverBam) {
-      // A piece missed by a hair: it may be a sliver (joints on their limits to within 1e-4
-      // rad) that binary angles cannot resolve. The float selector decides (slow, rare).
-      IkRequest r = req;
-      r.allowed = s.prefer;
-      ++fast_ik_stats().exact_type_checks;
-      *out = solve_nearest(arm, r, current);
-      // Ok: the type is kept after all; Aborted: a stop request, nothing more.
-      if (out->status == IkStatus::Ok || out->status == IkStatus::Aborted) return true;
-    }
-    if (!s.pref.n) {  // the type must change
-      s.t.allowed = req.allowed;
-      s.held_elbows = 0;  // solved for the preferred types only
-      search(elbows_of(req.allowed), kGridPoints);
-    }
+    const int8_t checked = check_types(s, arm, req, current, out);
+    if (checked) return checked > 0;
   }
   fast_ik_stats().last_evals = s.evals;
   if (detail::aborted()) return false;  // solve_nearest_fast says Aborted

@@ -304,8 +304,8 @@ bool polish(const FxArm& a, const Target& t, Cand* best);
 // two solves but measurably worsens the result near limits).
 void polish_twice(const FxArm& a, const Target& t, Cand* best);
 // The local path: the current elbow at the held psi, polished; true only with a proof that
-// nothing else is nearer (small moves), else the search runs. *held: the precise solve at the
-// held psi (cost kNoCost when not feasible).
+// nothing else is nearer (small moves), else the search runs (and *out is not an answer).
+// *held: the precise solve at the held psi (cost kNoCost when not feasible).
 bool local(const FxArm& a, const Target& t, Cand* out, Cand* held);
 
 // psi arcs (start, length) where the end of link 2 is within an elbow's |P2|^2 bounds.

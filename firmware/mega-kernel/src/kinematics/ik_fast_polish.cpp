@@ -205,9 +205,8 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   // The current elbow at the held psi.
   const uint8_t e = (int16_t)t.cur[1] < 0 ? 1 : 0;
   const Bam held = held_psi(a, t);
-  Cand c[2];
-  evaluate(a, t, held, (uint8_t)(1u << e), c);
-  *held_out = c[e];
+  Cand& c = *held_out;
+  evaluate_elbow(a, t, held, e, &c);
   // Proof of nearness, as solve_nearest's local path has it: every solution costs at least
   // |dpsi| (the angles sum to psi), so only psi within `cost` of the current one compete,
   // where the linear model is trusted; one of the other elbow moves theta2 across 0, by at
@@ -215,14 +214,13 @@ bool local(const FxArm& a, const Target& t, Cand* out, Cand* held_out) {
   // change is tested before it (it costs 6,000 cycles): a nearly stretched start, a held psi
   // off the current one, and far moves, which cannot end within the proof's reach.
   const uint16_t t2 = bam_distance(t.cur[1], 0), off = bam_distance(held, t.psi_cur);
-  if (c[e].cost == kNoCost || c[e].cost > 3 * kLocalTrustBam || t2 < kLocalMinTheta2Bam ||
+  if (c.cost == kNoCost || c.cost > 3 * kLocalTrustBam || t2 < kLocalMinTheta2Bam ||
       off > kLocalTrustBam)
     return false;
-  Cand best = c[e];
-  polish_twice(a, t, &best);
-  if (best.cost + off > kLocalTrustBam || best.cost >= t2) return false;
-  *out = best;
-  return true;
+  // Polished in *out itself (one Cand fewer in the frame): the caller drops it on false.
+  copy_bytes<sizeof(Cand)>(out, &c);
+  polish_twice(a, t, out);
+  return out->cost + off <= kLocalTrustBam && out->cost < t2;
 }
 
 }  // namespace fast
