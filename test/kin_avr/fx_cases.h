@@ -12,6 +12,7 @@
 #include "fx_eval.h"
 #include "fx_polish.h"
 #include "fx_samples.h"
+#include "fx_setup.h"
 
 namespace fxcases {
 

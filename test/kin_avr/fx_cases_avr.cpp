@@ -30,6 +30,9 @@ int main() {
   print("fx hashes, polish: ");
   print_u32(fxcases::polish_hash());
   print("\n");
+  print("fx hashes, setup: ");
+  print_u32(fxcases::setup_hash());
+  print("\n");
   avr_uart::finish();
   return 0;
 }

@@ -10,5 +10,6 @@ int main() {
   printf("fx hashes, evaluate: %lu\n", (unsigned long)fxcases::eval_hash());
   printf("fx hashes, dense atan2: %lu\n", (unsigned long)fxcases::dense_atan_hash());
   printf("fx hashes, polish: %lu\n", (unsigned long)fxcases::polish_hash());
+  printf("fx hashes, setup: %lu\n", (unsigned long)fxcases::setup_hash());
   return 0;
 }
