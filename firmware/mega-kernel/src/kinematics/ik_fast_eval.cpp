@@ -314,7 +314,8 @@ uint8_t psi_at_r2(const FxArm& a, const Target& t, int32_t r2, Bam out[2]) {
   if (t.w_q6 == 0) return 0;
   const int32_t den = 2 * fx::mul_s16_s16(a.l3, (int16_t)t.w_q6), num = t.w2_q12 + a.l3_sq - r2;
   if (num > den || num < -den) return 0;
-  const Bam d = acos_ratio(num, den);
+  // acos_ratio's range tests, less what the line above decided
+  const Bam d = num == den ? 0 : num == -den ? fx::kBamHalf : fx::acos_coarse(fx::ratio_q15(num, den));
   out[0] = (Bam)(t.psi_w - d);
   out[1] = (Bam)(t.psi_w + d);
   return d == 0 ? 1 : 2;

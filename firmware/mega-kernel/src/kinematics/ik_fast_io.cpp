@@ -47,7 +47,9 @@ bool prepare_target(const FxArm& a, const ArmModel& arm, const IkRequest& req,
       (req.allowed & ~kAllTypes))
     return false;
   float wx = req.x_mm, wy = req.y_mm;
-  if (req.has_phi && arm.link_mm[3] != 0.0f) {
+  // l4 != 0 by its bits (either zero's are 0 but for the sign): a soft-float compare is a
+  // libgcc call of about 50 cycles on the AVR.
+  if (req.has_phi && (float_bits(arm.link_mm[3]) << 1) != 0) {
     detail::wrist_target(arm, req.x_mm, req.y_mm, true, req.phi_rad, &wx, &wy);
   }
   int32_t wx_q6, wy_q6;  // 1/64 mm, truncated
