@@ -7,30 +7,19 @@
 
 #include "kinematics/fx_math.h"
 #include "kinematics/ik_fast.h"
+#include "fx_hash_util.h"
 
 namespace fxcases {
 
 using namespace redarm::kin;
-
-inline uint32_t eval_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
-
-inline uint32_t eval_cand_hash(uint32_t h, const fast::Cand& c) {
-  for (int k = 0; k < 4; ++k) h = eval_mix(h, c.q[k]);
-  h = eval_mix(eval_mix(eval_mix(h, c.psi), (uint16_t)c.px), (uint16_t)c.py);
-  h = eval_mix(eval_mix(eval_mix(h, c.cost), c.violation), c.miss_score);
-  return eval_mix(h, c.type);
-}
 
 // Targets are built in integers (no float: libm differs between the AVR and natively): the
 // wrist from polar coordinates up to past the reach, random current poses, phi and allowed
 // types; the arm as prepared, without its two-link table (the precise solve every time), and
 // with limits narrowed at random.
 inline uint32_t eval_hash() {
-  uint32_t h = 0, lcg = 13;
-  auto next = [&lcg]() {
-    lcg = lcg * 1664525u + 1013904223u;
-    return (uint16_t)(lcg >> 16);
-  };
+  uint32_t h = 0;
+  Lcg16 next = {13u};
   const fast::FxArm& base = fast::prepared_arm(default_arm());
   for (uint8_t variant = 0; variant < 4; ++variant) {
     fast::FxArm a = base;
@@ -60,7 +49,7 @@ inline uint32_t eval_hash() {
         fast::Cand out[2];
         memset(out, 0xA5, sizeof(out));
         const uint8_t n = fast::evaluate(a, t, psi, mask, out);
-        h = eval_cand_hash(eval_cand_hash(eval_mix(h, n), out[0]), out[1]);
+        h = cand_hash(cand_hash(hash_mix(h, n), out[0], true), out[1], true);
       }
     }
   }

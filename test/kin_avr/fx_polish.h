@@ -8,29 +8,18 @@
 
 #include "kinematics/fx_math.h"
 #include "kinematics/ik_fast.h"
+#include "fx_hash_util.h"
 
 namespace fxcases {
 
 using namespace redarm::kin;
 
-inline uint32_t polish_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
-
-// Every field the polish writes (miss_score is not: a feasible Cand's is left as it was).
-inline uint32_t polish_cand_hash(uint32_t h, const fast::Cand& c) {
-  for (int k = 0; k < 4; ++k) h = polish_mix(h, c.q[k]);
-  h = polish_mix(polish_mix(polish_mix(h, c.psi), (uint16_t)c.px), (uint16_t)c.py);
-  return polish_mix(polish_mix(polish_mix(h, c.cost), c.violation), c.type);
-}
-
 inline uint32_t polish_hash() {
-  uint32_t h = 0, lcg = 29;
-  auto next = [&lcg]() {
-    lcg = lcg * 1664525u + 1013904223u;
-    return (uint16_t)(lcg >> 16);
-  };
+  uint32_t h = 0;
+  Lcg16 next = {29u};
   for (uint16_t d = 1; d < 0x8000u; d = (uint16_t)(d + 1u + (d >> 5))) {
     const uint16_t rems[4] = {0, (uint16_t)(d - 1u), (uint16_t)(d >> 1), (uint16_t)(next() % d)};
-    for (int k = 0; k < 4; ++k) h = polish_mix(h, fx::frac7_u16(rems[k], d));
+    for (int k = 0; k < 4; ++k) h = hash_mix(h, fx::frac7_u16(rems[k], d));
   }
   const fast::FxArm& base = fast::prepared_arm(default_arm());
   for (int i = 0; i < 1200; ++i) {
@@ -60,11 +49,11 @@ inline uint32_t polish_hash() {
       if (!fast::evaluate_elbow(a, t, psi, e, &c)) continue;
       int16_t rate[4];
       fast::rates_at(a, t, c, rate);
-      for (int k = 0; k < 4; ++k) h = polish_mix(h, (uint16_t)rate[k]);
+      for (int k = 0; k < 4; ++k) h = hash_mix(h, (uint16_t)rate[k]);
       fast::Cand once = c;
-      h = polish_mix(h, fast::polish(a, t, &once));
+      h = hash_mix(h, fast::polish(a, t, &once));
       fast::polish_twice(a, t, &c);
-      h = polish_cand_hash(polish_cand_hash(h, once), c);
+      h = cand_hash(cand_hash(h, once, false), c, false);
     }
   }
   return h;

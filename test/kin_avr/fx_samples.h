@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "kinematics/ik_fast.h"
+#include "fx_hash_util.h"
 #include "kinematics/ik_fast_search.h"
 #include "kinematics/kinematics.h"
 #include "fx_dense.h"
@@ -13,8 +14,6 @@
 namespace fxcases {
 
 using namespace redarm::kin;
-
-inline uint32_t samples_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
 
 // The default arm (its two-link table) and one off the table with asymmetric limits and a
 // free theta4 (the precise two-link solve, other reach bounds).
@@ -53,15 +52,15 @@ inline fx::Bam sample_psi(const fast::Target& t, Next& next) {
 inline uint32_t search_state(uint32_t h, const fast::Search& s) {
   const fast::Best* bs[2] = {&s.pref, &s.other};
   for (const fast::Best* b : bs) {
-    h = samples_mix(h, b->n);
+    h = hash_mix(h, b->n);
     for (uint8_t i = 0; i < b->n; ++i)
-      h = samples_mix(samples_mix(samples_mix(h, b->c[i].cost), b->c[i].psi), b->c[i].type);
+      h = hash_mix(hash_mix(hash_mix(h, b->c[i].cost), b->c[i].psi), b->c[i].type);
   }
-  h = samples_mix(samples_mix(samples_mix(h, s.miss_score), s.miss_psi), s.miss_elbow);
-  h = samples_mix(samples_mix(samples_mix(h, s.miss_step), s.sliver_viol), s.sliver_psi);
-  h = samples_mix(samples_mix(samples_mix(h, s.grid.cost), s.grid.prev), s.grid.next);
-  h = samples_mix(samples_mix(samples_mix(h, s.grid.psi), s.grid.step), s.grid.elbow);
-  return samples_mix(h, s.evals);
+  h = hash_mix(hash_mix(hash_mix(h, s.miss_score), s.miss_psi), s.miss_elbow);
+  h = hash_mix(hash_mix(hash_mix(h, s.miss_step), s.sliver_viol), s.sliver_psi);
+  h = hash_mix(hash_mix(hash_mix(h, s.grid.cost), s.grid.prev), s.grid.next);
+  h = hash_mix(hash_mix(hash_mix(h, s.grid.psi), s.grid.step), s.grid.elbow);
+  return hash_mix(h, s.evals);
 }
 
 // The abort poll for the samples after a stop request: true after polls_before_stop polls.
@@ -97,7 +96,7 @@ inline uint32_t samples_hash() {
   const ArmModel* arms[2] = {&default_arm(), &odd_arm()};
   for (uint8_t ai = 0; ai < 2; ++ai) {
     const fast::FxArm& a = fast::prepared_arm(*arms[ai]);
-    h = samples_mix(h, a.usable | a.table << 1);
+    h = hash_mix(h, a.usable | a.table << 1);
     for (int i = 0; i < 200; ++i) {
       fast::Target t;
       sample_target(a, next, &t);
@@ -109,9 +108,9 @@ inline uint32_t samples_hash() {
         fast::sample(a, t, psi, mask, &o);
         for (uint8_t e = 0; e < 2; ++e) {
           if (!((mask >> e) & 1)) continue;
-          h = samples_mix(samples_mix(h, o.cost[e]), o.violation[e]);
-          if (o.violation[e] != fast::kNoCost) h = samples_mix(h, o.type[e]);
-          if (o.violation[e] != 0 && o.violation[e] != fast::kNoCost) h = samples_mix(h, o.miss[e]);
+          h = hash_mix(hash_mix(h, o.cost[e]), o.violation[e]);
+          if (o.violation[e] != fast::kNoCost) h = hash_mix(h, o.type[e]);
+          if (o.violation[e] != 0 && o.violation[e] != fast::kNoCost) h = hash_mix(h, o.miss[e]);
         }
       }
       // The search's grid runs and golden sections, state carried from run to run.

@@ -10,33 +10,29 @@
 
 #include "kinematics/fx_math.h"
 #include "kinematics/ik_fast.h"
+#include "fx_hash_util.h"
 
 namespace fxcases {
 
 using namespace redarm::kin;
 
-inline uint32_t setup_mix(uint32_t h, uint32_t v) { return h * 31u + v; }
-
 inline uint32_t setup_arcs_hash(uint32_t h, uint8_t n, const fast::Arc* arcs) {
-  h = setup_mix(h, n);
-  for (uint8_t i = 0; i < n; ++i) h = setup_mix(setup_mix(h, arcs[i].from), arcs[i].len);
+  h = hash_mix(h, n);
+  for (uint8_t i = 0; i < n; ++i) h = hash_mix(hash_mix(h, arcs[i].from), arcs[i].len);
   return h;
 }
 
 inline uint32_t setup_target_hash(uint32_t h, const fast::Target& t) {
-  h = setup_mix(setup_mix(h, (uint16_t)t.wx), (uint16_t)t.wy);
-  for (int k = 0; k < 4; ++k) h = setup_mix(h, t.cur[k]);
-  h = setup_mix(setup_mix(setup_mix(h, t.psi_cur), (uint32_t)t.w2_q12), (uint32_t)t.w_q6);
-  h = setup_mix(setup_mix(setup_mix(h, t.psi_w), t.has_phi), t.phi);
-  return setup_mix(setup_mix(h, t.allowed), t.t4_clamped);
+  h = hash_mix(hash_mix(h, (uint16_t)t.wx), (uint16_t)t.wy);
+  for (int k = 0; k < 4; ++k) h = hash_mix(h, t.cur[k]);
+  h = hash_mix(hash_mix(hash_mix(h, t.psi_cur), (uint32_t)t.w2_q12), (uint32_t)t.w_q6);
+  h = hash_mix(hash_mix(hash_mix(h, t.psi_w), t.has_phi), t.phi);
+  return hash_mix(hash_mix(h, t.allowed), t.t4_clamped);
 }
 
 inline uint32_t setup_hash() {
-  uint32_t h = 0, lcg = 31;
-  auto next = [&lcg]() {
-    lcg = lcg * 1664525u + 1013904223u;
-    return (uint16_t)(lcg >> 16);
-  };
+  uint32_t h = 0;
+  Lcg16 next = {31u};
   const fast::FxArm& base = fast::prepared_arm(default_arm());
   for (int i = 0; i < 4000; ++i) {
     fast::FxArm a = base;
@@ -67,13 +63,13 @@ inline uint32_t setup_hash() {
     t.psi_cur = next();
     t.has_phi = next() & 1;
     t.phi = next();
-    h = setup_mix(h, fast::held_psi(a, t));
+    h = hash_mix(h, fast::held_psi(a, t));
     for (int j = 0; j < 3; ++j) {
       fx::Bam bp[2] = {0x5A5A, 0x5A5A};
       const int32_t r2 = j == 0 ? a.r2_lo[j & 1] : j == 1 ? a.r2_hi[0]
                                                           : (int32_t)((uint32_t)next() << 14);
       const uint8_t n = fast::psi_at_r2(a, t, r2, bp);
-      h = setup_mix(setup_mix(setup_mix(h, n), bp[0]), bp[1]);
+      h = hash_mix(hash_mix(hash_mix(h, n), bp[0]), bp[1]);
     }
     for (int e = 0; e < 2; ++e) {
       fast::Arc arcs[2];
@@ -90,7 +86,7 @@ inline uint32_t setup_hash() {
       const uint8_t cap = (next() & 7) ? 8 : (uint8_t)(1u + next() % 3u);
       const uint8_t n = fast::sample_pieces(a, t, elbows, bound, pieces, pe, cap);
       h = setup_arcs_hash(h, n, pieces);
-      for (uint8_t k = 0; k < n; ++k) h = setup_mix(h, pe[k]);
+      for (uint8_t k = 0; k < n; ++k) h = hash_mix(h, pe[k]);
     }
   }
   // prepare_target from floats made of integers (exact on both); phi with a zero last link
@@ -115,7 +111,7 @@ inline uint32_t setup_hash() {
     fast::Target t;
     memset(&t, 0, sizeof(t));
     bool ok = fast::prepare_target(fa, arm, req, cur, &t);
-    h = setup_mix(h, ok);
+    h = hash_mix(h, ok);
     if (ok) h = setup_target_hash(h, t);
     if (!ok || (i & 1)) continue;
     fast::Cand c;
@@ -124,15 +120,15 @@ inline uint32_t setup_hash() {
     c.type = (uint8_t)(next() & 3);
     IkResult res;
     memset(&res, 0, sizeof(res));
-    h = setup_mix(h, fast::emit(fa, req, cur, t, c, &res));
+    h = hash_mix(h, fast::emit(fa, req, cur, t, c, &res));
     for (int k = 0; k < 4; ++k) {
       uint32_t bits;
       memcpy(&bits, &res.q.rad[k], sizeof(bits));
-      h = setup_mix(h, bits);
+      h = hash_mix(h, bits);
     }
     memset(&t, 0, sizeof(t));
     ok = fast::prepare_target(fa, arm, req, res.q, &t);  // a hit when emit kept all four
-    h = setup_mix(h, ok);
+    h = hash_mix(h, ok);
     if (ok) h = setup_target_hash(h, t);
   }
   // bam_of_rad over floats of every exponent it reads (below 2^-15 to beyond 256), both signs.
@@ -141,7 +137,7 @@ inline uint32_t setup_hash() {
                           (next() & 0x7Fu) | ((i & 64) ? 0x80000000u : 0u);
     float f;
     memcpy(&f, &bits, sizeof(f));
-    h = setup_mix(h, fx::bam_of_rad(f));
+    h = hash_mix(h, fx::bam_of_rad(f));
   }
   return h;
 }
