@@ -33,15 +33,7 @@ inline uint32_t eval_hash() {
     for (int i = 0; i < 250; ++i) {
       fast::Target t;
       memset(&t, 0, sizeof(t));
-      const fx::SinCos u = fx::sincos_q15(next());
-      const int32_t radius = (int32_t)(next() % 23500u);  // 1/64 mm; the reach is 22400
-      t.wx = (int16_t)((radius * u.c) >> 15);
-      t.wy = (int16_t)((radius * u.s) >> 15);
-      fast::set_wrist_polar(&t);
-      for (int k = 0; k < 4; ++k) t.cur[k] = next();
-      t.psi_cur = next();
-      t.has_phi = next() & 1;
-      t.phi = next();
+      random_target(next, 23500, false, &t);  // 1/64 mm; the reach is 22400
       t.allowed = (TypeMask)(1u + next() % 15u);
       for (int j = 0; j < 40; ++j) {
         const fx::Bam psi = (j & 7) == 7 ? (fx::Bam)(t.psi_w + (next() & 0x3FF)) : next();

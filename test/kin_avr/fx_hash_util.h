@@ -4,6 +4,7 @@
 
 #include <stdint.h>
 
+#include "kinematics/fx_math.h"
 #include "kinematics/ik_fast.h"
 
 namespace fxcases {
@@ -27,6 +28,21 @@ inline uint32_t cand_hash(uint32_t h, const redarm::kin::fast::Cand& c, bool wit
   h = hash_mix(hash_mix(h, c.cost), c.violation);
   if (with_miss) h = hash_mix(h, c.miss_score);
   return hash_mix(h, c.type);
+}
+
+// A target's wrist from polar coordinates (radius below radius_mod, in 1/64 mm; 0 at_origin,
+// without drawing one) and a random current pose, psi and phi.
+inline void random_target(Lcg16& next, uint16_t radius_mod, bool at_origin,
+                          redarm::kin::fast::Target* t) {
+  const redarm::kin::fx::SinCos u = redarm::kin::fx::sincos_q15(next());
+  const int32_t radius = at_origin ? 0 : (int32_t)(next() % radius_mod);
+  t->wx = (int16_t)((radius * u.c) >> 15);
+  t->wy = (int16_t)((radius * u.s) >> 15);
+  redarm::kin::fast::set_wrist_polar(t);
+  for (int k = 0; k < 4; ++k) t->cur[k] = next();
+  t->psi_cur = next();
+  t->has_phi = next() & 1;
+  t->phi = next();
 }
 
 }  // namespace fxcases

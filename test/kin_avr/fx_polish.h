@@ -33,15 +33,7 @@ inline uint32_t polish_hash() {
     }
     fast::Target t;
     memset(&t, 0, sizeof(t));
-    const fx::SinCos u = fx::sincos_q15(next());
-    const int32_t radius = (int32_t)(next() % 23000u);  // 1/64 mm; the reach is 22400
-    t.wx = (int16_t)((radius * u.c) >> 15);
-    t.wy = (int16_t)((radius * u.s) >> 15);
-    fast::set_wrist_polar(&t);
-    for (int k = 0; k < 4; ++k) t.cur[k] = next();
-    t.psi_cur = next();
-    t.has_phi = next() & 1;
-    t.phi = next();
+    random_target(next, 23000, false, &t);  // 1/64 mm; the reach is 22400
     t.allowed = (next() & 1) ? kAllTypes : (TypeMask)(1u + next() % 15u);
     const fx::Bam psi = (fx::Bam)(t.psi_cur + (int16_t)(next() & 0x3FFF) - 0x2000);
     for (uint8_t e = 0; e < 2; ++e) {

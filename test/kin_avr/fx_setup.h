@@ -54,15 +54,7 @@ inline uint32_t setup_hash() {
     if ((i & 14) == 6) a.free_mask = (uint8_t)(a.free_mask ^ 8);
     fast::Target t;
     memset(&t, 0, sizeof(t));
-    const fx::SinCos u = fx::sincos_q15(next());
-    const int32_t radius = (i % 37) == 0 ? 0 : (int32_t)(next() % 23500u);  // the reach: 22400
-    t.wx = (int16_t)((radius * u.c) >> 15);
-    t.wy = (int16_t)((radius * u.s) >> 15);
-    fast::set_wrist_polar(&t);
-    for (int k = 0; k < 4; ++k) t.cur[k] = next();
-    t.psi_cur = next();
-    t.has_phi = next() & 1;
-    t.phi = next();
+    random_target(next, 23500, (i % 37) == 0, &t);  // 1/64 mm; the reach is 22400
     h = hash_mix(h, fast::held_psi(a, t));
     for (int j = 0; j < 3; ++j) {
       fx::Bam bp[2] = {0x5A5A, 0x5A5A};
