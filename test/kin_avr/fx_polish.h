@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "kinematics/fx_math.h"
+#include "kinematics/fx_shift.h"
 #include "kinematics/ik_fast.h"
 #include "fx_hash_util.h"
 

@@ -10,6 +10,7 @@
 
 #include "kinematics/fx_lookup.h"
 #include "kinematics/fx_mul.h"
+#include "kinematics/fx_shift.h"
 #include "kinematics/fx_tables.h"
 
 namespace redarm {

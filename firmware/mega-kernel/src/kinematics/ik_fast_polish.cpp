@@ -3,6 +3,7 @@
 // optimum mostly lies where a joint stays put or meets its limit, which sampling only nears.
 #pragma GCC optimize("O3")
 #include "kinematics/fx_mul.h"
+#include "kinematics/fx_shift.h"
 #include "kinematics/ik_fast.h"
 
 namespace redarm {
