@@ -1,6 +1,7 @@
 // The polish's steps over a dense set, hashed: frac7_u16 (x_of's division, asm on the AVR)
-// over divisors and remainders, and rates_at, polish and polish_twice on precise solves of
-// random targets, poses and limits (the 85 IK cases reach the polish only about 100 times).
+// over divisors and remainders, mulsh15_s16 and neg_if_neg (asm too), and rates_at, polish
+// and polish_twice on precise solves of random targets, poses and limits (the 85 IK cases
+// reach the polish only about 100 times).
 #pragma once
 
 #include <stdint.h>
@@ -21,6 +22,18 @@ inline uint32_t polish_hash() {
   for (uint16_t d = 1; d < 0x8000u; d = (uint16_t)(d + 1u + (d >> 5))) {
     const uint16_t rems[4] = {0, (uint16_t)(d - 1u), (uint16_t)(d >> 1), (uint16_t)(next() % d)};
     for (int k = 0; k < 4; ++k) h = hash_mix(h, fx::frac7_u16(rems[k], d));
+  }
+  // mulsh15_s16 and neg_if_neg (asm on the AVR): the ends of the range and random pairs.
+  const int16_t ends[6] = {-32768, -32767, -1, 0, 1, 32767};
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k)
+      h = polish_mix(polish_mix(h, (uint16_t)fx::mulsh15_s16(ends[i], ends[k])),
+                     (uint16_t)fx::neg_if_neg(ends[i], ends[k]));
+  uint32_t lcg2 = 41;  // its own sequence: the cases below stay those of before
+  for (int i = 0; i < 4000; ++i) {
+    lcg2 = lcg2 * 1664525u + 1013904223u;
+    const int16_t x = (int16_t)(lcg2 >> 16), y = (int16_t)lcg2;
+    h = polish_mix(polish_mix(h, (uint16_t)fx::mulsh15_s16(x, y)), (uint16_t)fx::neg_if_neg(x, y));
   }
   const fast::FxArm& base = fast::prepared_arm(default_arm());
   for (int i = 0; i < 1200; ++i) {

@@ -351,6 +351,39 @@ static inline int16_t mul_q15(int16_t a, int16_t b) {
 // x >> 15 of a product that fits 31 bits, by a shift left and whole bytes.
 static inline uint16_t shr15_u32(uint32_t x) { return (uint16_t)((x << 1) >> 16); }
 
+// (a * b) >> 15 in 16 bits, signed, for a product that fits 31 bits (bits 15 to 30 of
+// mul_s16_s16): the rates' Q15 products, without a 32-bit value to shift and keep.
+static inline int16_t mulsh15_s16(int16_t a, int16_t b) {
+#if defined(__AVR__)
+  int16_t q;
+  uint8_t p1, zero;
+  __asm__(
+      "clr  %[z]\n\t"
+      "muls %B[a], %B[b]\n\t"  // bytes 2, 3 of the product in q
+      "movw %A[q], r0\n\t"
+      "mul  %A[a], %A[b]\n\t"  // byte 1 (byte 0 never carries)
+      "mov  %[p1], r1\n\t"
+      "mulsu %B[a], %A[b]\n\t"  // C = the sign of the partial product: its sign extension
+      "sbc  %B[q], %[z]\n\t"
+      "add  %[p1], r0\n\t"
+      "adc  %A[q], r1\n\t"
+      "adc  %B[q], %[z]\n\t"
+      "mulsu %B[b], %A[a]\n\t"
+      "sbc  %B[q], %[z]\n\t"
+      "add  %[p1], r0\n\t"
+      "adc  %A[q], r1\n\t"
+      "adc  %B[q], %[z]\n\t"
+      "lsl  %[p1]\n\t"  // << 1: bits 15 to 30
+      "rol  %A[q]\n\t"
+      "rol  %B[q]\n\t"
+      "clr  __zero_reg__\n\t"
+      : [q] "=&r"(q), [p1] "=&r"(p1), [z] "=&r"(zero)
+      : [a] "a"(a), [b] "a"(b));  // muls and mulsu take r16..r23 only
+  return q;
+#else
+  return (int16_t)((uint32_t)((uint32_t)((int32_t)a * b) << 1) >> 16);
+#endif
+}
 }  // namespace fx
 }  // namespace kin
 }  // namespace redarm

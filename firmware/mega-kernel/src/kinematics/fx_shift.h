@@ -67,6 +67,25 @@ static inline uint8_t frac7_u16(uint16_t rem, uint16_t d) {
 }
 #undef REDARM_FRAC_BIT
 
+// -x where s is negative, else x: s's sign bit tested where it is (avr-gcc makes such a sign
+// a bool first, and compares bools as 16-bit values).
+static inline int16_t neg_if_neg(int16_t x, int16_t s) {
+#if defined(__AVR__)
+  __asm__(
+      "sbrs %B1, 7\n\t"
+      "rjmp 1f\n\t"
+      "neg  %B0\n\t"
+      "neg  %A0\n\t"
+      "sbc  %B0, __zero_reg__\n\t"
+      "1:\n\t"
+      : "+r"(x)
+      : "r"(s));
+  return x;
+#else
+  return s < 0 ? (int16_t)-x : x;
+#endif
+}
+
 }  // namespace fx
 }  // namespace kin
 }  // namespace redarm

@@ -70,33 +70,33 @@ inline __attribute__((always_inline)) void offer_stop(Stop& s, Event ev, uint16_
 
 // One joint's events along the downhill, where it moves at r (not 0) per 2 kProbe: its limit
 // ahead (and, for theta3, the type's edge), then its current value ahead as a breakpoint.
-// Unrolled per joint: a loop over arrays costs the AVR pointer arithmetic and a frame.
+// Unrolled per joint: a loop over arrays costs the AVR pointer arithmetic and a frame. The
+// directions by sign bits: avr-gcc makes a comparison of two bools a 16-bit one.
 template <bool kTheta3>
 inline __attribute__((always_inline)) void joint_events(Stop& s, Event* bp, uint8_t& nb, int16_t r,
                                                         uint16_t q, int16_t di, int16_t lo,
                                                         int16_t hi, bool r3) {
-  const bool up = r > 0;
-  const uint16_t ar = (uint16_t)(up ? r : -r);
+  const bool down = r < 0;
+  const uint16_t ar = (uint16_t)fx::neg_if_neg(r, r);
   // Within the trust: gap < 8 ar, i.e. before kTrustEvent.
   const uint16_t reach = ar < 0x2000 ? (uint16_t)((ar << 3) - 1) : 0xFFFFu;
   // Unsigned: the gaps wrap, never overflow.
-  offer_stop(s, Event{(uint16_t)(up ? (uint16_t)hi - q : q - (uint16_t)lo), ar}, reach);
-  if (kTheta3 && up != r3)  // toward theta3 = 0 from above, or -1 from below
+  offer_stop(s, Event{(uint16_t)(down ? q - (uint16_t)lo : (uint16_t)hi - q), ar}, reach);
+  if (kTheta3 && down == r3)  // toward theta3 = 0 from above, or -1 from below
     offer_stop(s, Event{(uint16_t)(r3 ? q : 0xFFFFu - q), ar}, reach);
-  // Toward its current value, at least a binary angle of psi away (gap 2 kProbe >= ar):
-  // nearer ones are left out (their slope counts as falling; counting them as reached moves
-  // less and, in the small-move tests, ends slightly worse).
-  if (di != 0 && (di < 0) == up) {
-    const uint16_t gap = di < 0 ? (uint16_t)(0u - (uint16_t)di) : (uint16_t)di;
+  // Toward its current value (di of the other sign than r), at least a binary angle of psi
+  // away (gap 2 kProbe >= ar; di = 0 fails it): nearer ones are left out (their slope counts
+  // as falling; counting them as reached moves less and, in the small-move tests, ends
+  // slightly worse).
+  if ((int16_t)(di ^ r) < 0) {
+    const uint16_t gap = (uint16_t)fx::neg_if_neg(di, di);
     if (gap <= reach && gap > (uint16_t)((uint16_t)(ar - 1u) >> 7)) bp[nb++] = Event{gap, ar};
   }
 }
 
 // One joint's share of the model's cost slope toward +x: its rate's sign where it is off its
 // current value (moving away costs), |rate| where it is on it.
-inline int16_t slope_of(int16_t r, int16_t d) {
-  return d > 0 ? r : d < 0 ? (int16_t)-r : (r < 0 ? (int16_t)-r : r);
-}
+inline int16_t slope_of(int16_t r, int16_t d) { return fx::neg_if_neg(r, d != 0 ? d : r); }
 
 // The model's step from a solved candidate: where along psi (signed binary angles from it)
 // the linear model's sum |dtheta| is least within the trust; 0 when nowhere downhill. Out of
@@ -114,45 +114,51 @@ __attribute__((noinline)) int16_t model_step(const FxArm& a, const Target& t, co
   if (t.has_phi) slope += slope_of(rate[3], d(3));
   const bool forward = slope < 0;
   const Sum fall = forward ? (Sum)-slope : slope;  // > 0: how fast the cost falls
+  // The rates toward the walk: negated when it goes back.
+  const int16_t flip = forward ? 0 : -1;
+  const auto toward = [&](uint8_t i) { return fx::neg_if_neg(rate[i], flip); };
   const bool r3 = !(best.type & 1);  // theta3 >= 0 wanted
   Stop s = {kTrustEvent, false};
   Event bp[4];
   uint8_t nb = 0;
   if (rate[0] != 0)
-    joint_events<false>(s, bp, nb, forward ? rate[0] : (int16_t)-rate[0], best.q[0], d(0), a.lo[0],
-                        a.hi[0], r3);
+    joint_events<false>(s, bp, nb, toward(0), best.q[0], d(0), a.lo[0], a.hi[0], r3);
   if (rate[1] != 0)
-    joint_events<false>(s, bp, nb, forward ? rate[1] : (int16_t)-rate[1], best.q[1], d(1), a.lo[1],
-                        a.hi[1], r3);
+    joint_events<false>(s, bp, nb, toward(1), best.q[1], d(1), a.lo[1], a.hi[1], r3);
   if (rate[2] != 0)
-    joint_events<true>(s, bp, nb, forward ? rate[2] : (int16_t)-rate[2], best.q[2], d(2), a.lo[2],
-                       a.hi[2], r3);
+    joint_events<true>(s, bp, nb, toward(2), best.q[2], d(2), a.lo[2], a.hi[2], r3);
   if (t.has_phi)
-    joint_events<false>(s, bp, nb, forward ? rate[3] : (int16_t)-rate[3], best.q[3], d(3), a.lo[3],
-                        a.hi[3], r3);
-  // How much the breakpoints before the stop slow the fall. Those at or past it need not be
-  // dropped: in the sorted walk they all come after the ones before it.
-  Sum slows = 0;
-  for (uint8_t k = 0; k < nb; ++k)
-    if (!s.limited || before(bp[k], s.ev)) slows += 2 * (Sum)bp[k].rate;
+    joint_events<false>(s, bp, nb, toward(3), best.q[3], d(3), a.lo[3], a.hi[3], r3);
   // Where the walk ends: the stop, unless the breakpoints slow the fall to nothing before it
   // (then at one of them); the trust itself needs no division.
   Event at = s.ev;
   bool divide = s.limited;
-  if (slows >= fall) {
-    divide = true;
-    for (uint8_t k = 1; k < nb; ++k) {
-      const Event ev = bp[k];
-      uint8_t j = k;
-      for (; j > 0 && before(ev, bp[j - 1]); --j) bp[j] = bp[j - 1];
-      bp[j] = ev;
+  if (nb == 1) {  // most walks: the breakpoint ends it when it alone stops the fall first
+    if (2 * (Sum)bp[0].rate >= fall && (!s.limited || before(bp[0], s.ev))) {
+      at = bp[0];
+      divide = true;
     }
-    Sum down = fall;
-    for (uint8_t k = 0; k < nb; ++k) {
-      down -= 2 * (Sum)bp[k].rate;
-      if (down <= 0) {
-        at = bp[k];
-        break;
+  } else if (nb != 0) {
+    // How much the breakpoints before the stop slow the fall. Those at or past it need not be
+    // dropped: in the sorted walk they all come after the ones before it.
+    Sum slows = 0;
+    for (uint8_t k = 0; k < nb; ++k)
+      if (!s.limited || before(bp[k], s.ev)) slows += 2 * (Sum)bp[k].rate;
+    if (slows >= fall) {
+      divide = true;
+      for (uint8_t k = 1; k < nb; ++k) {
+        const Event ev = bp[k];
+        uint8_t j = k;
+        for (; j > 0 && before(ev, bp[j - 1]); --j) bp[j] = bp[j - 1];
+        bp[j] = ev;
+      }
+      Sum down = fall;
+      for (uint8_t k = 0; k < nb; ++k) {
+        down -= 2 * (Sum)bp[k].rate;
+        if (down <= 0) {
+          at = bp[k];
+          break;
+        }
       }
     }
   }
