@@ -27,13 +27,13 @@ inline uint32_t polish_hash() {
   const int16_t ends[6] = {-32768, -32767, -1, 0, 1, 32767};
   for (int i = 0; i < 6; ++i)
     for (int k = 0; k < 6; ++k)
-      h = polish_mix(polish_mix(h, (uint16_t)fx::mulsh15_s16(ends[i], ends[k])),
+      h = hash_mix(hash_mix(h, (uint16_t)fx::mulsh15_s16(ends[i], ends[k])),
                      (uint16_t)fx::neg_if_neg(ends[i], ends[k]));
   uint32_t lcg2 = 41;  // its own sequence: the cases below stay those of before
   for (int i = 0; i < 4000; ++i) {
     lcg2 = lcg2 * 1664525u + 1013904223u;
     const int16_t x = (int16_t)(lcg2 >> 16), y = (int16_t)lcg2;
-    h = polish_mix(polish_mix(h, (uint16_t)fx::mulsh15_s16(x, y)), (uint16_t)fx::neg_if_neg(x, y));
+    h = hash_mix(hash_mix(h, (uint16_t)fx::mulsh15_s16(x, y)), (uint16_t)fx::neg_if_neg(x, y));
   }
   const fast::FxArm& base = fast::prepared_arm(default_arm());
   for (int i = 0; i < 1200; ++i) {
