@@ -376,7 +376,7 @@ static inline int16_t mulsh15_s16(int16_t a, int16_t b) {
       "lsl  %[p1]\n\t"  // << 1: bits 15 to 30
       "rol  %A[q]\n\t"
       "rol  %B[q]\n\t"
-      "clr  __zero_reg__\n\t"
+      "clr  __zero_reg__"
       : [q] "=&r"(q), [p1] "=&r"(p1), [z] "=&r"(zero)
       : [a] "a"(a), [b] "a"(b));  // muls and mulsu take r16..r23 only
   return q;

@@ -71,13 +71,12 @@ static inline uint8_t frac7_u16(uint16_t rem, uint16_t d) {
 // a bool first, and compares bools as 16-bit values).
 static inline int16_t neg_if_neg(int16_t x, int16_t s) {
 #if defined(__AVR__)
-  __asm__(
+  __asm__(  // no label nor last newline: avr-gcc's inliner sizes an asm by its lines
       "sbrs %B1, 7\n\t"
-      "rjmp 1f\n\t"
+      "rjmp .+6\n\t"  // over the three words below
       "neg  %B0\n\t"
       "neg  %A0\n\t"
-      "sbc  %B0, __zero_reg__\n\t"
-      "1:\n\t"
+      "sbc  %B0, __zero_reg__"
       : "+r"(x)
       : "r"(s));
   return x;

@@ -68,8 +68,10 @@ __attribute__((noinline)) int16_t rate_of(int32_t num, const fx::Divisor& d) {
 // 1 to 20), the same bits; false (and *r0, *r1 left) where not, for rate_of to take. The
 // shift by 4 + e = 8 k + b (b from 1 to 8) worked out once: k whole bytes, then b bits as a
 // multiply by 2^(8 - b), whose high byte also tells a shifted |num| of 2^16 or more. On the
-// AVR in assembler, both in one loop: 75 cycles a rate, against 130 for rate_of's 32-bit
-// shifts and sign logic compiled.
+// AVR in assembler, both in one loop: 70 cycles a rate, against 130 for rate_of's 32-bit
+// shifts and sign logic compiled. Labels share their instruction's line: avr-gcc's inliner
+// sizes an asm by its lines, and the LTO unit's growth limit is reached (a few lines more
+// and two_link_table or aborted stay calls elsewhere).
 inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, const fx::Divisor& d,
                                                      int16_t* r0, int16_t* r1) {
   if (d.zero || d.e < -3) return false;
@@ -90,17 +92,7 @@ inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, con
       "lsr  %[m]\n\t"
       "clr  %[st]\n\t"  // 0 until a rate is too big: also the zero register below
       "set\n\t"         // T: the first of the two
-      "1:\n\t"          // the rate of w, into its top half
-      "mov  %[y0], %A[w]\n\t"
-      "or   %[y0], %B[w]\n\t"
-      "or   %[y0], %C[w]\n\t"
-      "or   %[y0], %D[w]\n\t"
-      "brne 2f\n\t"
-      "clr  %C[w]\n\t"  // num 0: rate 0
-      "clr  %D[w]\n\t"
-      "rjmp 7f\n\t"
-      "2:\n\t"
-      "mov  %[sg], %D[w]\n\t"  // bit 7: the rate's sign
+      "1: mov  %[sg], %D[w]\n\t"  // the rate of w (0 for 0), into its top half; bit 7 its sign
       "eor  %[sg], %[kb]\n\t"
       "sbrs %D[w], 7\n\t"
       "rjmp 3f\n\t"
@@ -113,8 +105,7 @@ inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, con
       "adc  %B[w], %[st]\n\t"
       "adc  %C[w], %[st]\n\t"
       "adc  %D[w], %[st]\n\t"
-      "3:\n\t"  // y = |num| >> 8 k in y2 y1 y0 (its top byte 0)
-      "sbrc %[kb], 4\n\t"
+      "3: sbrc %[kb], 4\n\t"  // y = |num| >> 8 k in y2 y1 y0 (its top byte 0)
       "rjmp 4f\n\t"
       "sbrc %[kb], 3\n\t"
       "rjmp 5f\n\t"
@@ -124,24 +115,19 @@ inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, con
       "mov  %[y1], %B[w]\n\t"
       "mov  %[y0], %A[w]\n\t"
       "rjmp 6f\n\t"
-      "4:\n\t"
-      "clr  %[y2]\n\t"
+      "4: clr  %[y2]\n\t"
       "mov  %[y1], %D[w]\n\t"
       "mov  %[y0], %C[w]\n\t"
       "rjmp 6f\n\t"
-      "5:\n\t"
-      "mov  %[y2], %D[w]\n\t"
+      "5: mov  %[y2], %D[w]\n\t"
       "mov  %[y1], %C[w]\n\t"
       "mov  %[y0], %B[w]\n\t"
-      "6:\n\t"  // y >> b = (y m) >> 8: below 2^16 unless y2 m is 256 or more
-      "mul  %[y2], %[m]\n\t"
+      "6: mul  %[y2], %[m]\n\t"  // y >> b = (y m) >> 8: below 2^16 unless y2 m is 256 or more
       "tst  r1\n\t"
       "breq 9f\n\t"
-      "8:\n\t"
-      "inc  %[st]\n\t"
+      "8: inc  %[st]\n\t"
       "rjmp 10f\n\t"
-      "9:\n\t"
-      "mov  %[y2], r0\n\t"
+      "9: mov  %[y2], r0\n\t"
       "mul  %[y0], %[m]\n\t"
       "mov  %[y0], r1\n\t"
       "mul  %[y1], %[m]\n\t"
@@ -175,15 +161,13 @@ inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, con
       "neg  %D[w]\n\t"
       "neg  %C[w]\n\t"
       "sbc  %D[w], %[st]\n\t"
-      "7:\n\t"
-      "brtc 10f\n\t"  // the first: its rate into n's bottom half, n into w, again
+      "7: brtc 10f\n\t"  // the first: its rate into n's bottom half, n into w, again
       "clt\n\t"
       "movw %A[w], %A[n]\n\t"
       "movw %A[n], %C[w]\n\t"
       "movw %C[w], %C[n]\n\t"
       "rjmp 1b\n\t"
-      "10:\n\t"
-      "clr  __zero_reg__\n\t"
+      "10: clr  __zero_reg__"
       : [w] "+r"(w), [n] "+r"(n), [st] "=&r"(st), [m] "=&d"(m), [y0] "=&r"(y0), [y1] "=&r"(y1),
         [y2] "=&r"(y2), [sg] "=&r"(sg)
       : [rc] "r"(d.recip), [kb] "r"(kb));
@@ -195,11 +179,7 @@ inline __attribute__((always_inline)) bool rate_pair(int32_t n0, int32_t n1, con
   const uint8_t m = (uint8_t)(0x80u >> (kb & 7)), k = (uint8_t)((kb >> 3) & 3);
   int16_t q[2];
   const int32_t num[2] = {n0, n1};
-  for (uint8_t i = 0; i < 2; ++i) {
-    if (num[i] == 0) {
-      q[i] = 0;
-      continue;
-    }
+  for (uint8_t i = 0; i < 2; ++i) {  // num 0 gives 0 along the way
     const bool neg = (num[i] < 0) != d.neg;
     const uint32_t x = num[i] < 0 ? 0u - (uint32_t)num[i] : (uint32_t)num[i];
     const uint32_t y = x >> (8 * k);
