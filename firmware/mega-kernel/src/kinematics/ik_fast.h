@@ -235,39 +235,6 @@ typedef __uint24 Sum24;
 typedef uint32_t Sum24;
 #endif
 
-// One elbow (e: 0 R, 1 L) at psi from |theta2| (t2), beta and the angle of P2 (ang): its
-// joints, how far outside lo/hi they are (with theta4's viol3) and off the allowed sign of
-// theta3, its type and sum |dtheta| (with theta4's cost3). evaluate's core (the samples'
-// own, without the angles: sample_elbow, ik_fast_sample.h).
-struct ElbowJoints {
-  Bam q0, q1, q2;
-  uint8_t type;
-  uint32_t violation, cost;
-};
-inline ElbowJoints elbow_joints(const Target& t, Bam psi, uint8_t e, Bam ang, Bam t2, Bam beta,
-                                const int16_t* lo, const int16_t* hi, uint16_t viol3,
-                                uint16_t cost3) {
-  ElbowJoints j;
-  j.q0 = e == 0 ? (Bam)(ang - beta) : (Bam)(ang + beta);
-  j.q1 = e == 0 ? t2 : (Bam)(0u - t2);
-  j.q2 = (Bam)(psi - j.q0 - j.q1);
-  uint32_t viol = (uint32_t)viol3 + outside((int16_t)j.q0, lo[0], hi[0]) +
-                  outside((int16_t)j.q1, lo[1], hi[1]) + outside((int16_t)j.q2, lo[2], hi[2]);
-  // The elbow decides theta2's sign (its table angle may round to 0 at full stretch).
-  const bool neg3 = (int16_t)j.q2 < 0;
-  j.type = (uint8_t)((e ? 2 : 0) | (neg3 ? 1 : 0));
-  // allowed's bit for the type, by constant masks (a variable shift loops on the AVR)
-  const uint8_t bit = e ? (neg3 ? 8 : 4) : (neg3 ? 2 : 1);
-  if (!(t.allowed & bit)) {
-    // The other sign of theta3 is wanted (when this elbow has an allowed type at all).
-    viol += (int16_t)j.q2 < 0 ? (uint16_t)(0 - (uint16_t)j.q2) : (uint16_t)(j.q2 + 1);
-  }
-  j.violation = viol;
-  j.cost = (uint32_t)bam_distance(j.q0, t.cur[0]) + bam_distance(j.q1, t.cur[1]) +
-           bam_distance(j.q2, t.cur[2]) + cost3;
-  return j;
-}
-
 // |theta2| and beta from |P2|^2 exactly (law of cosines with the sine from the square root).
 void precise_two_link(const FxArm& a, int32_t r2, Bam* t2_abs, Bam* beta);
 

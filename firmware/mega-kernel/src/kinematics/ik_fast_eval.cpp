@@ -175,15 +175,8 @@ Bam held_psi(const FxArm& a, const Target& t) {
 
 namespace {
 
-// evaluate's sums: at most five 16-bit terms (the violation), or that doubled plus the cost,
-// below 2^22. On the AVR in 24 bits: a byte fewer to add and to keep than in 32.
-#if defined(__AVR__)
-typedef __uint24 Sum;
-#else
-typedef uint32_t Sum;
-#endif
-
-// elbow_joints' steps for elbow E into *c, with 24-bit sums (inlined per elbow: e constant).
+// Elbow E's joints, limits, type and cost into *c, in Sum24s (its sums: at most five 16-bit
+// terms, or that doubled plus the cost, below 2^22; inlined per elbow: E constant).
 // Its cost is written here, kNoCost when violated; q[3], psi, px, py are already in *c.
 template <uint8_t E>
 inline __attribute__((always_inline)) bool fill_elbow(const FxArm& a, const Target& t, Bam psi,
@@ -195,13 +188,13 @@ inline __attribute__((always_inline)) bool fill_elbow(const FxArm& a, const Targ
   c->q[0] = q0;
   c->q[1] = q1;
   c->q[2] = q2;
-  Sum viol = (Sum)viol3 + outside((int16_t)q0, a.lo[0], a.hi[0]) +
+  Sum24 viol = (Sum24)viol3 + outside((int16_t)q0, a.lo[0], a.hi[0]) +
              outside((int16_t)q1, a.lo[1], a.hi[1]) + outside((int16_t)q2, a.lo[2], a.hi[2]);
   const bool neg3 = (int16_t)q2 < 0;
   c->type = (uint8_t)((E ? 2 : 0) | (neg3 ? 1 : 0));
   const uint8_t bit = E ? (neg3 ? 8 : 4) : (neg3 ? 2 : 1);
   if (!(t.allowed & bit)) viol += neg3 ? (uint16_t)(0u - q2) : (uint16_t)(q2 + 1u);
-  const Sum cost = (Sum)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
+  const Sum24 cost = (Sum24)bam_distance(q0, t.cur[0]) + bam_distance(q1, t.cur[1]) +
                    bam_distance(q2, t.cur[2]) + cost3;
   c->violation = viol;
   if (viol) {

@@ -1,5 +1,5 @@
 // The search's coarse sample as inline parts: what both elbows share at a psi (reach, the
-// two-link angles, the angle of P2, theta4) and, per elbow, elbow_joints' sums (ik_fast.h).
+// two-link angles, the angle of P2, theta4) and, per elbow, its violation, cost and type.
 // sample() (ik_fast_sample.cpp) and the search's own evaluate (ik_fast_search.h) are both
 // built of them, the latter keeping each elbow's result as it goes rather than through a Sample.
 #pragma once
@@ -78,8 +78,8 @@ __attribute__((always_inline)) inline void sample_base(const FxArm& full, const 
   }
 }
 
-// Elbow e of a sample: elbow_joints' violation, cost and type (the search needs no angle),
-// its sums taken joint by joint, each angle dead after its terms (all in registers; with the
+// Elbow e of a sample: evaluate's violation, cost and type (fill_elbow, ik_fast_eval.cpp;
+// the search needs no angle), its sums taken joint by joint, each angle dead after its terms (all in registers; with the
 // three angles first, the sums went to the frame). Sums of integers below 2^24: any order
 // gives the same.
 struct SampleElbow {
